@@ -1,0 +1,132 @@
+#include <cstdio>
+#include <fmt/format.h>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+
+#include "models/analytical/register.hpp"
+#include "src/cli/cli.hpp"
+#include "src/core/errors.hpp"
+#include "src/core/pressure_model.hpp"
+#include "src/io/number.hpp"
+
+namespace pumpsim::cli {
+
+int cmd_models(const Args& args);
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> table = {
+      {"models", "list the registered pressure models", cmd_models},
+  };
+  return table;
+}
+
+void register_all_models() {
+  static std::once_flag once;
+  std::call_once(once, [] { register_analytical_models(ModelRegistry::global()); });
+}
+
+static void print_main_help() {
+  std::string text =
+      "pumpsim: the pressure needed to pump fresh concrete through a pipe, predicted by an\n"
+      "analytical model (Kaplan's lubricating layer, eq. 13; the Chinese pumping code JGJ/T 10)\n"
+      "and a reduced DEM, and checked against measured data.\n\n"
+      "usage: pumpsim <command> [options]     pumpsim <command> --help\n\ncommands:\n";
+  for (const auto& c : commands()) text += fmt::format("  {:<10} {}\n", c.name, c.summary);
+  text +=
+      "\nexamples:\n"
+      "  pumpsim predict --mix B1 --flow-m3h 15 --diameter-mm 100 --length-m 50\n"
+      "  pumpsim validate --out out/report\n"
+      "\nUnits: SI inside; every flag and CSV column names its unit (--flow-m3h, diameter_mm).\n"
+      "Exit codes: 0 success, 1 run failed, 2 bad command line, 3 bad input file,\n"
+      "            4 request refused before running (limits).\n";
+  std::fputs(text.c_str(), stdout);
+}
+
+int run(const Args& words) {
+  if (words.empty() || words[0] == "--help" || words[0] == "-h" || words[0] == "help") {
+    print_main_help();
+    return words.empty() ? kExitUsage : kExitOk;
+  }
+  if (words[0] == "--version") {
+    std::puts("pumpsim 0.1.0");
+    return kExitOk;
+  }
+  for (const auto& c : commands()) {
+    if (c.name != words[0]) continue;
+    try {
+      register_all_models();
+      return c.run(Args(words.begin() + 1, words.end()));
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "%s\npumpsim: input rejected; nothing was written.\n", e.what());
+      return kExitInput;
+    } catch (const UsageError& e) {
+      std::fprintf(stderr, "pumpsim %s: %s\n(see `pumpsim %s --help`)\n", c.name.c_str(), e.what(),
+                   c.name.c_str());
+      return kExitUsage;
+    } catch (const po::error& e) {
+      std::fprintf(stderr, "pumpsim %s: %s\n(see `pumpsim %s --help`)\n", c.name.c_str(), e.what(),
+                   c.name.c_str());
+      return kExitUsage;
+    } catch (const InfeasibleError& e) {
+      std::fprintf(stderr, "pumpsim %s: refused: %s\n", c.name.c_str(), e.what());
+      return kExitInfeasible;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "pumpsim %s: error: %s\n", c.name.c_str(), e.what());
+      return kExitFailure;
+    }
+  }
+  std::fprintf(stderr, "pumpsim: unknown command '%s' (see `pumpsim --help`)\n", words[0].c_str());
+  return kExitUsage;
+}
+
+int run(int argc, const char* const* argv) {
+  Args words;
+  for (int i = 1; i < argc; ++i) words.emplace_back(argv[i]);
+  return run(words);
+}
+
+bool parse_args(const Args& args, const po::options_description& options, po::variables_map& vm,
+                std::string_view usage, std::string_view description, std::string_view examples,
+                const po::positional_options_description* positional) {
+  po::options_description all(options);
+  all.add_options()("help,h", "show this help");
+  auto parser = po::command_line_parser(args).options(all);
+  if (positional) parser.positional(*positional);
+  po::store(parser.run(), vm);
+  if (vm.count("help")) {
+    std::ostringstream text;
+    text << "usage: " << usage << "\n\n" << description << "\n\n" << all << "\n";
+    if (!examples.empty()) text << "examples:\n" << examples << "\n";
+    std::fputs(text.str().c_str(), stdout);
+    return false;
+  }
+  po::notify(vm);
+  return true;
+}
+
+std::optional<double> optional_quantity(const po::variables_map& vm, const std::string& flag,
+                                        std::string_view unit, double min, double max) {
+  if (!vm.count(flag)) return std::nullopt;
+  return parse_flag_value(flag, vm[flag].as<std::string>(), unit, min, max);
+}
+
+double quantity(const po::variables_map& vm, const std::string& flag, std::string_view unit,
+                double min, double max) {
+  const auto v = optional_quantity(vm, flag, unit, min, max);
+  if (!v) throw UsageError(fmt::format("--{} is required", flag));
+  return *v;
+}
+
+std::vector<std::string> model_list(const std::string& text) {
+  if (text == "all" || text.empty()) return ModelRegistry::global().names();
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ','))
+    if (!trim(item).empty()) out.emplace_back(trim(item));
+  for (const auto& name : out) ModelRegistry::global().make(name);  // unknown names fail here
+  return out;
+}
+
+}  // namespace pumpsim::cli

@@ -1,0 +1,37 @@
+// What a model returns: per section the loss per metre and the pressure, the total, diagnostics.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "src/core/circuit.hpp"
+
+namespace pumpsim {
+
+struct SectionResult {
+  SectionKind kind = SectionKind::Straight;
+  std::string label;
+  double length_m = 0.0;
+  double rise_m = 0.0;
+  double friction_Pa = 0.0;  // wall friction along the section
+  double bend_Pa = 0.0;      // extra loss of a bend beyond its straight length
+  double lift_Pa = 0.0;      // rho g h
+  double pressure_Pa = 0.0;  // friction + bend + lift
+  double pressure_loss_Pa_per_m = 0.0;  // pressure / length
+  // Diagnostics (NaN or empty where they do not apply).
+  std::string regime;  // "plug", "sheared", "" (no regime)
+  double wall_shear_stress_Pa = 0.0;
+  double velocity_m_s = 0.0;
+  std::vector<std::string> notes;
+};
+
+struct PressureBreakdown {
+  std::string model;
+  std::vector<SectionResult> sections;
+  double total_pressure_Pa = 0.0;
+  std::vector<std::string> warnings;
+
+  // Recompute each section's pressure and per-metre loss and the total from the components.
+  void finalize();
+};
+
+}  // namespace pumpsim

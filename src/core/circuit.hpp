@@ -1,0 +1,35 @@
+// Pipe sections and circuits (a pipeline is an ordered list of sections).
+#pragma once
+#include <string>
+#include <vector>
+
+namespace pumpsim {
+
+enum class SectionKind { Straight, Bend };
+
+struct PipeSection {
+  SectionKind kind = SectionKind::Straight;
+  double length_m = 0.0;       // centreline length (a bend: radius * angle)
+  double bend_angle_rad = 0.0; // bends only
+  double bend_radius_m = 0.0;  // bends only, centreline radius
+  double rise_m = 0.0;         // height gained from inlet to outlet (negative: going down)
+  double diameter_m = 0.0;     // inner diameter
+  std::string label;           // "horizontal", "vertical bend", ...
+
+  bool is_bend() const { return kind == SectionKind::Bend; }
+  double radius_m() const { return 0.5 * diameter_m; }
+};
+
+struct Circuit {
+  std::string id;
+  std::vector<PipeSection> sections;
+
+  double total_length_m() const;
+  double total_rise_m() const;
+  static Circuit single_straight(double diameter_m, double length_m, double rise_m = 0.0,
+                                 std::string label = "straight");
+};
+
+const char* to_string(SectionKind kind);
+
+}  // namespace pumpsim

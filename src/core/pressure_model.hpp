@@ -1,0 +1,62 @@
+// The one interface every pressure model implements, and the registry that picks them by name.
+#pragma once
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "src/core/breakdown.hpp"
+#include "src/core/case.hpp"
+
+namespace pumpsim {
+
+class PressureModel {
+ public:
+  virtual ~PressureModel() = default;
+  virtual std::string name() const = 0;
+  // One line for `pumpsim models`.
+  virtual std::string summary() const = 0;
+  // const and free of side effects: validation runs cases in parallel, and "model plus effect"
+  // wraps a model as a model.
+  virtual PressureBreakdown predict(const Case& c) const = 0;
+};
+
+// Options a model is built with, by name (e.g. "layer_thickness_m" -> 0.003). Models reject
+// names they do not know.
+using ModelOptions = std::map<std::string, double>;
+
+class ModelRegistry {
+ public:
+  using Factory = std::function<std::unique_ptr<PressureModel>(const ModelOptions&)>;
+  // Makes a model from a name the table does not hold (e.g. a saved corrected model's file), or
+  // returns nullptr.
+  using Resolver = std::function<std::unique_ptr<PressureModel>(const std::string&)>;
+
+  struct Entry {
+    std::string name;
+    std::string summary;
+    Factory factory;
+  };
+
+  // The registry with every model of the program (filled by register_all_models()).
+  static ModelRegistry& global();
+
+  void add(std::string name, std::string summary, Factory factory);
+  void add_resolver(Resolver resolver);
+  bool contains(const std::string& name) const;
+  // Throws UsageError naming the known models when the name is unknown.
+  std::unique_ptr<PressureModel> make(const std::string& name, const ModelOptions& options = {}) const;
+  std::vector<std::string> names() const;
+  const std::vector<Entry>& entries() const { return entries_; }
+
+ private:
+  std::vector<Entry> entries_;
+  std::vector<Resolver> resolvers_;
+};
+
+// Rejects options the model does not know (called by factories).
+void require_known_options(const std::string& model, const ModelOptions& options,
+                           const std::vector<std::string>& known);
+
+}  // namespace pumpsim

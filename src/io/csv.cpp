@@ -1,0 +1,276 @@
+#include "src/io/csv.hpp"
+
+#include <algorithm>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <fstream>
+#include <sstream>
+
+#include "src/core/errors.hpp"
+#include "src/io/number.hpp"
+
+namespace pumpsim {
+
+int CsvTable::index(std::string_view column_name) const {
+  for (size_t i = 0; i < header.size(); ++i)
+    if (header[i].text == column_name) return static_cast<int>(i);
+  return -1;
+}
+
+namespace {
+
+// Splits one logical record starting at `pos`; advances `pos` and `line` past it. A quoted field
+// may span lines.
+std::vector<CsvField> split_record(std::string_view text, size_t& pos, int& line,
+                                   const std::string& file) {
+  std::vector<CsvField> fields;
+  const size_t line_start = pos;
+  const int first_line = line;
+  CsvField field;
+  field.column = 1;
+  bool quoted = false, was_quoted = false;
+  while (pos < text.size()) {
+    const char c = text[pos];
+    if (quoted) {
+      if (c == '"') {
+        if (pos + 1 < text.size() && text[pos + 1] == '"') {
+          field.text += '"';
+          pos += 2;
+          continue;
+        }
+        quoted = false;
+        ++pos;
+        continue;
+      }
+      if (c == '\n') ++line;
+      field.text += c;
+      ++pos;
+      continue;
+    }
+    if (c == '"') {
+      if (!trim(field.text).empty() || was_quoted)
+        throw InputError(file, line, static_cast<int>(pos - line_start) + 1,
+                         "unexpected '\"' inside an unquoted field (quote the whole field)");
+      field.text.clear();
+      quoted = was_quoted = true;
+      ++pos;
+      continue;
+    }
+    if (c == ',') {
+      fields.push_back(field);
+      field = CsvField{};
+      field.column = static_cast<int>(pos - line_start) + 2;
+      was_quoted = false;
+      ++pos;
+      continue;
+    }
+    if (c == '\n' || c == '\r') break;
+    if (was_quoted && c != ' ' && c != '\t')
+      throw InputError(file, line, static_cast<int>(pos - line_start) + 1,
+                       "text after a closing quote (expected ',' or the end of the line)");
+    field.text += c;
+    ++pos;
+  }
+  if (quoted)
+    throw InputError(file, first_line, 0, "a quoted field is not closed before the end of the file");
+  if (!was_quoted) field.text = std::string(trim(field.text));
+  fields.push_back(field);
+  for (auto& f : fields) f.text = std::string(trim(f.text));
+  // consume the line end
+  if (pos < text.size() && text[pos] == '\r') ++pos;
+  if (pos < text.size() && text[pos] == '\n') ++pos;
+  ++line;
+  return fields;
+}
+
+}  // namespace
+
+CsvTable parse_csv(std::string_view text, const std::string& file) {
+  CsvTable table;
+  table.file = file;
+  if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
+      static_cast<unsigned char>(text[1]) == 0xBB && static_cast<unsigned char>(text[2]) == 0xBF)
+    text.remove_prefix(3);  // UTF-8 byte order mark
+  if (text.find('\0') != std::string_view::npos)
+    throw InputError(file, 0, 0, "the file holds a NUL byte: not a text CSV file");
+  size_t pos = 0;
+  int line = 1;
+  bool have_header = false;
+  while (pos < text.size()) {
+    // comments and blank lines
+    const size_t eol = text.find('\n', pos);
+    const std::string_view raw_line =
+        text.substr(pos, eol == std::string_view::npos ? std::string_view::npos : eol - pos);
+    const std::string_view stripped = trim(raw_line);
+    if (stripped.empty() || stripped.front() == '#') {
+      pos = eol == std::string_view::npos ? text.size() : eol + 1;
+      ++line;
+      continue;
+    }
+    const int record_line = line;
+    auto fields = split_record(text, pos, line, file);
+    if (!have_header) {
+      table.header = std::move(fields);
+      table.header_line = record_line;
+      have_header = true;
+      continue;
+    }
+    if (fields.size() != table.header.size())
+      throw InputError(file, record_line, 0,
+                       fmt::format("expected {} fields as in the header (line {}), found {}",
+                                   table.header.size(), table.header_line, fields.size()));
+    table.rows.push_back(CsvRow{record_line, std::move(fields)});
+  }
+  if (!have_header) throw InputError(file, 0, 0, "the file is empty (expected a header line)");
+  return table;
+}
+
+CsvTable read_csv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, 0, "cannot open the file for reading");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  return parse_csv(buffer.str(), path);
+}
+
+std::optional<double> CheckedTable::number(const CsvRow& row, std::string_view column) const {
+  const int i = table_.index(column);
+  if (i < 0 || row.fields[i].text.empty()) return std::nullopt;
+  return parse_number(row.fields[i].text);
+}
+
+double CheckedTable::required_number(const CsvRow& row, std::string_view column) const {
+  const auto value = number(row, column);
+  if (!value)
+    throw InputError(table_.file, row.line, 0, fmt::format("column '{}' has no value", column));
+  return *value;
+}
+
+std::string CheckedTable::text(const CsvRow& row, std::string_view column) const {
+  const int i = table_.index(column);
+  return i < 0 ? std::string() : row.fields[i].text;
+}
+
+static std::string describe_range(const ColumnSpec& spec) {
+  const bool has_min = spec.min > -std::numeric_limits<double>::infinity();
+  const bool has_max = spec.max < std::numeric_limits<double>::infinity();
+  const std::string lo = fmt::format("{} {}", spec.min_exclusive ? ">" : ">=", spec.min);
+  if (has_min && has_max) return fmt::format("a number {} and <= {}", lo, spec.max);
+  if (has_min) return fmt::format("a number {}", lo);
+  if (has_max) return fmt::format("a number <= {}", spec.max);
+  return "a number";
+}
+
+CheckedTable check_table(CsvTable table, const TableSchema& schema) {
+  constexpr size_t kMaxDiagnostics = 25;
+  std::vector<Diagnostic> errors;
+  const auto add = [&](int line, int column, std::string message) {
+    if (errors.size() < kMaxDiagnostics) errors.push_back({table.file, line, column, std::move(message)});
+  };
+  const auto find_spec = [&](const std::string& name) -> const ColumnSpec* {
+    for (const auto& c : schema.columns)
+      if (c.name == name) return &c;
+    return nullptr;
+  };
+
+  // Header: duplicates, missing required, unknown.
+  std::vector<std::string> extra;
+  for (size_t i = 0; i < table.header.size(); ++i) {
+    const auto& h = table.header[i];
+    if (h.text.empty()) add(table.header_line, h.column, "empty column name in the header");
+    for (size_t j = 0; j < i; ++j)
+      if (table.header[j].text == h.text)
+        add(table.header_line, h.column, fmt::format("column '{}' appears twice", h.text));
+    if (!h.text.empty() && !find_spec(h.text)) {
+      if (schema.extra_numeric_columns)
+        extra.push_back(h.text);
+      else {
+        std::vector<std::string> known;
+        for (const auto& c : schema.columns) known.push_back(c.name);
+        add(table.header_line, h.column,
+            fmt::format("unknown column '{}' in a {}; expected columns: {}", h.text, schema.what,
+                        fmt::join(known, ", ")));
+      }
+    }
+  }
+  for (const auto& spec : schema.columns)
+    if (spec.required && table.index(spec.name) < 0)
+      add(table.header_line, 0,
+          fmt::format("missing required column '{}'{}", spec.name,
+                      spec.meaning.empty() ? "" : fmt::format(" ({})", spec.meaning)));
+  if (table.rows.empty()) add(0, 0, fmt::format("no data rows: a {} needs at least one", schema.what));
+  if (!errors.empty()) throw InputError(errors);
+
+  // Cells.
+  for (const auto& row : table.rows) {
+    for (size_t i = 0; i < table.header.size(); ++i) {
+      const auto& name = table.header[i].text;
+      const auto& cell = row.fields[i];
+      const ColumnSpec* spec = find_spec(name);
+      if (!spec) {  // a covariate: numeric or blank
+        if (!cell.text.empty() && !parse_number(cell.text))
+          add(row.line, cell.column,
+              fmt::format("column '{}' is not in the {} schema, so it is read as a numeric "
+                          "covariate; expected a number or a blank cell, got '{}'",
+                          name, schema.what, cell.text));
+        continue;
+      }
+      if (cell.text.empty()) {
+        if (!spec->blank_ok)
+          add(row.line, cell.column,
+              fmt::format("column '{}' is blank; expected {}", name,
+                          spec->type == ColumnType::Number ? describe_range(*spec)
+                                                           : std::string("a value")));
+        continue;
+      }
+      if (spec->type == ColumnType::Number) {
+        const auto value = parse_number(cell.text);
+        const bool low = value && (spec->min_exclusive ? *value <= spec->min : *value < spec->min);
+        const bool high = value && *value > spec->max;
+        if (!value || low || high)
+          add(row.line, cell.column,
+              fmt::format("column '{}'{}: expected {}, got '{}'", name,
+                          spec->meaning.empty() ? "" : fmt::format(" ({})", spec->meaning),
+                          describe_range(*spec), cell.text));
+      } else if (spec->type == ColumnType::Choice) {
+        if (std::find(spec->choices.begin(), spec->choices.end(), cell.text) == spec->choices.end())
+          add(row.line, cell.column,
+              fmt::format("column '{}': expected one of {}, got '{}'", name,
+                          fmt::join(spec->choices, ", "), cell.text));
+      }
+    }
+  }
+  // Duplicate keys.
+  if (!schema.key_columns.empty()) {
+    std::map<std::string, int> seen;
+    for (const auto& row : table.rows) {
+      std::string key;
+      for (const auto& k : schema.key_columns) {
+        const int i = table.index(k);
+        key += (i >= 0 ? row.fields[i].text : std::string()) + "\x1f";
+      }
+      const auto [it, inserted] = seen.emplace(key, row.line);
+      if (!inserted) {
+        std::string shown;
+        for (const auto& k : schema.key_columns) {
+          const int i = table.index(k);
+          shown += fmt::format("{}{}={}", shown.empty() ? "" : ", ", k, i >= 0 ? row.fields[i].text : "");
+        }
+        const int i0 = table.index(schema.key_columns.front());
+        add(row.line, i0 >= 0 ? row.fields[i0].column : 0,
+            fmt::format("duplicate id ({}): already used on line {}", shown, it->second));
+      }
+    }
+  }
+  if (!errors.empty()) throw InputError(errors);
+  CheckedTable checked;
+  checked.table_ = std::move(table);
+  checked.extra_ = std::move(extra);
+  return checked;
+}
+
+CheckedTable load_table(const std::string& path, const TableSchema& schema) {
+  return check_table(read_csv(path), schema);
+}
+
+}  // namespace pumpsim

@@ -1,0 +1,87 @@
+// CSV reading with schema checks. Every problem is reported with file, line and column and what
+// was expected; a table that fails any check is rejected whole (InputError).
+//
+// Format: RFC 4180 fields (double quotes for commas), first non-comment line is the header,
+// lines starting with '#' are comments (used for notes on assumptions), blank lines are skipped.
+#pragma once
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace pumpsim {
+
+struct CsvField {
+  std::string text;
+  int column = 0;  // 1-based character column where the field starts
+};
+
+struct CsvRow {
+  int line = 0;
+  std::vector<CsvField> fields;
+};
+
+struct CsvTable {
+  std::string file;
+  int header_line = 0;
+  std::vector<CsvField> header;
+  std::vector<CsvRow> rows;
+  int index(std::string_view column_name) const;  // -1 when absent
+};
+
+// Parses CSV text; `file` names it in messages. Throws InputError.
+CsvTable parse_csv(std::string_view text, const std::string& file);
+// Reads and parses a file. Throws InputError (also when it cannot be opened).
+CsvTable read_csv(const std::string& path);
+
+enum class ColumnType { Number, Text, Choice };
+
+struct ColumnSpec {
+  std::string name;
+  ColumnType type = ColumnType::Number;
+  bool required = true;  // the column must be present
+  bool blank_ok = false; // a present column may have blank cells (value absent)
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_exclusive = false;  // value must be > min (e.g. a diameter)
+  std::vector<std::string> choices;  // for ColumnType::Choice
+  std::string meaning;  // "plastic viscosity of the bulk, Pa.s", used in messages
+};
+
+struct TableSchema {
+  std::string what;  // "measurement table"
+  std::vector<ColumnSpec> columns;
+  std::vector<std::string> key_columns;  // together unique per row
+  bool extra_numeric_columns = false;    // keep unknown numeric columns (covariates)
+};
+
+// A table that passed its schema; typed access by column name.
+class CheckedTable {
+ public:
+  const CsvTable& raw() const { return table_; }
+  const std::vector<CsvRow>& rows() const { return table_.rows; }
+  const std::string& file() const { return table_.file; }
+  bool has_column(std::string_view name) const { return table_.index(name) >= 0; }
+  // Value of a number column; nullopt when the column is absent or the cell blank.
+  std::optional<double> number(const CsvRow& row, std::string_view column) const;
+  double required_number(const CsvRow& row, std::string_view column) const;
+  std::string text(const CsvRow& row, std::string_view column) const;  // "" when absent
+  // Unknown numeric columns kept as covariates (when the schema allows them).
+  const std::vector<std::string>& extra_columns() const { return extra_; }
+
+ private:
+  friend CheckedTable check_table(CsvTable table, const TableSchema& schema);
+  CsvTable table_;
+  std::vector<std::string> extra_;
+};
+
+// Checks a parsed table against a schema: required and unknown columns, duplicate headers, cell
+// types and ranges, duplicate keys, no data rows. Reports every problem found (up to a limit).
+CheckedTable check_table(CsvTable table, const TableSchema& schema);
+
+// read_csv + check_table.
+CheckedTable load_table(const std::string& path, const TableSchema& schema);
+
+}  // namespace pumpsim

@@ -1,0 +1,34 @@
+// Plots through gnuplot: SVG always, PNG as well (pngcairo). Data is embedded in the script, so
+// the .gp file beside each plot reproduces it (`gnuplot name.gp`).
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pumpsim {
+
+struct PlotSeries {
+  std::string title;
+  std::vector<double> x, y;
+  std::string style = "points";  // "points", "lines", "linespoints"
+  int point_type = 7;
+};
+
+struct PlotSpec {
+  std::string title;
+  std::string x_label, y_label;
+  std::vector<PlotSeries> series;
+  bool parity_line = false;  // draw y = x over the data's range
+  std::optional<double> x_min, x_max, y_min, y_max;
+  bool log_x = false, log_y = false;
+  std::string key_position = "top left";
+  int width_px = 900, height_px = 650;
+};
+
+// Writes base_path.gp, base_path.svg and base_path.png (each atomically). Returns false with a
+// message on stderr when gnuplot is not installed (the rest of a report is still written).
+bool render_plot(const PlotSpec& spec, const std::string& base_path);
+
+bool gnuplot_available();
+
+}  // namespace pumpsim

@@ -1,0 +1,22 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# One shared Catch2 main, compiled once.
+add_library(pumpsim_catch_main STATIC catch_main.cpp)
+target_link_libraries(pumpsim_catch_main PUBLIC Catch2::Catch2)
+
+# One test executable per area (tests/<area>/*.cpp); each Catch2 TEST_CASE becomes a ctest test.
+file(GLOB TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(area ${TEST_AREAS})
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${area})
+    file(GLOB_RECURSE AREA_SOURCES CONFIGURE_DEPENDS ${area}/*.cpp)
+    if(AREA_SOURCES)
+      add_executable(test_${area} ${AREA_SOURCES})
+      target_link_libraries(test_${area} PRIVATE pumpsim_catch_main pumpsim_cli pumpsim_warnings)
+      target_compile_definitions(test_${area} PRIVATE PUMPSIM_BINARY="$<TARGET_FILE:pumpsim>")
+      add_dependencies(test_${area} pumpsim)
+      catch_discover_tests(test_${area} TEST_PREFIX "${area}: "
+        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} PROPERTIES TIMEOUT 600)
+    endif()
+  endif()
+endforeach()
