@@ -1,0 +1,19 @@
+// Cohesion laws added to a normal law (JKR carries its own adhesion: see normal.hpp).
+// sjkr (LIGGGHTS `cohesion sjkr`): F = -k A, k the cohesion energy density (J/m^3), A the area
+// of the circle where the two undeformed spheres intersect:
+//   pair: A = pi/4 (d - Ri - Rj)(d + Ri - Rj)(d - Ri + Rj)(d + Ri + Rj) / d^2 (with sign: > 0)
+//   wall: A = pi (R^2 - d^2), d the distance from the centre to the wall.
+#pragma once
+#include "src/core/units.hpp"
+
+namespace pumpsim::dem {
+
+enum class CohesionLaw { None, Sjkr };
+
+inline double sjkr_pair_area(double ri, double rj, double d) {
+  return -units::pi / 4 * ((d - ri - rj) * (d + ri - rj) * (d - ri + rj) * (d + ri + rj)) / (d * d);
+}
+inline double sjkr_wall_area(double r, double d) { return units::pi * (r * r - d * d); }
+inline double sjkr_force(double energy_density, double area) { return energy_density * area; }
+
+}  // namespace pumpsim::dem

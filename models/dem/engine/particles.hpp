@@ -1,0 +1,32 @@
+// Spheres in structure-of-arrays form: one array per quantity, index i is particle i.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "models/dem/engine/vec3.hpp"
+
+namespace pumpsim::dem {
+
+// Phases of the paper's separate single-phase element mode (section 3.1): coarse-aggregate
+// particle and mortar particle. A phase is an index into MaterialSet::phases; these two are the
+// conventional first two.
+enum Phase : std::uint8_t { kPhaseCap = 0, kPhaseMp = 1 };
+
+struct Particles {
+  std::vector<Vec3> position;         // m
+  std::vector<Vec3> velocity;         // m/s
+  std::vector<Vec3> angular_velocity; // rad/s
+  std::vector<Vec3> force;            // N (sum of the last step's contact forces and gravity)
+  std::vector<Vec3> torque;           // N m
+  std::vector<double> radius;         // m
+  std::vector<double> mass;           // kg
+  std::vector<double> inertia;        // kg m^2 (2/5 m R^2 for a solid sphere)
+  std::vector<std::uint8_t> phase;    // index into MaterialSet::phases
+  std::vector<std::int64_t> id;       // stable identifier (survives removal of others)
+  std::vector<std::int32_t> clump;    // -1, or the index of the rigid clump it belongs to
+  std::vector<std::int32_t> contact_count;  // contacts with a non-zero force, last step
+
+  std::size_t size() const { return radius.size(); }
+};
+
+}  // namespace pumpsim::dem

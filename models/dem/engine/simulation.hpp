@@ -1,0 +1,145 @@
+// The DEM engine: spheres, walls, materials mixed into pair parameters, a contact model chosen
+// once, a linked-cell neighbour list with a Verlet skin, velocity Verlet for translation and
+// rotation, gravity, OpenMP with results identical for the same input and thread count.
+//
+//   MaterialSet materials;  materials.phases = {glass};  materials.walls = {steel};
+//   materials.set_pair(0, 0, {0.3, 0.18, 0.08});  materials.set_wall_pair(0, 0, {...});
+//   Simulation sim(materials, ContactModel{}, SimulationConfig{});
+//   sim.add_wall(make_plane("floor", 0, {0,0,0}, {0,0,1}));
+//   sim.add_particle({0,0,0.01}, {}, 0.004, kPhaseCap);
+//   sim.initialize();            // mixes parameters, picks the time step, checks combinations
+//   sim.run(10000);              // or sim.step() in a loop, reading sim.particles() between
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "models/dem/contact/mixing.hpp"
+#include "models/dem/contact/registry.hpp"
+#include "models/dem/engine/particles.hpp"
+#include "models/dem/engine/walls.hpp"
+
+namespace pumpsim::dem {
+
+// Materials per phase and per wall, and the coefficients per pair (MP-MP, MP-CAP, CAP-CAP,
+// MP-wall, CAP-wall: the paper's five groups, section 2.3).
+struct MaterialSet {
+  std::vector<ElasticMaterial> phases;  // index = Particles::phase
+  std::vector<ElasticMaterial> walls;   // index = Wall::material
+  // Coefficients, symmetric for phase pairs; set them after filling phases/walls.
+  void set_pair(int phase_a, int phase_b, const InteractionCoefficients& c);
+  void set_wall_pair(int phase, int wall_material, const InteractionCoefficients& c);
+  const InteractionCoefficients& pair(int phase_a, int phase_b) const;
+  const InteractionCoefficients& wall_pair(int phase, int wall_material) const;
+
+  std::vector<InteractionCoefficients> pair_table;       // phases x phases
+  std::vector<InteractionCoefficients> wall_pair_table;  // phases x walls
+};
+
+struct SimulationConfig {
+  Vec3 gravity_m_s2{0, 0, -9.81};
+  // Time step: fixed when > 0, else safety * min Rayleigh time step over the particles.
+  double time_step_s = 0;
+  double rayleigh_safety = 0.2;
+  // Neighbour search: Verlet skin as a fraction of the largest radius (rebuilt when a particle has
+  // moved more than half the skin since the last build).
+  double skin_fraction = 0.2;
+  int threads = 1;  // OpenMP threads; results are identical for the same input and count
+  // Stability: stop when an overlap exceeds this fraction of the smaller radius, ...
+  double max_overlap_fraction = 0.2;
+  // ... or when the kinetic energy exceeds this factor times the energy scale (initial kinetic +
+  // potential energy of the bed height + kinetic energy at the fastest wall's speed).
+  double energy_blowup_factor = 1e3;
+  int stability_check_interval = 100;  // steps between NaN / energy checks
+};
+
+// Thrown when a run becomes unstable; the message says what happened and what to change.
+class InstabilityError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Simulation;
+// Observers are driven step by step by run() (or by the caller after each step()).
+class Observer {
+ public:
+  virtual ~Observer() = default;
+  virtual void on_step(const Simulation& sim) = 0;
+  virtual void on_finish(const Simulation& sim) { (void)sim; }
+};
+
+class Simulation {
+ public:
+  Simulation(MaterialSet materials, ContactModel model, SimulationConfig config);
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+
+  // Set-up. add_particle computes mass and inertia (solid sphere) from the phase's density.
+  std::size_t add_particle(const Vec3& position, const Vec3& velocity, double radius, int phase);
+  std::size_t add_wall(const Wall& wall, WallMotion motion = nullptr);
+  // Bonds the given particles into one rigid clump (the paper's bonded triplet, section 2.3.3).
+  int add_clump(const std::vector<std::size_t>& members);
+  // Removes particles for which keep(i) is false (e.g. those that left the pipe); not clumps.
+  void remove_particles(const std::function<bool(std::size_t)>& keep);
+  // Mixes pair parameters, checks the contact model, picks the time step; call once after set-up
+  // (and again after adding particles of a new size, to refresh the time step when automatic).
+  void initialize();
+
+  // One velocity-Verlet step. Throws InstabilityError.
+  void step();
+  // n steps, calling each observer after every step, and on_finish at the end.
+  void run(std::int64_t steps, const std::vector<Observer*>& observers = {});
+
+  // State.
+  const Particles& particles() const { return particles_; }
+  Particles& particles() { return particles_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  Wall& wall(std::size_t i) { return walls_[i]; }
+  void set_wall_motion(std::size_t i, WallMotion motion);
+  double time_s() const { return time_; }
+  std::int64_t step_count() const { return step_count_; }
+  double time_step_s() const { return dt_; }
+  double rayleigh_time_step_s() const { return rayleigh_dt_; }  // before the safety factor
+  const SimulationConfig& config() const { return config_; }
+  const ContactModel& contact_model() const { return model_; }
+  const MaterialSet& materials() const { return materials_; }
+  const PairParameters& pair_parameters(int phase_a, int phase_b) const;
+  const PairParameters& wall_pair_parameters(int phase, int wall_material) const;
+  void set_gravity(const Vec3& g) { config_.gravity_m_s2 = g; }
+
+  // Diagnostics.
+  double kinetic_energy_J() const;      // translational + rotational
+  double max_overlap_fraction() const;  // last step: max overlap / smaller radius
+  std::int64_t contact_count() const;   // particle-particle contacts with force, last step
+  std::int64_t neighbour_builds() const { return builds_; }
+
+  // Full state to / from a binary file (particles, walls' poses and velocities, contact
+  // histories, time, step): a run saved and loaded continues bit-identically. Wall motion
+  // callbacks are not saved (set them again after load). save() writes atomically.
+  void save(const std::string& path) const;
+  static Simulation load(const std::string& path);
+
+ private:
+  struct Impl;
+  void compute_forces();
+  void rebuild_neighbours();
+  void check_stability();
+  void integrate_first_half();
+  void integrate_second_half();
+
+  MaterialSet materials_;
+  ContactModel model_;
+  SimulationConfig config_;
+  Particles particles_;
+  std::vector<Wall> walls_;
+  std::vector<WallMotion> wall_motions_;
+  double time_ = 0, dt_ = 0, rayleigh_dt_ = 0;
+  std::int64_t step_count_ = 0, builds_ = 0;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pumpsim::dem

@@ -1,0 +1,73 @@
+// Walls as analytic surfaces, each with its own material and motion. A wall touches a sphere at
+// the closest point of its surface; the force and torque on each wall are recorded every step.
+#pragma once
+#include <functional>
+#include <string>
+
+#include "models/dem/engine/vec3.hpp"
+
+namespace pumpsim::dem {
+
+enum class WallShape {
+  Plane,     // infinite plane through origin, normal `axis`; spheres on the side axis points to
+  Disc,      // plane disc of radius `radius` (the piston), same side rule as Plane
+  Cylinder,  // cylinder of radius `radius` about the line origin + s axis, s in [0, length]
+             // (length 0: unbounded); spheres inside (or outside if !inside)
+  Torus,     // torus segment (pipe bend): centre origin, plane normal `axis`, bend radius
+             // `radius`, tube radius `tube_radius`, starting at direction `reference` and
+             // sweeping `sweep_rad` about axis (right-handed); spheres inside the tube
+  Cone,      // cone frustum: bottom centre origin, axis `axis`, bottom radius `radius`, top
+             // radius `top_radius` at height `length`; spheres inside
+};
+
+struct Wall {
+  std::string name;
+  WallShape shape = WallShape::Plane;
+  int material = 0;          // index into MaterialSet::walls
+  Vec3 origin;               // m
+  Vec3 axis{0, 0, 1};        // unit
+  Vec3 reference{1, 0, 0};   // unit, perpendicular to axis (torus start direction)
+  double radius = 0;         // m
+  double tube_radius = 0;    // m (torus)
+  double top_radius = 0;     // m (cone)
+  double length = 0;         // m (cylinder, cone height)
+  double sweep_rad = 0;      // rad (torus)
+  bool inside = true;        // cylinder: spheres inside
+  // Rigid motion: velocity of `origin` and angular velocity about `origin`. Without a motion
+  // callback the engine moves the wall with them each step.
+  Vec3 velocity;             // m/s
+  Vec3 angular_velocity;     // rad/s
+  // Recorded each step: the total force and torque (about origin) the spheres exert on the wall.
+  Vec3 force;                // N
+  Vec3 torque;               // N m
+};
+
+// Geometry of one sphere-wall contact: overlap > 0 in contact (or > -range for cohesion).
+struct WallContactGeometry {
+  bool candidate = false;    // within the surface's extent (else no contact at all)
+  double overlap = 0;        // m: radius minus distance centre-surface
+  Vec3 normal;               // unit, from the wall towards the sphere centre
+  Vec3 contact_point;        // m, on the wall surface
+};
+WallContactGeometry wall_contact_geometry(const Wall& wall, const Vec3& centre, double radius);
+
+// Velocity of the wall's material point at p.
+inline Vec3 wall_point_velocity(const Wall& w, const Vec3& p) {
+  return w.velocity + cross(w.angular_velocity, p - w.origin);
+}
+
+// Sets a wall's pose and velocity at time t (called by the engine once per step, before the
+// forces are computed, for each wall that has one). Used by the piston, which follows the pipe.
+using WallMotion = std::function<void(double time_s, Wall& wall)>;
+
+// Convenience constructors.
+Wall make_plane(std::string name, int material, Vec3 point, Vec3 normal);
+Wall make_disc(std::string name, int material, Vec3 centre, Vec3 normal, double radius);
+Wall make_cylinder(std::string name, int material, Vec3 start, Vec3 axis, double radius,
+                   double length, bool inside = true);
+Wall make_torus(std::string name, int material, Vec3 centre, Vec3 plane_normal, Vec3 start_direction,
+                double bend_radius, double tube_radius, double sweep_rad);
+Wall make_cone(std::string name, int material, Vec3 bottom_centre, Vec3 axis, double bottom_radius,
+               double top_radius, double height);
+
+}  // namespace pumpsim::dem

@@ -1,0 +1,27 @@
+// Particle snapshots as legacy VTK polydata (ParaView opens them): position, velocity, radius,
+// phase, contact count. Written atomically (src/io/output.hpp).
+#pragma once
+#include <string>
+
+#include "models/dem/engine/simulation.hpp"
+
+namespace pumpsim::dem {
+
+// The text of one snapshot.
+std::string vtk_snapshot(const Particles& particles, double time_s);
+void write_vtk_snapshot(const std::string& path, const Particles& particles, double time_s);
+
+// An observer writing folder/prefix_000123.vtk every `interval_steps` steps.
+class VtkSnapshotObserver : public Observer {
+ public:
+  VtkSnapshotObserver(std::string folder, std::string prefix, std::int64_t interval_steps);
+  void on_step(const Simulation& sim) override;
+  int snapshots_written() const { return written_; }
+
+ private:
+  std::string folder_, prefix_;
+  std::int64_t interval_;
+  int written_ = 0;
+};
+
+}  // namespace pumpsim::dem
