@@ -1,5 +1,17 @@
 #include "models/analytical/register.hpp"
 
+#include "models/analytical/jgj_model.hpp"
+#include "models/analytical/kaplan_model.hpp"
+
 namespace pumpsim {
-void register_analytical_models(ModelRegistry& registry) { (void)registry; }
+
+void register_analytical_models(ModelRegistry& registry) {
+  registry.add("kaplan",
+               "Kaplan et al. lubricating layer, eq. (13) in SI units, plug and sheared regimes "
+               "(e = 3 mm, k = 1 by default)",
+               KaplanModel::make);
+  registry.add("jgj", "Chinese pumping code JGJ/T 10 appendix B: loss per metre from the slump",
+               JgjModel::make);
+}
+
 }  // namespace pumpsim

@@ -1,0 +1,41 @@
+// The terms of a circuit beyond straight-pipe friction, shared by every model's circuit
+// prediction (FrictionModel): the extra loss of a bend, and the lift of a rising section.
+#pragma once
+#include <string>
+
+#include "src/core/units.hpp"
+
+namespace pumpsim::circuit_terms {
+
+enum class BendMethod {
+  ConversionTable,   // JGJ/T 10 conversion table: 0.10 MPa per 90 deg bend, scaled by the angle
+  EquivalentLength,  // the bend counts as an equivalent length of horizontal straight pipe
+};
+const char* to_string(BendMethod method);
+
+// JGJ/T 10 conversion table (shared notes): 0.10 MPa per 90 deg bend (0.05 MPa per 45 deg), taken
+// linear in the angle: extra pressure of a bend, Pa.
+inline constexpr double kTableLossPer90DegBend_Pa = 0.10e6;
+inline double bend_loss_conversion_table_Pa(double bend_angle_rad) {
+  return kTableLossPer90DegBend_Pa * bend_angle_rad / (0.5 * units::pi);
+}
+
+// Equivalent horizontal length of a 90 deg bend (assumed: the conversion table of JGJ/T 10-95 as it
+// is commonly quoted, not printed in the paper): 12 m for a bend radius of 0.5 m, 9 m for 1.0 m.
+// Linear in the radius between those rows, held at the nearer row outside them, and linear in
+// the angle (a 180 deg bend counts twice).
+inline constexpr double kEquivalentLengthR05_m = 12.0;
+inline constexpr double kEquivalentLengthR10_m = 9.0;
+double bend_equivalent_length_m(double bend_angle_rad, double bend_radius_m);
+
+// Hydrostatic lift of a section rising by rise_m: rho g h, Pa (negative going down).
+inline double lift_pressure_Pa(double density_kg_m3, double rise_m) {
+  return density_kg_m3 * units::gravity_m_s2 * rise_m;
+}
+
+// Density used for the lift when neither the case nor the model options give one (assumed:
+// typical normal-weight fresh concrete; the paper's glass-aggregate mixes weigh 2.6-2.8 t/m3 by
+// their Table 4 proportions). A prediction that uses it says so in its warnings.
+inline constexpr double kAssumedDensity_kg_m3 = 2400.0;
+
+}  // namespace pumpsim::circuit_terms
