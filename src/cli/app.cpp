@@ -13,10 +13,12 @@
 namespace pumpsim::cli {
 
 int cmd_models(const Args& args);
+int cmd_mix(const Args& args);
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"models", "list the registered pressure models", cmd_models},
+      {"mix", "Excess Paste Theory: a mix's DEM phases, paste layer and particles", cmd_mix},
   };
   return table;
 }
