@@ -13,11 +13,17 @@
 namespace pumpsim::cli {
 
 int cmd_models(const Args& args);
+int cmd_predict(const Args& args);
+int cmd_validate(const Args& args);
+int cmd_sweep(const Args& args);
 int cmd_mix(const Args& args);
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
       {"models", "list the registered pressure models", cmd_models},
+      {"predict", "pressure of a pipeline by one model or all", cmd_predict},
+      {"validate", "every model against the measured data: report, metrics, plots", cmd_validate},
+      {"sweep", "every model's loss per metre over a range of one input", cmd_sweep},
       {"mix", "Excess Paste Theory: a mix's DEM phases, paste layer and particles", cmd_mix},
   };
   return table;

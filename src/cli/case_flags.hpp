@@ -1,0 +1,58 @@
+// The flags that describe a prediction request, shared by `pumpsim predict` and `pumpsim sweep`:
+// the concrete (a mix from the data, or rheology flags), the pipe (a circuit file or one straight
+// section), the flow, and the per-case overrides e and k. One table of numeric flags, so that a
+// sweep can vary any of them with the same units and ranges.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "src/cli/cli.hpp"
+#include "src/core/case.hpp"
+#include "src/core/pressure_model.hpp"
+
+namespace pumpsim::cli {
+
+// What the flags said, in SI; optional where a flag may be left out.
+struct CaseInputs {
+  std::string mix_id;          // "" when the rheology came from flags only
+  std::string mix_source;      // where the mix's numbers came from (file)
+  std::optional<double> tau0_Pa, mu_Pas, tau0_ll_Pa, mu_ll_Pas;
+  std::optional<double> slump_m, density_kg_m3, layer_thickness_m, filling_coefficient;
+  bool density_from_mix = false;  // Table 4 proportions summed
+  double flow_m3_s = 0;
+  std::optional<double> diameter_m;
+  double length_m = 1.0;
+  std::string circuit_file;     // "" for a single straight section
+};
+
+// A numeric flag: its name (also its unit's carrier), unit, range, and where it lands in CaseInputs.
+struct NumericFlag {
+  std::string name;  // "flow-m3h"
+  std::string unit;  // "m3/h"
+  double min, max;
+  std::string meaning;
+  bool sweepable;
+  void (*set)(CaseInputs&, double value);  // converts to SI
+};
+const std::vector<NumericFlag>& numeric_flags();
+const NumericFlag& numeric_flag(const std::string& name);  // UsageError listing the names
+
+// Adds --mix, --mixes, every numeric flag, --circuit and --bends.
+void add_case_flags(po::options_description& options, bool with_circuit);
+// Reads them (the mix table is loaded when --mix is given). Flags override the mix's values.
+CaseInputs case_inputs_from(const po::variables_map& vm);
+// The request: checks that the rheology is complete and loads the circuit file. Throws UsageError.
+Case make_case(const CaseInputs& inputs);
+// Model options implied by the flags (--bends equivalent-length).
+ModelOptions model_options_from(const po::variables_map& vm);
+// One line saying what is being predicted.
+std::string describe(const CaseInputs& inputs, const Case& c);
+
+}  // namespace pumpsim::cli
+
+namespace pumpsim::cli {
+// Refuses (UsageError) an output folder that cannot be made: an existing file of that name, or a
+// nearest existing parent that is not a writable folder. Creates nothing.
+void check_output_folder(const std::string& folder);
+}  // namespace pumpsim::cli

@@ -1,0 +1,130 @@
+// pumpsim sweep: every model's loss per metre of straight pipe over a range of one input.
+#include <cstdio>
+#include <fmt/format.h>
+
+#include "src/cli/case_flags.hpp"
+#include "src/cli/cli.hpp"
+#include "src/core/errors.hpp"
+#include "src/core/units.hpp"
+#include "src/io/number.hpp"
+#include "src/io/output.hpp"
+#include "src/io/plot.hpp"
+
+namespace pumpsim::cli {
+
+int cmd_sweep(const Args& args) {
+  po::options_description options("options");
+  add_case_flags(options, false);
+  options.add_options()("vary", po::value<std::string>()->value_name("INPUT"),
+                        "the input to vary: flow-m3h, diameter-mm, e-mm, k, tau0-pa, tau0-ll-pa, "
+                        "mu-pas, mu-ll-pas, slump-mm")(
+      "from", po::value<std::string>()->value_name("NUM"), "first value, in the input's unit")(
+      "to", po::value<std::string>()->value_name("NUM"), "last value, in the input's unit")(
+      "steps", po::value<int>()->default_value(8), "number of values, evenly spaced (2 to 1000)")(
+      "models", po::value<std::string>()->default_value("all"), "models, comma-separated, or 'all'")(
+      "out", po::value<std::string>()->value_name("DIR"), "also write DIR/sweep.csv and DIR/sweep.svg/.png");
+  po::variables_map vm;
+  if (!parse_args(args, options, vm, "pumpsim sweep --vary INPUT --from A --to B [options]",
+                  "Varies one numeric input over a range and prints every model's pressure loss "
+                  "per metre of straight horizontal pipe (and kaplan's regime) at each value. The "
+                  "other inputs are set as for `pumpsim predict` (a --mix, or rheology flags); the "
+                  "pipe defaults to 100 mm and the flow to 15 m3/h.",
+                  "  pumpsim sweep --mix B1 --vary flow-m3h --from 5 --to 40 --steps 8 --models all\n"
+                  "  pumpsim sweep --mix C1 --vary e-mm --from 0.2 --to 5 --steps 25 --models kaplan "
+                  "--out out/sweep-e"))
+    return kExitOk;
+  if (!vm.count("vary") || !vm.count("from") || !vm.count("to"))
+    throw UsageError("--vary, --from and --to are required");
+  const NumericFlag& flag = numeric_flag(vm["vary"].as<std::string>());
+  if (!flag.sweepable) throw UsageError(fmt::format("--vary: '{}' cannot be swept", flag.name));
+  const double from = parse_flag_value("from", vm["from"].as<std::string>(), flag.unit, flag.min, flag.max);
+  const double to = parse_flag_value("to", vm["to"].as<std::string>(), flag.unit, flag.min, flag.max);
+  const int steps = vm["steps"].as<int>();
+  if (steps < 2 || steps > 1000) throw UsageError(fmt::format("--steps: expected 2 to 1000, got {}", steps));
+  std::string out;
+  if (vm.count("out")) {
+    out = vm["out"].as<std::string>();
+    check_output_folder(out);
+  }
+
+  CaseInputs base = case_inputs_from(vm);
+  if (!base.diameter_m) base.diameter_m = units::mm_to_m(100.0);
+  if (!(base.flow_m3_s > 0)) base.flow_m3_s = units::m3h_to_m3s(15.0);
+  const auto names = model_list(vm["models"].as<std::string>());
+  std::vector<std::unique_ptr<PressureModel>> models;
+  for (const auto& name : names) models.push_back(ModelRegistry::global().make(name));
+
+  // Every point of every model first; nothing is printed or written if one fails.
+  std::vector<double> values;
+  std::vector<std::vector<double>> loss(models.size());
+  std::vector<std::vector<std::string>> regime(models.size());
+  for (int i = 0; i < steps; ++i) {
+    const double v = from + (to - from) * i / (steps - 1);
+    values.push_back(v);
+    CaseInputs in = base;
+    flag.set(in, v);
+    const Case c = make_case(in);
+    for (size_t m = 0; m < models.size(); ++m) {
+      const auto b = models[m]->predict(c);
+      loss[m].push_back(b.sections.front().pressure_loss_Pa_per_m);
+      regime[m].push_back(b.sections.front().regime);
+    }
+  }
+
+  const std::string unit = flag.unit.empty() ? "" : " " + flag.unit;
+  std::string header = fmt::format("{:>14}", flag.name);
+  std::string csv = flag.name;  // the flag's name carries its unit: flow-m3h -> flow_m3h
+  for (auto& ch : csv)
+    if (ch == '-') ch = '_';
+  for (size_t m = 0; m < models.size(); ++m) {
+    header += fmt::format(" {:>12}", models[m]->name() + " MPa/m");
+    csv += fmt::format(",{}_MPa_per_m", models[m]->name());
+    if (models[m]->name() == "kaplan") {
+      header += fmt::format(" {:>8}", "regime");
+      csv += ",kaplan_regime";
+    }
+  }
+  std::string table = fmt::format("loss per metre of straight horizontal pipe, {} from {} to {}{}\n{}\n",
+                                  flag.name, from, to, unit, header);
+  csv += "\n";
+  for (size_t i = 0; i < values.size(); ++i) {
+    table += fmt::format("{:>14.6g}", values[i]);
+    csv += fmt::format("{:.6g}", values[i]);
+    for (size_t m = 0; m < models.size(); ++m) {
+      table += fmt::format(" {:>12.5f}", units::pa_to_mpa(loss[m][i]));
+      csv += fmt::format(",{:.6g}", units::pa_to_mpa(loss[m][i]));
+      if (models[m]->name() == "kaplan") {
+        table += fmt::format(" {:>8}", regime[m][i]);
+        csv += "," + regime[m][i];
+      }
+    }
+    table += "\n";
+    csv += "\n";
+  }
+  std::fputs(table.c_str(), stdout);
+  if (!out.empty()) {
+    ensure_directory(out);
+    write_file_atomic(join_path(out, "sweep.csv"), csv);
+    PlotSpec spec;
+    spec.title = fmt::format("Loss per metre of straight pipe against {} ({})", flag.name,
+                             base.mix_id.empty() ? std::string("rheology from flags") : "mix " + base.mix_id);
+    spec.x_label = flag.name + (flag.unit.empty() ? "" : " (" + flag.unit + ")");
+    spec.y_label = "loss per metre (MPa/m)";
+    spec.y_min = 0.0;
+    const int points[] = {7, 5, 9, 11, 13, 15};
+    for (size_t m = 0; m < models.size(); ++m) {
+      PlotSeries s;
+      s.title = models[m]->name();
+      s.style = "linespoints";
+      s.point_type = points[m % 6];
+      s.x = values;
+      for (double l : loss[m]) s.y.push_back(units::pa_to_mpa(l));
+      spec.series.push_back(std::move(s));
+    }
+    render_plot(spec, join_path(out, "sweep"));
+    fmt::print("wrote {}/sweep.csv and {}/sweep.svg/.png\n", out, out);
+  }
+  return kExitOk;
+}
+
+}  // namespace pumpsim::cli

@@ -1,0 +1,83 @@
+// pumpsim validate: every model on every measured row, side by side with the measured values and
+// the paper's reference predictions; writes report.md/csv/json and plots.
+#include <cstdio>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "src/cli/case_flags.hpp"
+#include "src/cli/cli.hpp"
+#include "src/core/errors.hpp"
+#include "src/io/tables.hpp"
+#include "validation/report.hpp"
+
+namespace pumpsim::cli {
+
+int cmd_validate(const Args& args) {
+  po::options_description options("options");
+  options.add_options()("data", po::value<std::string>()->value_name("FILE"),
+                        "measurement table (default: the bundled data/pumping_test.csv)")(
+      "references", po::value<std::string>()->value_name("FILE"),
+      "reference predictions shown beside the models (default: data/reference_predictions.csv "
+      "with the bundled data, none otherwise; 'none' to leave them out)")(
+      "models", po::value<std::string>()->default_value("all"),
+      "models, comma-separated, or 'all' (every registered model)")(
+      "out", po::value<std::string>()->value_name("DIR"), "output folder (required)");
+  po::variables_map vm;
+  if (!parse_args(args, options, vm, "pumpsim validate --out DIR [options]",
+                  "Runs every model on every measured row and writes DIR/report.md (per-row table, "
+                  "per-model MAPE, bias, RMSE and largest error, the Table 7 reconciliation), "
+                  "report.csv, report.json, a parity plot (parity.svg/.png) and loss against flow "
+                  "per mix (loss_vs_flow_<mix>.svg/.png). The paper's own Table 7 rows are shown "
+                  "as references, labelled as the paper's numbers. Every input is checked and every "
+                  "prediction made before anything is written: on a bad input the command exits "
+                  "non-zero and writes nothing.",
+                  "  pumpsim validate --out out/report\n"
+                  "  pumpsim validate --data mydata.csv --models kaplan --out out/mine\n"
+                  "  pumpsim validate --models kaplan,jgj --references none --out out/models-only"))
+    return kExitOk;
+  if (!vm.count("out")) throw UsageError("--out DIR is required (the folder the report goes to)");
+  const std::string out = vm["out"].as<std::string>();
+  check_output_folder(out);
+
+  const bool bundled = !vm.count("data");
+  const std::string data_file = bundled ? data_path("pumping_test.csv") : vm["data"].as<std::string>();
+  std::string references_file = bundled ? data_path("reference_predictions.csv") : std::string();
+  if (vm.count("references"))
+    references_file = vm["references"].as<std::string>() == "none" ? std::string()
+                                                                      : vm["references"].as<std::string>();
+
+  const auto names = model_list(vm["models"].as<std::string>());
+  if (names.empty()) throw UsageError("--models: no model named");
+  std::vector<std::unique_ptr<PressureModel>> models;
+  std::vector<const PressureModel*> pointers;
+  for (const auto& name : names) {
+    models.push_back(ModelRegistry::global().make(name));
+    pointers.push_back(models.back().get());
+  }
+  auto rows = load_measurements(data_file);
+  const auto references =
+      references_file.empty() ? std::vector<ReferencePrediction>{} : load_reference_predictions(references_file);
+
+  ValidationReport report = build_validation_report(
+      data_file, std::move(rows), references_file, references, pointers,
+      [](const std::string& line) { std::fprintf(stderr, "validate: %s\n", line.c_str()); });
+  std::string command = "pumpsim validate";
+  for (const auto& a : args) command += " " + a;
+  report.command = command;
+
+  const auto written = write_validation_report(report, out);
+  fmt::print("{:<26} {:>4} {:>9} {:>9} {:>11} {:>10}\n", "predictor", "n", "MAPE %", "bias %",
+             "RMSE MPa/m", "largest %");
+  for (const auto* group : {&report.models, &report.references})
+    for (const auto& c : *group)
+      fmt::print("{:<26} {:>4} {:>9.2f} {:>+9.2f} {:>11.4f} {:>10.1f}\n",
+                 c.reference ? c.name + " (paper)" : c.name, c.metrics.n, c.metrics.mape_percent,
+                 c.metrics.bias_percent, c.metrics.rmse * 1e-6, c.metrics.max_abs_percent);
+  if (report.table7 && report.table7->fitted_layer_thickness_m)
+    fmt::print("Table 7: the calculated row is the plug form of eq. (13) with e = {:.3f} mm\n",
+               *report.table7->fitted_layer_thickness_m * 1e3);
+  fmt::print("wrote {} files to {} (start with {}/report.md)\n", written.size(), out, out);
+  return kExitOk;
+}
+
+}  // namespace pumpsim::cli
