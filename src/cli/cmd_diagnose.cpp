@@ -1,0 +1,121 @@
+// `pumpsim diagnose`: residual -> structure -> missing effect -> corrected model (validation/diagnose).
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+#include <memory>
+#include <sstream>
+
+#include "src/cli/cli.hpp"
+#include "src/core/errors.hpp"
+#include "src/io/number.hpp"
+#include "src/io/tables.hpp"
+#include "validation/diagnose/diagnose.hpp"
+#include "validation/diagnose/report.hpp"
+#include "validation/effects/library.hpp"
+
+namespace pumpsim::cli {
+
+namespace {
+
+long integer_flag(const po::variables_map& vm, const std::string& flag, long fallback, long min, long max) {
+  if (!vm.count(flag)) return fallback;
+  const double v = parse_flag_value(flag, vm[flag].as<std::string>(), "", static_cast<double>(min),
+                                    static_cast<double>(max));
+  if (v != std::floor(v)) throw UsageError(fmt::format("--{} must be a whole number, got {}", flag, v));
+  return static_cast<long>(v);
+}
+
+std::string effect_help() {
+  std::string s = "effects of the library (each a physical term the model may lack):\n";
+  for (const auto& e : effect_catalogue()) {
+    std::string params;
+    for (const auto& p : e.parameters) params += fmt::format("{}{} [{}]", params.empty() ? "" : ", ", p.name, p.unit);
+    s += fmt::format("  {:<24} {}\n  {:<24}   params: {}\n", e.kind + (e.needs_target ? "[x:t]" : e.needs_covariate ? "[x]" : ""),
+                     e.equation, "", params);
+  }
+  return s;
+}
+
+}  // namespace
+
+int cmd_diagnose(const Args& args) {
+  po::options_description options("options");
+  options.add_options()
+      ("data", po::value<std::string>(), "measurement table (CSV, schema of data/README.md); default: the bundled pumping test")
+      ("model", po::value<std::string>()->default_value("kaplan"), "base model (see `pumpsim models`)")
+      ("out", po::value<std::string>(), "output folder (required)")
+      ("cv-groups", po::value<std::string>()->default_value("mix"), "cross-validation leaves out whole groups: mix | series")
+      ("permutations", po::value<std::string>(), "permutations of the residual for the structure tests (default 999)")
+      ("seed", po::value<std::string>(), "random seed for permutations, sampling and folds (default 1)")
+      ("sample-rows", po::value<std::string>(), "larger tables are fitted and cross-validated on a random sample of this many rows (default 2000)")
+      ("covariate-columns", po::value<std::string>(), "how many of the most telling columns get covariate candidates (default 3)")
+      ("effects", po::value<std::string>(), "library effects to try, comma-separated (default: all)")
+      ("no-pairs", "do not try pairs of effects")
+      ("quiet", "no progress lines on stderr");
+  po::variables_map vm;
+  const std::string description =
+      "Closes the loop on a measurement table: the base model's residual, its structure (against every\n"
+      "numeric column and the mix / series groupings, family-wise minP permutation p-values, and a constant\n"
+      "part), candidate effects from the library and terms in the most telling columns (directly, or through\n"
+      "one of the model's inputs), each fitted by nonlinear least squares (GSL) and compared by\n"
+      "leave-group-out cross-validated MAPE, AICc as second opinion. An effect is kept only if it beats the\n"
+      "base model's per-fold errors (paired t-test, Bonferroni over the candidates). Writes DIR/diagnosis.md,\n"
+      "diagnosis.json, rows.csv, residual plots, and corrected_model.json, usable as --model in predict and\n"
+      "validate.\n\n" + effect_help();
+  if (!parse_args(args, options, vm, "pumpsim diagnose --out DIR [--data FILE] [--model NAME] [options]", description,
+                  "  pumpsim diagnose --out out/diag\n"
+                  "  pumpsim diagnose --model jgj --out out/diag-jgj --cv-groups series\n"
+                  "  pumpsim synth --effect yield_wall_stress --param c=10 --out /tmp/s.csv && \\\n"
+                  "    pumpsim diagnose --data /tmp/s.csv --out /tmp/diag\n"
+                  "  pumpsim validate --models kaplan,out/diag/corrected_model.json --out out/report2"))
+    return kExitOk;
+  if (!vm.count("out")) throw UsageError("--out DIR is required");
+  DiagnoseOptions o;
+  const std::string groups = vm["cv-groups"].as<std::string>();
+  if (groups != "mix" && groups != "series")
+    throw UsageError(fmt::format("--cv-groups must be 'mix' or 'series', got '{}'", groups));
+  o.cv_groups = groups == "mix" ? GroupBy::Mix : GroupBy::Series;
+  o.permutations = static_cast<int>(integer_flag(vm, "permutations", 999, 0, 1000000));
+  o.seed = static_cast<std::uint64_t>(integer_flag(vm, "seed", 1, 0, 4294967295L));
+  o.sample_rows = static_cast<std::size_t>(integer_flag(vm, "sample-rows", 2000, 20, 10000000));
+  o.covariate_columns = static_cast<int>(integer_flag(vm, "covariate-columns", 3, 0, 1000));
+  o.pairs = !vm.count("no-pairs");
+  if (vm.count("effects")) {
+    std::stringstream in(vm["effects"].as<std::string>());
+    std::string item;
+    while (std::getline(in, item, ',')) {
+      const std::string kind(trim(item));
+      if (kind.empty()) continue;
+      bool known = false;
+      for (const auto& e : effect_catalogue()) known = known || e.kind == kind;
+      if (!known) make_effect(kind);  // throws UsageError listing the library
+      o.effect_kinds.push_back(kind);
+    }
+  }
+  if (!vm.count("quiet")) o.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+
+  const std::string data = vm.count("data") ? vm["data"].as<std::string>() : data_path("pumping_test.csv");
+  const std::vector<MeasuredCase> rows = load_measurements(data);
+  std::shared_ptr<const PressureModel> base = ModelRegistry::global().make(vm["model"].as<std::string>());
+  const Diagnosis d = diagnose(base, rows, o);
+  const std::string out = vm["out"].as<std::string>();
+  const std::vector<std::string> written = write_diagnosis(d, out);
+
+  fmt::print("{} on {} ({} rows), CV {}\n", d.model, data, d.rows, d.cv_grouping);
+  fmt::print("  before: MAPE {:.2f} %, CV MAPE {:.2f} %\n", d.before.mape_percent, d.before_cv_mape_percent);
+  if (d.chosen >= 0) {
+    fmt::print("  effect: {}\n", d.chosen_candidate.name());
+    for (const auto& e : d.final_fit.estimates)
+      fmt::print("    {} = {:.5g} {} (95 % CI [{:.5g}, {:.5g}])\n", e.name, e.value, e.unit, e.ci_low, e.ci_high);
+    if (!d.ties.empty()) fmt::print("  ties (equally good): {}\n", fmt::format("{}", fmt::join(d.ties, ", ")));
+  } else {
+    fmt::print("  effect: none supported (no candidate beats the base model beyond noise)\n");
+  }
+  fmt::print("  after:  MAPE {:.2f} %, CV MAPE {:.2f} %\n", d.after.mape_percent, d.after_cv_mape_percent);
+  fmt::print("  residual after: {}\n", d.after_structure.verdict);
+  fmt::print("wrote {} files in {} (diagnosis.md, diagnosis.json, rows.csv, corrected_model.json, plots)\n",
+             written.size(), out);
+  return kExitOk;
+}
+
+}  // namespace pumpsim::cli
