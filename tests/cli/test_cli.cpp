@@ -1,0 +1,184 @@
+// End to end: the pumpsim executable as a user runs it (PUMPSIM_BINARY), its exit codes, its
+// JSON, and that a refused run writes nothing.
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+
+namespace {
+struct Run {
+  int exit_code = -1;
+  std::string out;  // stdout and stderr together
+};
+
+Run pumpsim(const std::string& arguments, bool with_stderr = true) {
+  const std::string command =
+      std::string(PUMPSIM_BINARY) + " " + arguments + (with_stderr ? " 2>&1" : " 2>/dev/null");
+  Run r;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  REQUIRE(pipe);
+  std::array<char, 4096> buffer{};
+  size_t n;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+// A fresh scratch folder name (not created) under the system's temporary folder.
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("pumpsim-cli-" + std::to_string(::getpid()) + "-" + name);
+  fs::remove_all(p);
+  return p;
+}
+}  // namespace
+
+TEST_CASE("CLI predict: --json parses and carries the breakdown", "[cli]") {
+  const Run r = pumpsim("predict --mix B1 --flow-m3h 15 --diameter-mm 100 --length-m 50 --json", false);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["model"] == "kaplan");
+  // 50 m x 11490.55 Pa/m (hand calculation of tests/analytical)
+  CHECK(j["total_pressure_Pa"].get<double>() == Approx(50 * 11490.55).epsilon(1e-5));
+  REQUIRE(j["sections"].size() == 1);
+  const auto& s = j["sections"][0];
+  CHECK(s["kind"] == "straight");
+  CHECK(s["length_m"].get<double>() == 50.0);
+  CHECK(s["regime"] == "sheared");
+  CHECK(s["pressure_Pa"].get<double>() == Approx(j["total_pressure_Pa"].get<double>()));
+  CHECK(s["pressure_loss_Pa_per_m"].get<double>() == Approx(11490.55).epsilon(1e-5));
+}
+
+TEST_CASE("CLI predict: a circuit with every model and the pump check", "[cli]") {
+  const Run r = pumpsim("predict --mix B1 --flow-m3h 15 --circuit data/circuits/pumping_test.csv "
+                        "--model all --pump-max-mpa 7 --json", false);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["models"].size() >= 2);
+  for (const auto& m : j["models"]) {
+    CHECK(m["sections"].size() == 4);
+    CHECK(m["sections"][1]["kind"] == "bend");
+    CHECK(m["sections"][1]["bend_Pa"].get<double>() == Approx(0.2e6));  // 180 deg by the table
+    const double lmax = m["pump"]["max_horizontal_length_m"].get<double>();
+    CHECK(lmax == Approx(7e6 / m["pump"]["horizontal_loss_Pa_per_m"].get<double>()));
+    CHECK(m["pump"]["enough"] == (m["total_pressure_Pa"].get<double>() <= 7e6));
+  }
+  // The readable table names the regime and the pump's answer.
+  const Run table = pumpsim("predict --mix B1 --flow-m3h 15 --circuit data/circuits/pumping_test.csv --pump-max-mpa 7");
+  CHECK(table.exit_code == 0);
+  CHECK_THAT(table.out, Contains("sheared"));
+  CHECK_THAT(table.out, Contains("longest horizontal 100 mm pipe it could push: 609 m"));
+}
+
+TEST_CASE("CLI predict: bad flags exit 2 with the reason", "[cli]") {
+  Run r = pumpsim("predict --mix B1 --flow-m3h fifteen --diameter-mm 100");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.out, Contains("--flow-m3h: expected a number"));
+  r = pumpsim("predict --tau0-pa 28 --mu-pas 20.1 --tau0-ll-pa 12.2 --mu-ll-pas 2.2 --flow-m3h 15 "
+              "--diameter-mm 100 --model jgj");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.out, Contains("needs the slump"));
+  r = pumpsim("predict --mix Z9 --flow-m3h 15 --diameter-mm 100");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.out, Contains("unknown mix 'Z9'"));
+  r = pumpsim("predict --mix B1 --flow-m3h 15 --diameter-mm 100 --model nosuch");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.out, Contains("unknown model 'nosuch'"));
+}
+
+TEST_CASE("CLI validate: the main job writes the report, JSON with every model and the references", "[cli]") {
+  const fs::path out = scratch("report");
+  const Run r = pumpsim("validate --out " + out.string());
+  REQUIRE(r.exit_code == 0);
+  for (const char* name : {"report.md", "report.csv", "report.json", "parity.svg", "loss_vs_flow_B1.svg"})
+    CHECK(fs::exists(out / name));
+  std::ifstream in(out / "report.json");
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j["models"]["kaplan"]["n"] == 18);
+  CHECK(j["models"]["jgj"]["n"] == 18);
+  CHECK(j["references"]["paper_calculated"]["mape_percent"].get<double>() == Approx(152.71).margin(0.005));
+  CHECK(j["references"]["paper_dem"]["mape_percent"].get<double>() == Approx(4.95).margin(0.005));
+  fs::remove_all(out);
+}
+
+TEST_CASE("CLI validate: a bad data file exits 3 and leaves no output folder", "[cli]") {
+  const fs::path out = scratch("bad-out");
+  const fs::path bad = scratch("bad.csv");
+  {
+    std::ofstream f(bad);
+    f << "test_id,mix_id,section,diameter_mm,flow_m3h,tau0_Pa,mu_Pas,tau0_ll_Pa,mu_ll_Pas,measured_MPa_per_m\n"
+         "T1,B1,horizontal,100,15,28,-20.1,12.2,2.2,0.0419\n";
+  }
+  const Run r = pumpsim("validate --data " + bad.string() + " --out " + out.string());
+  CHECK(r.exit_code == 3);
+  CHECK_THAT(r.out, Contains(bad.string() + ":2:"));
+  CHECK_THAT(r.out, Contains("mu_Pas"));
+  CHECK_FALSE(fs::exists(out));
+
+  // A row the jgj model cannot predict (no slump) is also refused before anything is written.
+  {
+    std::ofstream f(bad);
+    f << "test_id,mix_id,section,diameter_mm,flow_m3h,tau0_Pa,mu_Pas,tau0_ll_Pa,mu_ll_Pas,measured_MPa_per_m\n"
+         "T1,B1,horizontal,100,15,28,20.1,12.2,2.2,0.0419\n";
+  }
+  const Run no_slump = pumpsim("validate --data " + bad.string() + " --models kaplan,jgj --out " + out.string());
+  CHECK(no_slump.exit_code == 3);
+  CHECK_THAT(no_slump.out, Contains(bad.string() + ":2: error: model 'jgj' cannot predict row 'T1'"));
+  CHECK_FALSE(fs::exists(out));
+  // With kaplan alone the same file is fine.
+  CHECK(pumpsim("validate --data " + bad.string() + " --models kaplan --out " + out.string()).exit_code == 0);
+  CHECK(fs::exists(out / "report.md"));
+  fs::remove_all(out);
+  fs::remove(bad);
+}
+
+TEST_CASE("CLI validate: an unknown model or an --out that is a file exits 2 and writes nothing", "[cli]") {
+  const fs::path out = scratch("no-model");
+  Run r = pumpsim("validate --models kaplan,nosuch --out " + out.string());
+  CHECK(r.exit_code == 2);
+  CHECK_FALSE(fs::exists(out));
+  const fs::path file = scratch("a-file");
+  { std::ofstream f(file); f << "x"; }
+  r = pumpsim("validate --out " + file.string());
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.out, Contains("is not a folder"));
+  fs::remove(file);
+}
+
+TEST_CASE("CLI sweep: a table over flow, and CSV plus plot with --out", "[cli]") {
+  const fs::path out = scratch("sweep");
+  const Run r = pumpsim("sweep --mix B1 --vary flow-m3h --from 5 --to 40 --steps 8 --models kaplan,jgj --out " +
+                        out.string(), false);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Contains("0.01149"));  // B1 at 15 m3/h, eq. (13) in SI
+  std::ifstream in(out / "sweep.csv");
+  std::string header, line;
+  std::getline(in, header);
+  CHECK(header == "flow_m3h,kaplan_MPa_per_m,kaplan_regime,jgj_MPa_per_m");
+  int rows = 0;
+  while (std::getline(in, line)) ++rows;
+  CHECK(rows == 8);
+  CHECK(fs::exists(out / "sweep.svg"));
+  fs::remove_all(out);
+  const Run bad = pumpsim("sweep --mix B1 --vary colour --from 1 --to 2");
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.out, Contains("unknown input 'colour'"));
+}
+
+TEST_CASE("CLI help: every command of this area shows a worked example", "[cli]") {
+  for (const char* command : {"predict", "validate", "sweep"}) {
+    const Run r = pumpsim(std::string(command) + " --help");
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.out, Contains("examples:"));
+    CHECK_THAT(r.out, Contains(std::string("pumpsim ") + command + " --"));
+  }
+}
