@@ -87,6 +87,8 @@ Table7Reconciliation reconcile_table7(const ValidationReport& report) {
       const double ceiling = kaplan::no_slip_bingham_ceiling_Pa_per_m(
           rows[i].rheology.tau0_Pa, rows[i].rheology.mu_Pas, rows[i].mean_velocity_m_s(), R);
       if (*ref.predicted_Pa_per_m[i] > ceiling) ++t.calculated_above_ceiling;
+      if (rows[i].measured_Pa_per_m > ceiling) ++t.measured_above_ceiling;
+      if (kaplan_si->predict(rows[i].to_case()).sections.front().regime == "sheared") ++t.eq13_sheared_rows;
     }
     for (const auto& [flow, range] : ratio) t.per_flow_ratio_range.push_back({flow, range});
     if (matched.empty()) continue;
@@ -255,8 +257,12 @@ std::string report_markdown(const ValidationReport& report) {
                         t.n_dem, *t.paper_dem_mape_percent, kPaperPrintedDemErrorPercent);
     if (t.eq13_si_mape_percent)
       md += fmt::format("- Eq. (13) in consistent SI units (`kaplan`, e = 3 mm, k = 1) on the same rows: "
-                        "**{:.2f} %**. It predicts far less than the test, not more.\n",
-                        *t.eq13_si_mape_percent);
+                        "**{:.2f} %**, in the sheared regime on {} of the {} rows. It predicts far less "
+                        "than the test, not more: the measured loss lies above eq. (13)'s no-slip "
+                        "Bingham ceiling on {} of the {} rows, so no layer thickness e lets eq. (13) "
+                        "reach it there.\n",
+                        *t.eq13_si_mape_percent, t.eq13_sheared_rows, t.n_calculated,
+                        t.measured_above_ceiling, t.n_calculated);
     if (!t.per_flow_ratio_range.empty()) {
       md += "- The calculated row is nearly proportional to the layer's viscosity mu_LL alone:";
       for (const auto& [flow, range] : t.per_flow_ratio_range)
@@ -358,6 +364,8 @@ nlohmann::json report_json(const ValidationReport& report) {
     r["fitted_mape_vs_calculated_percent"] = t.fitted_mape_vs_calculated_percent;
     r["fitted_max_vs_calculated_percent"] = t.fitted_max_vs_calculated_percent;
     r["calculated_above_no_slip_ceiling"] = t.calculated_above_ceiling;
+    r["measured_above_no_slip_ceiling"] = t.measured_above_ceiling;
+    r["eq13_sheared_rows"] = t.eq13_sheared_rows;
     r["n_calculated"] = t.n_calculated;
     r["n_dem"] = t.n_dem;
     j["table7_reconciliation"] = r;
@@ -427,6 +435,8 @@ std::vector<std::string> write_validation_report(const ValidationReport& report,
     spec.x_label = "flow (m3/h)";
     spec.y_label = "loss per metre (MPa/m)";
     spec.y_min = 0.0;
+    spec.key_position = "outside right top";
+    spec.width_px = 1150;
     std::vector<size_t> order = indices;
     std::sort(order.begin(), order.end(),
               [&](size_t a, size_t b) { return report.rows[a].flow_m3_s < report.rows[b].flow_m3_s; });
@@ -452,6 +462,16 @@ std::vector<std::string> write_validation_report(const ValidationReport& report,
         }
       spec.series.push_back(std::move(s));
     }
+    PlotSeries ceiling;
+    ceiling.title = "eq. (13) no-slip ceiling";
+    ceiling.style = "lines";
+    for (size_t i : order) {
+      const auto& row = report.rows[i];
+      ceiling.x.push_back(units::m3s_to_m3h(row.flow_m3_s));
+      ceiling.y.push_back(units::pa_to_mpa(kaplan::no_slip_bingham_ceiling_Pa_per_m(
+          row.rheology.tau0_Pa, row.rheology.mu_Pas, row.mean_velocity_m_s(), 0.5 * row.diameter_m)));
+    }
+    spec.series.push_back(std::move(ceiling));
     const std::string base = join_path(folder, "loss_vs_flow_" + safe_file_name(group));
     const bool drawn = render_plot(spec, base);
     written.push_back(base + ".gp");

@@ -31,6 +31,8 @@ struct Table7Reconciliation {
   double fitted_mape_vs_calculated_percent = 0;  // how well the fit reproduces the row
   double fitted_max_vs_calculated_percent = 0;
   int calculated_above_ceiling = 0;  // rows where the calculated value exceeds eq. (13)'s no-slip ceiling
+  int measured_above_ceiling = 0;    // rows where the measured loss does (no e reaches them)
+  int eq13_sheared_rows = 0;         // rows where eq. (13) with e = 3 mm is in the sheared regime
   // calculated / mu_LL per flow (MPa/m per Pa.s): the paper's row is nearly proportional to mu_LL.
   std::vector<std::pair<double, std::pair<double, double>>> per_flow_ratio_range;  // flow m3/h -> (min, max)
 };

@@ -64,6 +64,10 @@ TEST_CASE("Report on the bundled data reproduces 152.71 % and 4.95 % and fits e 
   CHECK(report.table7->fitted_layer_thickness_m.value() == Approx(0.000535).margin(0.0000015));
   CHECK(report.table7->fitted_max_vs_calculated_percent < 0.5);
   CHECK(report.table7->calculated_above_ceiling == 18);
+  // The measured loss is above the ceiling on all rows but A1-20 (0.0367 < 0.03736 MPa/m:
+  // 40 (4 x 16 x 0.70736 / 0.05 + 4 x 21.4 / 3) = 37358 Pa/m).
+  CHECK(report.table7->measured_above_ceiling == 17);
+  CHECK(report.table7->eq13_sheared_rows == 18);
   // Eq. (13) in SI for B1 at 15 m3/h is the 0.0115 MPa/m of the hand calculation.
   const auto& k = column(report.models, "kaplan");
   for (size_t i = 0; i < report.rows.size(); ++i)
