@@ -103,12 +103,13 @@ int cmd_predict(const Args& args) {
   po::variables_map vm;
   if (!parse_args(
           args, options, vm, "pumpsim predict [options]",
-          "Predicts the pumping pressure of a pipeline: per section the loss per metre, the "
-          "friction, bend and lift terms, the pressure, the regime (kaplan), the wall shear "
-          "stress and the mean velocity; then the total. The concrete is a mix of the data "
-          "(--mix) or given by its rheology (--tau0-pa --mu-pas --tau0-ll-pa --mu-ll-pas, and "
-          "--slump-mm for jgj); flags given with --mix override the mix's values. The pipe is a "
-          "circuit table (--circuit) or one straight horizontal pipe (--diameter-mm, --length-m).",
+          "Predicts the pumping pressure of a pipeline: per section the loss per metre, the friction, bend\n"
+                  "and lift terms, the pressure, the regime (kaplan), the wall shear stress and the mean velocity;\n"
+                  "then the total. The concrete is a mix of the data (--mix) or given by its rheology (--tau0-pa\n"
+                  "--mu-pas --tau0-ll-pa --mu-ll-pas, and --slump-mm for jgj); flags given with --mix override the\n"
+                  "mix's values. The pipe is a circuit table (--circuit) or one straight horizontal pipe\n"
+                  "(--diameter-mm, --length-m). Exit codes: 0 done, 1 run failed, 2 bad command line, 3 bad input\n"
+                  "file (nothing written).",
           "  pumpsim predict --mix B1 --flow-m3h 15 --diameter-mm 100 --length-m 50\n"
           "  pumpsim predict --mix B1 --flow-m3h 15 --circuit data/circuits/pumping_test.csv "
           "--model all --pump-max-mpa 7\n"

@@ -25,10 +25,10 @@ int cmd_sweep(const Args& args) {
       "out", po::value<std::string>()->value_name("DIR"), "also write DIR/sweep.csv and DIR/sweep.svg/.png");
   po::variables_map vm;
   if (!parse_args(args, options, vm, "pumpsim sweep --vary INPUT --from A --to B [options]",
-                  "Varies one numeric input over a range and prints every model's pressure loss "
-                  "per metre of straight horizontal pipe (and kaplan's regime) at each value. The "
-                  "other inputs are set as for `pumpsim predict` (a --mix, or rheology flags); the "
-                  "pipe defaults to 100 mm and the flow to 15 m3/h.",
+                  "Varies one numeric input over a range and prints every model's pressure loss per metre of\n"
+                  "straight horizontal pipe (and kaplan's regime) at each value. The other inputs are set as for\n"
+                  "`pumpsim predict` (a --mix, or rheology flags); the pipe defaults to 100 mm and the flow to 15\n"
+                  "m3/h. Exit codes: 0 done, 1 run failed, 2 bad command line, 3 bad input file (nothing written).",
                   "  pumpsim sweep --mix B1 --vary flow-m3h --from 5 --to 40 --steps 8 --models all\n"
                   "  pumpsim sweep --mix C1 --vary e-mm --from 0.2 --to 5 --steps 25 --models kaplan "
                   "--out out/sweep-e"))

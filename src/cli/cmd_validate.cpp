@@ -24,13 +24,13 @@ int cmd_validate(const Args& args) {
       "out", po::value<std::string>()->value_name("DIR"), "output folder (required)");
   po::variables_map vm;
   if (!parse_args(args, options, vm, "pumpsim validate --out DIR [options]",
-                  "Runs every model on every measured row and writes DIR/report.md (per-row table, "
-                  "per-model MAPE, bias, RMSE and largest error, the Table 7 reconciliation), "
-                  "report.csv, report.json, a parity plot (parity.svg/.png) and loss against flow "
-                  "per mix (loss_vs_flow_<mix>.svg/.png). The paper's own Table 7 rows are shown "
-                  "as references, labelled as the paper's numbers. Every input is checked and every "
-                  "prediction made before anything is written: on a bad input the command exits "
-                  "non-zero and writes nothing.",
+                  "Runs every model on every measured row and writes DIR/report.md (per-row table, per-model MAPE,\n"
+                  "bias, RMSE and largest error, the Table 7 reconciliation), report.csv, report.json, a parity\n"
+                  "plot (parity.svg/.png) and loss against flow per mix (loss_vs_flow_<mix>.svg/.png). The paper's\n"
+                  "own Table 7 rows are shown as references, labelled as the paper's numbers. Every input is\n"
+                  "checked and every prediction made before anything is written: on a bad input the command exits\n"
+                  "non-zero and writes nothing. Exit codes: 0 done, 1 run failed, 2 bad command line, 3 bad input\n"
+                  "file (nothing written).",
                   "  pumpsim validate --out out/report\n"
                   "  pumpsim validate --data mydata.csv --models kaplan --out out/mine\n"
                   "  pumpsim validate --models kaplan,jgj --references none --out out/models-only"))
