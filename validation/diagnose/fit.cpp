@@ -122,7 +122,7 @@ Run run_lm(FitContext& ctx, const std::vector<double>& start_values) {
   int info = 0;
   out.status = gsl_multifit_nlinear_init(x0, &fdf, w);
   if (out.status == GSL_SUCCESS)
-    out.status = gsl_multifit_nlinear_driver(200, 1e-10, 1e-10, 1e-12, nullptr, nullptr, &info, w);
+    out.status = gsl_multifit_nlinear_driver(200, 1e-8, 1e-8, 1e-10, nullptr, nullptr, &info, w);
   const gsl_vector* x = gsl_multifit_nlinear_position(w);
   const gsl_vector* f = gsl_multifit_nlinear_residual(w);
   out.coordinates.resize(p);

@@ -70,6 +70,12 @@ PressureBreakdown EffectModel::predict(const Case& c) const {
     effect_->modify_result(c, b, values_.data());
   }
   b.finalize();
+  // Keep the wall-stress diagnostic consistent with the corrected friction: tau_w = (R / 2) dP/dL.
+  if (b.sections.size() == c.circuit.sections.size())
+    for (std::size_t i = 0; i < b.sections.size(); ++i)
+      if (b.sections[i].length_m > 0)
+        b.sections[i].wall_shear_stress_Pa =
+            0.5 * c.circuit.sections[i].radius_m() * b.sections[i].friction_Pa / b.sections[i].length_m;
   b.model = name();
   return b;
 }
