@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "models/analytical/register.hpp"
+#include "validation/diagnose/corrected_model.hpp"
 #include "src/cli/cli.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/pressure_model.hpp"
@@ -13,6 +14,8 @@
 namespace pumpsim::cli {
 
 int cmd_models(const Args& args);
+int cmd_diagnose(const Args& args);
+int cmd_synth(const Args& args);
 int cmd_predict(const Args& args);
 int cmd_validate(const Args& args);
 int cmd_sweep(const Args& args);
@@ -25,13 +28,18 @@ const std::vector<Command>& commands() {
       {"validate", "every model against the measured data: report, metrics, plots", cmd_validate},
       {"sweep", "every model's loss per metre over a range of one input", cmd_sweep},
       {"mix", "Excess Paste Theory: a mix's DEM phases, paste layer and particles", cmd_mix},
+      {"diagnose", "residual -> missing effect -> corrected model, before and after", cmd_diagnose},
+      {"synth", "a synthetic measurement table with an injected effect and noise", cmd_synth},
   };
   return table;
 }
 
 void register_all_models() {
   static std::once_flag once;
-  std::call_once(once, [] { register_analytical_models(ModelRegistry::global()); });
+  std::call_once(once, [] {
+    register_analytical_models(ModelRegistry::global());
+    register_corrected_model_resolver(ModelRegistry::global());  // saved `diagnose` models by file name
+  });
 }
 
 static void print_main_help() {
