@@ -14,6 +14,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -51,8 +52,10 @@ struct SimulationConfig {
   // Stability: stop when an overlap exceeds this fraction of the smaller radius, ...
   double max_overlap_fraction = 0.2;
   // ... or when the kinetic energy exceeds this factor times the energy scale (initial kinetic +
-  // potential energy of the bed height + kinetic energy at the fastest wall's speed).
+  // potential energy of the bed height + kinetic energy at the fastest wall's speed + kinetic
+  // energy at energy_reference_speed, so that a set-up at rest without gravity has a scale).
   double energy_blowup_factor = 1e3;
+  double energy_reference_speed_m_s = 1.0;
   int stability_check_interval = 100;  // steps between NaN / energy checks
 };
 

@@ -17,7 +17,7 @@ enum class WallShape {
              // `radius`, tube radius `tube_radius`, starting at direction `reference` and
              // sweeping `sweep_rad` about axis (right-handed); spheres inside the tube
   Cone,      // cone frustum: bottom centre origin, axis `axis`, bottom radius `radius`, top
-             // radius `top_radius` at height `length`; spheres inside
+             // radius `top_radius` at height `length`; a thin shell touched from either side
 };
 
 struct Wall {

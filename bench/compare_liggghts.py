@@ -1,0 +1,139 @@
+#!/usr/bin/env python3
+"""Runs the DEM speed benchmark in LIGGGHTS and in pumpsim on the same machine, in one go, and
+prints particle-steps per second, their ratio, and the sanity figures (contacts per particle,
+centre-of-mass height of the settled bed).
+
+LIGGGHTS: /work/shared/bench/liggghts/ (in.settle, then in.bench), copied to a temporary folder
+(the shared folder is read-only); 1 rank, and 2 ranks with mpirun when it exists.
+pumpsim:  pumpsim dem bench, 1 and 2 threads, from one settled bed saved with --state.
+Each timing is repeated --repeat times; the best and the spread (min..max) are printed, because
+the machine is shared.
+
+usage: bench/compare_liggghts.py [--pumpsim build-dem/pumpsim] [--steps 20000] [--repeat 2]
+                                 [--cases cohesion,no-cohesion] [--skip-liggghts]
+"""
+import argparse
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+SHARED = "/work/shared/bench/liggghts"
+N_PARTICLES = 10088
+
+
+def run(cmd, cwd, log):
+    with open(log, "w") as f:
+        p = subprocess.run(cmd, cwd=cwd, stdout=f, stderr=subprocess.STDOUT)
+    if p.returncode != 0:
+        sys.exit(f"failed ({p.returncode}): {' '.join(cmd)}; see {log}")
+    return open(log).read()
+
+
+def run_json(cmd, cwd, log):
+    """Runs a pumpsim --json command: stdout is the JSON, stderr (progress) goes to the log."""
+    with open(log, "w") as f:
+        p = subprocess.run(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=f, text=True)
+    if p.returncode != 0:
+        sys.exit(f"failed ({p.returncode}): {' '.join(cmd)}; see {log}")
+    return p.stdout
+
+
+def liggghts_figures(log_text):
+    m = re.search(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", log_text)
+    if not m:
+        sys.exit("no 'Loop time' line in the LIGGGHTS log")
+    seconds, steps, atoms = float(m.group(1)), int(m.group(3)), int(m.group(4))
+    # last thermo row before "Loop time": step atoms ke c_rke c_cnsum v_cpa v_zc cpu
+    rows = [l.split() for l in log_text[: m.start()].splitlines()]
+    rows = [r for r in rows if len(r) == 8 and r[0].isdigit()]
+    last = rows[-1]
+    return {"seconds": seconds, "rate": atoms * steps / seconds, "contacts_per_particle": float(last[5]),
+            "zc": float(last[6])}
+
+
+def no_cohesion_variant(folder):
+    """The same input without sjkr cohesion and CDT rolling friction."""
+    path = os.path.join(folder, "common_materials.lig")
+    text = open(path).read()
+    text = text.replace(" cohesion sjkr rolling_friction cdt", "")
+    open(path, "w").write(text)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--pumpsim", default=os.path.join(os.path.dirname(__file__), "..", "build-dem", "pumpsim"))
+    ap.add_argument("--steps", type=int, default=20000)
+    ap.add_argument("--repeat", type=int, default=2)
+    ap.add_argument("--cases", default="cohesion,no-cohesion")
+    ap.add_argument("--skip-liggghts", action="store_true")
+    ap.add_argument("--keep", action="store_true", help="keep the temporary folder")
+    args = ap.parse_args()
+    tmp = tempfile.mkdtemp(prefix="pumpsim_bench_")
+    have_mpirun = shutil.which("mpirun") is not None
+    results = []  # (case, code, parallel, [rates], contacts, zc)
+
+    base = os.path.join(tmp, "liggghts")
+    if not args.skip_liggghts:
+        shutil.copytree(SHARED, base)
+        print(f"LIGGGHTS: settling in {base} ...", flush=True)
+        run(["liggghts", "-in", "in.settle"], base, os.path.join(base, "settle.log"))
+
+    state = os.path.join(tmp, "pumpsim_bed.state")
+    print("pumpsim: settling ...", flush=True)
+    run_json([args.pumpsim, "dem", "bench", "--steps", "1", "--state", state, "--json"], tmp,
+             os.path.join(tmp, "pumpsim_settle.log"))
+
+    for case in args.cases.split(","):
+        if not args.skip_liggghts:
+            folder = os.path.join(tmp, f"liggghts_{case}")
+            shutil.copytree(base, folder)
+            if case == "no-cohesion":
+                no_cohesion_variant(folder)
+            launches = [(1, ["liggghts"])]
+            if have_mpirun:
+                launches.append((2, ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2", "liggghts"]))
+            for ranks, launcher in launches:
+                figs = []
+                for k in range(args.repeat):
+                    log = os.path.join(folder, f"bench_{ranks}_{k}.log")
+                    figs.append(liggghts_figures(run(launcher + ["-in", "in.bench", "-var", "nsteps", str(args.steps)],
+                                                     folder, log)))
+                    print(f"  LIGGGHTS {case} {ranks} rank(s): {figs[-1]['rate']:.3e} particle-steps/s", flush=True)
+                results.append((case, "LIGGGHTS", ranks, [f["rate"] for f in figs], figs[-1]["contacts_per_particle"],
+                                figs[-1]["zc"]))
+        for threads in (1, 2):
+            rates = []
+            for k in range(args.repeat):
+                cmd = [args.pumpsim, "dem", "bench", "--steps", str(args.steps), "--threads", str(threads),
+                       "--state", state, "--json"]
+                if case == "no-cohesion":
+                    cmd.append("--no-cohesion")
+                log = os.path.join(tmp, f"pumpsim_{case}_{threads}_{k}.json")
+                out = json.loads(run_json(cmd, tmp, log))
+                rates.append(out["particle_steps_per_second"])
+                print(f"  pumpsim {case} {threads} thread(s): {rates[-1]:.3e} particle-steps/s", flush=True)
+            results.append((case, "pumpsim", threads, rates, out["contacts_per_particle"], out["centre_of_mass_z_m"]))
+
+    print()
+    print(f"DEM benchmark, {N_PARTICLES} spheres, {args.steps} steps of 1e-5 s, best of {args.repeat} (min..max)")
+    print(f"{'case':<12} {'code':<9} {'thr/ranks':>9} {'particle-steps/s':>17} {'spread':>23} "
+          f"{'contacts/p':>10} {'zc_m':>8} {'ratio':>6}")
+    best = {(c, code, par): max(r) for c, code, par, r, _, _ in results}
+    for case, code, par, rates, cpp, zc in results:
+        ref = best.get((case, "LIGGGHTS", par))
+        ratio = f"{max(rates) / ref:.2f}" if ref else "-"
+        print(f"{case:<12} {code:<9} {par:>9} {max(rates):>17.3e} {min(rates):>11.3e}..{max(rates):<11.3e} "
+              f"{cpp:>10.3f} {zc:>8.4f} {ratio:>6}")
+    print("ratio: pumpsim / LIGGGHTS at the same thread/rank count (goal >= 2)")
+    if args.keep:
+        print(f"files kept in {tmp}")
+    else:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()

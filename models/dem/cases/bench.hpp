@@ -1,0 +1,38 @@
+// The speed benchmark shared with LIGGGHTS (/work/shared/bench/liggghts/in.settle, in.bench):
+// glass spheres of 8 mm (2500 kg/m3, E = 5e7 Pa, nu = 0.25, e = 0.3, mu = 0.18, mu_r = 0.08 CDT,
+// sjkr cohesion 5e4 J/m3) on a simple-cubic lattice of spacing 8.4 mm inside r < 45.5 mm, z from
+// 6 mm (10,088 spheres fill 104 layers), jittered by +-0.15 mm, settled by gravity in a 100 mm
+// cylinder on a floor (32,000 steps of 2.5e-5 s), then timed for a number of steps of 1e-5 s.
+#pragma once
+#include <cstdint>
+#include <string>
+
+namespace pumpsim::dem {
+
+struct BenchInput {
+  std::int64_t particles = 10088;
+  std::int64_t steps = 20000;
+  std::int64_t settle_steps = 32000;
+  int threads = 1;
+  bool cohesion_and_rolling = true;  // false: hertz + mindlin only (--no-cohesion)
+  std::string state_path;            // settled bed: loaded if the file exists, else saved there
+  bool progress = false;
+};
+
+struct BenchResult {
+  std::int64_t particles = 0, steps = 0;
+  int threads = 1;
+  bool cohesion_and_rolling = true;
+  double time_step_s = 0;
+  double settle_seconds = 0;        // wall-clock time of the settling phase (0 when loaded)
+  double wall_seconds = 0;          // wall-clock time of the timed phase
+  double particle_steps_per_second = 0;
+  double contacts_per_particle = 0; // 2 x particle-particle contacts / particles (LIGGGHTS contact/atom)
+  double centre_of_mass_z_m = 0;    // LIGGGHTS's xcm(all,z)
+  double bed_height_m = 0;          // 2 x centre of mass height (a uniform bed)
+  double kinetic_energy_J = 0;
+};
+
+BenchResult run_bench(const BenchInput& input);
+
+}  // namespace pumpsim::dem

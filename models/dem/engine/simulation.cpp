@@ -1,0 +1,951 @@
+#include "models/dem/engine/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "models/dem/contact/pair_kernel.hpp"
+#include "src/core/errors.hpp"
+#include "src/core/units.hpp"
+#include "src/io/output.hpp"
+
+namespace pumpsim::dem {
+
+// ---------------------------------------------------------------------------------------------
+// Materials
+
+static std::size_t checked_index(int a, int b, std::size_t nb, std::size_t na, const char* what) {
+  if (a < 0 || b < 0 || static_cast<std::size_t>(a) >= na || static_cast<std::size_t>(b) >= nb)
+    throw std::invalid_argument(fmt::format("{} ({}, {}) is not defined: {} x {} known", what, a, b, na, nb));
+  return static_cast<std::size_t>(a) * nb + static_cast<std::size_t>(b);
+}
+
+void MaterialSet::set_pair(int a, int b, const InteractionCoefficients& c) {
+  pair_table.resize(phases.size() * phases.size());
+  pair_table[checked_index(a, b, phases.size(), phases.size(), "phase pair")] = c;
+  pair_table[checked_index(b, a, phases.size(), phases.size(), "phase pair")] = c;
+}
+void MaterialSet::set_wall_pair(int phase, int wall_material, const InteractionCoefficients& c) {
+  wall_pair_table.resize(phases.size() * walls.size());
+  wall_pair_table[checked_index(phase, wall_material, walls.size(), phases.size(), "phase-wall pair")] = c;
+}
+const InteractionCoefficients& MaterialSet::pair(int a, int b) const {
+  const auto k = checked_index(a, b, phases.size(), phases.size(), "phase pair");
+  if (k >= pair_table.size()) throw std::invalid_argument("phase pair coefficients were never set");
+  return pair_table[k];
+}
+const InteractionCoefficients& MaterialSet::wall_pair(int phase, int wall_material) const {
+  const auto k = checked_index(phase, wall_material, walls.size(), phases.size(), "phase-wall pair");
+  if (k >= wall_pair_table.size()) throw std::invalid_argument("phase-wall coefficients were never set");
+  return wall_pair_table[k];
+}
+
+// ---------------------------------------------------------------------------------------------
+// Private state
+
+struct Clump {
+  std::vector<std::size_t> members;
+  std::vector<Vec3> offsets;  // member centre minus centre of mass, world frame
+  double mass = 0;
+  Vec3 centre, velocity, angular_momentum, angular_velocity, force, torque;
+};
+
+struct Simulation::Impl {
+  std::vector<PairParameters> pair_params;  // phases x phases
+  std::vector<PairParameters> wall_params;  // phases x wall materials
+  std::size_t n_phases = 0, n_wall_materials = 0;
+  double max_radius = 0, skin = 0, range = 0;  // range: largest JKR reach beyond contact
+  // Half neighbour list (j > i) in compressed rows, with the contact histories.
+  std::vector<std::int32_t> row_start, neighbours;
+  std::vector<Vec3> shear, rolling;
+  std::vector<Vec3> position_at_build;
+  bool list_valid = false;
+  // Sphere-wall histories, index i * n_walls + w.
+  std::vector<Vec3> wall_shear, wall_rolling;
+  // Per-thread accumulation, reduced in thread order (deterministic for a given thread count).
+  std::vector<std::vector<Vec3>> thread_force, thread_torque, thread_wall_force, thread_wall_torque;
+  std::vector<std::vector<std::int32_t>> thread_count;
+  double max_overlap_fraction = 0;
+  std::int64_t contacts = 0;
+  std::vector<Clump> clumps;
+  double energy_scale = 0, wall_speed_seen = 0;
+  bool initialized = false;
+  using Kernel = void (*)(Simulation&);
+  Kernel kernel = nullptr;
+
+  template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
+  static void force_kernel(Simulation& sim);
+  static Kernel select_kernel(const ContactModel& m);
+};
+
+Simulation::Simulation(MaterialSet materials, ContactModel model, SimulationConfig config)
+    : materials_(std::move(materials)), model_(model), config_(config), impl_(std::make_unique<Impl>()) {
+  check_contact_model(model_);
+  if (config_.threads < 1) throw std::invalid_argument("threads must be at least 1");
+}
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+std::size_t Simulation::add_particle(const Vec3& x, const Vec3& v, double radius, int phase) {
+  if (phase < 0 || static_cast<std::size_t>(phase) >= materials_.phases.size())
+    throw std::invalid_argument(fmt::format("phase {} has no material ({} phases defined)", phase,
+                                            materials_.phases.size()));
+  if (!(radius > 0)) throw std::invalid_argument("particle radius must be > 0 m");
+  auto& p = particles_;
+  const double mass = materials_.phases[phase].density_kg_m3 * 4.0 / 3.0 * units::pi * radius * radius * radius;
+  p.position.push_back(x);
+  p.velocity.push_back(v);
+  p.angular_velocity.push_back({});
+  p.force.push_back({});
+  p.torque.push_back({});
+  p.radius.push_back(radius);
+  p.mass.push_back(mass);
+  p.inertia.push_back(0.4 * mass * radius * radius);  // solid sphere
+  p.phase.push_back(static_cast<std::uint8_t>(phase));
+  p.id.push_back(p.id.empty() ? 0 : p.id.back() + 1);
+  p.clump.push_back(-1);
+  p.contact_count.push_back(0);
+  impl_->wall_shear.resize(p.size() * walls_.size());
+  impl_->wall_rolling.resize(p.size() * walls_.size());
+  impl_->list_valid = false;
+  return p.size() - 1;
+}
+
+std::size_t Simulation::add_wall(const Wall& wall, WallMotion motion) {
+  if (wall.material < 0 || static_cast<std::size_t>(wall.material) >= materials_.walls.size())
+    throw std::invalid_argument(fmt::format("wall '{}': material {} is not defined ({} wall materials)",
+                                            wall.name, wall.material, materials_.walls.size()));
+  const std::size_t old_w = walls_.size(), n = particles_.size();
+  std::vector<Vec3> s(n * (old_w + 1)), r(n * (old_w + 1));
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t w = 0; w < old_w; ++w) {
+      s[i * (old_w + 1) + w] = impl_->wall_shear[i * old_w + w];
+      r[i * (old_w + 1) + w] = impl_->wall_rolling[i * old_w + w];
+    }
+  impl_->wall_shear = std::move(s);
+  impl_->wall_rolling = std::move(r);
+  walls_.push_back(wall);
+  wall_motions_.push_back(std::move(motion));
+  return walls_.size() - 1;
+}
+
+void Simulation::set_wall_motion(std::size_t i, WallMotion motion) { wall_motions_.at(i) = std::move(motion); }
+
+// 3x3 symmetric solve by Cramer's rule (clump angular velocity from angular momentum).
+static Vec3 solve3(const double a[3][3], const Vec3& b) {
+  const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+                     a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                     a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+  const double bx[3] = {b.x, b.y, b.z};
+  double out[3];
+  for (int c = 0; c < 3; ++c) {
+    double m[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) m[r][k] = (k == c) ? bx[r] : a[r][k];
+    out[c] = (m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+              m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])) / det;
+  }
+  return {out[0], out[1], out[2]};
+}
+
+static Vec3 clump_angular_velocity(const Clump& c, const Particles& p) {
+  double inertia[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  for (std::size_t k = 0; k < c.members.size(); ++k) {
+    const std::size_t i = c.members[k];
+    const Vec3& r = c.offsets[k];
+    const double rr[3] = {r.x, r.y, r.z};
+    const double r2 = norm2(r);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) inertia[a][b] += p.mass[i] * ((a == b ? r2 : 0) - rr[a] * rr[b]) + (a == b ? p.inertia[i] : 0);
+  }
+  return solve3(inertia, c.angular_momentum);
+}
+
+int Simulation::add_clump(const std::vector<std::size_t>& members) {
+  if (members.size() < 2) throw std::invalid_argument("a clump needs at least two particles");
+  Clump c;
+  c.members = members;
+  Vec3 momentum;
+  for (auto i : members) {
+    if (i >= particles_.size() || particles_.clump[i] >= 0)
+      throw std::invalid_argument(fmt::format("particle {} cannot join a clump (unknown or already in one)", i));
+    c.mass += particles_.mass[i];
+    c.centre += particles_.position[i] * particles_.mass[i];
+    momentum += particles_.velocity[i] * particles_.mass[i];
+  }
+  c.centre *= 1.0 / c.mass;
+  c.velocity = momentum * (1.0 / c.mass);
+  for (auto i : members) {
+    c.offsets.push_back(particles_.position[i] - c.centre);
+    c.angular_momentum += cross(c.offsets.back(), (particles_.velocity[i] - c.velocity) * particles_.mass[i]) +
+                          particles_.angular_velocity[i] * particles_.inertia[i];
+  }
+  c.angular_velocity = clump_angular_velocity(c, particles_);
+  const int index = static_cast<int>(impl_->clumps.size());
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    const std::size_t i = members[k];
+    particles_.clump[i] = index;
+    particles_.velocity[i] = c.velocity + cross(c.angular_velocity, c.offsets[k]);
+    particles_.angular_velocity[i] = c.angular_velocity;
+  }
+  impl_->clumps.push_back(std::move(c));
+  impl_->list_valid = false;
+  return index;
+}
+
+void Simulation::remove_particles(const std::function<bool(std::size_t)>& keep) {
+  auto& p = particles_;
+  const std::size_t n = p.size(), nw = walls_.size();
+  std::vector<std::int32_t> new_index(n, -1);
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool k = keep(i);
+    if (!k && p.clump[i] >= 0) throw std::invalid_argument("particles of a clump cannot be removed");
+    if (k) new_index[i] = static_cast<std::int32_t>(m++);
+  }
+  if (m == n) return;
+  auto& im = *impl_;
+  // Compact the neighbour list, keeping histories of surviving pairs.
+  if (im.list_valid) {
+    std::vector<std::int32_t> rows{0}, nb;
+    std::vector<Vec3> sh, ro, xb;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (new_index[i] < 0) continue;
+      for (auto k = im.row_start[i]; k < im.row_start[i + 1]; ++k) {
+        const auto j = new_index[im.neighbours[k]];
+        if (j < 0) continue;
+        nb.push_back(j);
+        sh.push_back(im.shear[k]);
+        ro.push_back(im.rolling[k]);
+      }
+      rows.push_back(static_cast<std::int32_t>(nb.size()));
+      xb.push_back(im.position_at_build[i]);
+    }
+    im.row_start = std::move(rows);
+    im.neighbours = std::move(nb);
+    im.shear = std::move(sh);
+    im.rolling = std::move(ro);
+    im.position_at_build = std::move(xb);
+  }
+  const auto compact = [&](auto& v) {
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (new_index[i] >= 0) v[out++] = v[i];
+    v.resize(m);
+  };
+  compact(p.position); compact(p.velocity); compact(p.angular_velocity); compact(p.force);
+  compact(p.torque); compact(p.radius); compact(p.mass); compact(p.inertia); compact(p.phase);
+  compact(p.id); compact(p.clump); compact(p.contact_count);
+  std::vector<Vec3> ws(m * nw), wr(m * nw);
+  for (std::size_t i = 0; i < n; ++i)
+    if (new_index[i] >= 0)
+      for (std::size_t w = 0; w < nw; ++w) {
+        ws[new_index[i] * nw + w] = im.wall_shear[i * nw + w];
+        wr[new_index[i] * nw + w] = im.wall_rolling[i * nw + w];
+      }
+  im.wall_shear = std::move(ws);
+  im.wall_rolling = std::move(wr);
+  for (auto& c : im.clumps)
+    for (auto& i : c.members) i = static_cast<std::size_t>(new_index[i]);
+}
+
+const PairParameters& Simulation::pair_parameters(int a, int b) const {
+  return impl_->pair_params.at(static_cast<std::size_t>(a) * impl_->n_phases + static_cast<std::size_t>(b));
+}
+const PairParameters& Simulation::wall_pair_parameters(int phase, int wall_material) const {
+  return impl_->wall_params.at(static_cast<std::size_t>(phase) * impl_->n_wall_materials +
+                               static_cast<std::size_t>(wall_material));
+}
+
+void Simulation::initialize() {
+  auto& im = *impl_;
+  check_contact_model(model_);
+  const auto& mats = materials_;
+  im.n_phases = mats.phases.size();
+  im.n_wall_materials = mats.walls.size();
+  if (im.n_phases == 0) throw std::invalid_argument("no particle phase material defined");
+  if (mats.pair_table.size() != im.n_phases * im.n_phases)
+    throw std::invalid_argument("phase-pair coefficients missing: call MaterialSet::set_pair for every pair");
+  if (im.n_wall_materials > 0 && mats.wall_pair_table.size() != im.n_phases * im.n_wall_materials)
+    throw std::invalid_argument("phase-wall coefficients missing: call MaterialSet::set_wall_pair for every pair");
+  im.pair_params.resize(im.n_phases * im.n_phases);
+  im.wall_params.resize(im.n_phases * im.n_wall_materials);
+  for (std::size_t a = 0; a < im.n_phases; ++a) {
+    for (std::size_t b = 0; b < im.n_phases; ++b)
+      im.pair_params[a * im.n_phases + b] = mix_pair(mats.phases[a], mats.phases[b], mats.pair_table[a * im.n_phases + b]);
+    for (std::size_t w = 0; w < im.n_wall_materials; ++w)
+      im.wall_params[a * im.n_wall_materials + w] =
+          mix_pair(mats.phases[a], mats.walls[w], mats.wall_pair_table[a * im.n_wall_materials + w]);
+  }
+  auto& p = particles_;
+  im.max_radius = 0;
+  rayleigh_dt_ = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    im.max_radius = std::max(im.max_radius, p.radius[i]);
+    const double t = rayleigh_time_step(p.radius[i], mats.phases[p.phase[i]]);
+    rayleigh_dt_ = (i == 0) ? t : std::min(rayleigh_dt_, t);
+  }
+  if (config_.time_step_s > 0) dt_ = config_.time_step_s;
+  else if (rayleigh_dt_ > 0) dt_ = config_.rayleigh_safety * rayleigh_dt_;
+  else throw std::invalid_argument("no particles: cannot pick a time step (set time_step_s)");
+  // JKR acts beyond contact: the list must reach that far.
+  im.range = 0;
+  for (const auto& pp : im.pair_params) im.range = std::max(im.range, contact_range(model_.normal, pp, im.max_radius));
+  for (const auto& pp : im.wall_params) im.range = std::max(im.range, contact_range(model_.normal, pp, im.max_radius));
+  im.skin = config_.skin_fraction * im.max_radius;
+  im.kernel = Impl::select_kernel(model_);
+  // Energy scale for the blow-up check.
+  double mass = 0, zmin = 1e300, zmax = -1e300, vmax = 0;
+  const Vec3 gdir = normalized(config_.gravity_m_s2);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    mass += p.mass[i];
+    const double z = dot(p.position[i], gdir);
+    zmin = std::min(zmin, z);
+    zmax = std::max(zmax, z);
+    vmax = std::max(vmax, norm(p.velocity[i]));
+  }
+  for (const auto& w : walls_) im.wall_speed_seen = std::max(im.wall_speed_seen, norm(w.velocity));
+  const double span = (zmax - zmin) + 10 * im.max_radius;
+  im.energy_scale = kinetic_energy_J() + mass * norm(config_.gravity_m_s2) * span + 0.5 * mass * vmax * vmax +
+                    0.5 * mass * config_.energy_reference_speed_m_s * config_.energy_reference_speed_m_s;
+  im.list_valid = false;
+  im.initialized = true;
+  const int t = config_.threads;
+  im.thread_force.assign(t > 1 ? t : 0, {});
+  im.thread_torque.assign(t > 1 ? t : 0, {});
+  im.thread_count.assign(t > 1 ? t : 0, {});
+  im.thread_wall_force.assign(t, std::vector<Vec3>(walls_.size()));
+  im.thread_wall_torque.assign(t, std::vector<Vec3>(walls_.size()));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Neighbour list: linked cells with a Verlet skin
+
+void Simulation::rebuild_neighbours() {
+  auto& im = *impl_;
+  const auto& p = particles_;
+  const std::size_t n = p.size();
+  std::vector<std::int32_t> old_rows = std::move(im.row_start), old_nb = std::move(im.neighbours);
+  std::vector<Vec3> old_shear = std::move(im.shear), old_roll = std::move(im.rolling);
+  const bool had_list = im.list_valid;
+  const std::size_t old_n = had_list ? old_rows.size() - 1 : 0;
+  im.row_start.assign(n + 1, 0);
+  im.neighbours.clear();
+  im.shear.clear();
+  im.rolling.clear();
+  im.position_at_build = p.position;
+  ++builds_;
+  if (n == 0) {
+    im.list_valid = true;
+    return;
+  }
+  double rmax = 0;
+  Vec3 lo = p.position[0], hi = p.position[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    rmax = std::max(rmax, p.radius[i]);
+    const Vec3& x = p.position[i];
+    lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+    hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+  }
+  im.max_radius = std::max(im.max_radius, rmax);
+  const double reach = im.skin + im.range;
+  double cell = 2 * rmax + reach;
+  auto count_cells = [&](double c, long& nx, long& ny, long& nz) {
+    nx = std::max(1L, static_cast<long>((hi.x - lo.x) / c) + 1);
+    ny = std::max(1L, static_cast<long>((hi.y - lo.y) / c) + 1);
+    nz = std::max(1L, static_cast<long>((hi.z - lo.z) / c) + 1);
+  };
+  long nx, ny, nz;
+  count_cells(cell, nx, ny, nz);
+  while (static_cast<double>(nx) * ny * nz > 4.0 * n + 64) {  // far-flung particles: coarser cells
+    cell *= 1.5;
+    count_cells(cell, nx, ny, nz);
+  }
+  const double inv = 1.0 / cell;
+  std::vector<std::int32_t> cell_of(n), cell_start(nx * ny * nz + 1, 0), order(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 d = p.position[i] - lo;
+    const long cx = std::min(nx - 1, static_cast<long>(d.x * inv)), cy = std::min(ny - 1, static_cast<long>(d.y * inv)),
+               cz = std::min(nz - 1, static_cast<long>(d.z * inv));
+    cell_of[i] = static_cast<std::int32_t>((cz * ny + cy) * nx + cx);
+    ++cell_start[cell_of[i] + 1];
+  }
+  for (std::size_t c = 0; c + 1 < cell_start.size(); ++c) cell_start[c + 1] += cell_start[c];
+  {
+    std::vector<std::int32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) order[fill[cell_of[i]]++] = static_cast<std::int32_t>(i);
+  }
+  std::vector<std::int32_t> row;
+  for (std::size_t i = 0; i < n; ++i) {
+    const long c = cell_of[i];
+    const long cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
+    row.clear();
+    for (long z = std::max(0L, cz - 1); z <= std::min(nz - 1, cz + 1); ++z)
+      for (long y = std::max(0L, cy - 1); y <= std::min(ny - 1, cy + 1); ++y)
+        for (long x = std::max(0L, cx - 1); x <= std::min(nx - 1, cx + 1); ++x) {
+          const long cc = (z * ny + y) * nx + x;
+          for (auto k = cell_start[cc]; k < cell_start[cc + 1]; ++k) {
+            const auto j = order[k];
+            if (static_cast<std::size_t>(j) <= i) continue;
+            if (p.clump[i] >= 0 && p.clump[i] == p.clump[j]) continue;  // rigid: no inner contact
+            const double cut = p.radius[i] + p.radius[j] + reach;
+            if (norm2(p.position[i] - p.position[j]) < cut * cut) row.push_back(j);
+          }
+        }
+    std::sort(row.begin(), row.end());
+    // Carry the histories over from the previous list (both rows are sorted by j).
+    std::size_t ko = 0, ko_end = 0;
+    if (had_list && i < old_n) {
+      ko = static_cast<std::size_t>(old_rows[i]);
+      ko_end = static_cast<std::size_t>(old_rows[i + 1]);
+    }
+    for (auto j : row) {
+      while (ko < ko_end && old_nb[ko] < j) ++ko;
+      const bool found = ko < ko_end && old_nb[ko] == j;
+      im.neighbours.push_back(j);
+      im.shear.push_back(found ? old_shear[ko] : Vec3{});
+      im.rolling.push_back(found ? old_roll[ko] : Vec3{});
+    }
+    im.row_start[i + 1] = static_cast<std::int32_t>(im.neighbours.size());
+  }
+  im.list_valid = true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Forces: the templated kernel, chosen once per run
+
+template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
+void Simulation::Impl::force_kernel(Simulation& sim) {
+  auto& im = *sim.impl_;
+  auto& p = sim.particles_;
+  const std::size_t n = p.size(), nw = sim.walls_.size();
+  const int threads = sim.config_.threads;
+  const double dt = sim.dt_;
+  const double range = im.range;
+  const Vec3* __restrict x = p.position.data();
+  const Vec3* __restrict v = p.velocity.data();
+  const Vec3* __restrict w = p.angular_velocity.data();
+  const double* __restrict rad = p.radius.data();
+  const double* __restrict mass = p.mass.data();
+  const std::uint8_t* __restrict phase = p.phase.data();
+  const std::int32_t* __restrict rows = im.row_start.data();
+  const std::int32_t* __restrict nb = im.neighbours.data();
+  Vec3* __restrict shear = im.shear.data();
+  Vec3* __restrict roll = im.rolling.data();
+  const std::size_t np = im.n_phases, nwm = im.n_wall_materials;
+  double max_overlap = 0;
+  std::int64_t contacts = 0;
+#pragma omp parallel num_threads(threads) reduction(max : max_overlap) reduction(+ : contacts)
+  {
+    const int t = omp_get_thread_num();
+    Vec3* __restrict f;
+    Vec3* __restrict tq;
+    std::int32_t* __restrict cnt;
+    if (threads == 1) {
+      f = p.force.data();
+      tq = p.torque.data();
+      cnt = p.contact_count.data();
+    } else {
+      im.thread_force[t].assign(n, Vec3{});
+      im.thread_torque[t].assign(n, Vec3{});
+      im.thread_count[t].assign(n, 0);
+      f = im.thread_force[t].data();
+      tq = im.thread_torque[t].data();
+      cnt = im.thread_count[t].data();
+    }
+    if (threads == 1) {
+      std::fill(f, f + n, Vec3{});
+      std::fill(tq, tq + n, Vec3{});
+      std::fill(cnt, cnt + n, 0);
+    }
+    Vec3* wf = im.thread_wall_force[t].data();
+    Vec3* wt = im.thread_wall_torque[t].data();
+    std::fill(wf, wf + nw, Vec3{});
+    std::fill(wt, wt + nw, Vec3{});
+#pragma omp for schedule(static, 128) nowait
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 xi = x[i], vi = v[i], wi = w[i];
+      const double ri = rad[i], mi = mass[i];
+      const PairParameters* pp_row = &im.pair_params[phase[i] * np];
+      Vec3 fi, ti;
+      for (std::int32_t k = rows[i]; k < rows[i + 1]; ++k) {
+        const std::int32_t j = nb[k];
+        const Vec3 d = xi - x[j];
+        const double dist2 = norm2(d);
+        const double rj = rad[j], rsum = ri + rj;
+        const double reach = rsum + range;
+        if (dist2 >= reach * reach) {
+          shear[k] = {};
+          roll[k] = {};
+          continue;
+        }
+        const double dist = std::sqrt(dist2);
+        ContactGeometry g;
+        g.overlap = rsum - dist;
+        g.normal = d * (1.0 / dist);
+        const double arm_i = ri - 0.5 * g.overlap, arm_j = rj - 0.5 * g.overlap;
+        g.relative_velocity = vi - v[j] - cross(wi * arm_i + w[j] * arm_j, g.normal);
+        g.relative_angular_velocity = wi - w[j];
+        g.r_star = ri * rj / rsum;
+        const double mj = mass[j];
+        g.m_star = mi * mj / (mi + mj);
+        g.rolling_radius = g.r_star;
+        if constexpr (C == CohesionLaw::Sjkr) g.sjkr_area = sjkr_pair_area(ri, rj, dist);
+        else g.sjkr_area = 0;
+        ContactResult res;
+        if (!compose_contact<N, D, T, R, C>(pp_row[phase[j]], g, dt, shear[k], roll[k], res)) continue;
+        fi += res.force;
+        f[j] -= res.force;
+        const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
+        ti += res.rolling_torque - n_x_ft * arm_i;
+        tq[j] -= res.rolling_torque + n_x_ft * arm_j;
+        ++cnt[i];
+        ++cnt[j];
+        ++contacts;
+        const double frac = g.overlap / std::min(ri, rj);
+        if (frac > max_overlap) max_overlap = frac;
+      }
+      f[i] += fi;
+      tq[i] += ti;
+    }
+    if (nw > 0) {
+#pragma omp for schedule(static, 128)
+      for (std::size_t i = 0; i < n; ++i) {
+        const double ri = rad[i];
+        for (std::size_t iw = 0; iw < nw; ++iw) {
+          const Wall& wall = sim.walls_[iw];
+          const WallContactGeometry wg = wall_contact_geometry(wall, x[i], ri);
+          Vec3& hs = im.wall_shear[i * nw + iw];
+          Vec3& hr = im.wall_rolling[i * nw + iw];
+          if (!wg.candidate || wg.overlap <= -range) {
+            hs = {};
+            hr = {};
+            continue;
+          }
+          const PairParameters& pp = im.wall_params[phase[i] * nwm + wall.material];
+          ContactGeometry g;
+          g.overlap = wg.overlap;
+          g.normal = wg.normal;
+          const double arm = ri - wg.overlap;
+          g.relative_velocity = v[i] - cross(w[i], g.normal) * arm - wall_point_velocity(wall, wg.contact_point);
+          g.relative_angular_velocity = w[i] - wall.angular_velocity;
+          g.r_star = ri;
+          g.m_star = mass[i];
+          g.rolling_radius = ri;
+          if constexpr (C == CohesionLaw::Sjkr) g.sjkr_area = sjkr_wall_area(ri, ri - wg.overlap);
+          else g.sjkr_area = 0;
+          ContactResult res;
+          if (!compose_contact<N, D, T, R, C>(pp, g, dt, hs, hr, res)) continue;
+          f[i] += res.force;
+          const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
+          tq[i] += res.rolling_torque - n_x_ft * arm;
+          wf[iw] -= res.force;
+          wt[iw] -= cross(wg.contact_point - wall.origin, res.force) + res.rolling_torque;
+          const double frac = wg.overlap / ri;
+          if (frac > max_overlap) max_overlap = frac;
+        }
+      }
+    } else {
+#pragma omp barrier
+    }
+    // Reduce the per-thread arrays in thread order, and add gravity.
+    const Vec3 gravity = sim.config_.gravity_m_s2;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (threads > 1) {
+        Vec3 fs, ts;
+        std::int32_t cs = 0;
+        for (int k = 0; k < threads; ++k) {
+          fs += im.thread_force[k][i];
+          ts += im.thread_torque[k][i];
+          cs += im.thread_count[k][i];
+        }
+        p.force[i] = fs;
+        p.torque[i] = ts;
+        p.contact_count[i] = cs;
+      }
+      p.force[i] += gravity * mass[i];
+    }
+  }
+  for (std::size_t iw = 0; iw < nw; ++iw) {
+    Vec3 fs, ts;
+    for (int k = 0; k < threads; ++k) {
+      fs += im.thread_wall_force[k][iw];
+      ts += im.thread_wall_torque[k][iw];
+    }
+    sim.walls_[iw].force = fs;
+    sim.walls_[iw].torque = ts;
+  }
+  im.max_overlap_fraction = max_overlap;
+  im.contacts = contacts;
+}
+
+Simulation::Impl::Kernel Simulation::Impl::select_kernel(const ContactModel& m) {
+  // Nested switches, once per run: each combination of laws is its own compiled kernel.
+  auto pick_c = [&](auto n, auto d, auto t, auto r) -> Kernel {
+    constexpr NormalLaw kn = decltype(n)::value;
+    constexpr DampingLaw kd = decltype(d)::value;
+    constexpr TangentialLaw kt = decltype(t)::value;
+    constexpr RollingLaw kr = decltype(r)::value;
+    if (m.cohesion == CohesionLaw::Sjkr) return &force_kernel<kn, kd, kt, kr, CohesionLaw::Sjkr>;
+    return &force_kernel<kn, kd, kt, kr, CohesionLaw::None>;
+  };
+  auto pick_r = [&](auto n, auto d, auto t) -> Kernel {
+    switch (m.rolling) {
+      case RollingLaw::Cdt: return pick_c(n, d, t, std::integral_constant<RollingLaw, RollingLaw::Cdt>{});
+      case RollingLaw::Epsd: return pick_c(n, d, t, std::integral_constant<RollingLaw, RollingLaw::Epsd>{});
+      default: return pick_c(n, d, t, std::integral_constant<RollingLaw, RollingLaw::None>{});
+    }
+  };
+  auto pick_t = [&](auto n, auto d) -> Kernel {
+    if (m.tangential == TangentialLaw::MindlinHistory)
+      return pick_r(n, d, std::integral_constant<TangentialLaw, TangentialLaw::MindlinHistory>{});
+    return pick_r(n, d, std::integral_constant<TangentialLaw, TangentialLaw::None>{});
+  };
+  auto pick_d = [&](auto n) -> Kernel {
+    if (m.damping == DampingLaw::Viscous) return pick_t(n, std::integral_constant<DampingLaw, DampingLaw::Viscous>{});
+    return pick_t(n, std::integral_constant<DampingLaw, DampingLaw::None>{});
+  };
+  if (m.normal == NormalLaw::Jkr) return pick_d(std::integral_constant<NormalLaw, NormalLaw::Jkr>{});
+  return pick_d(std::integral_constant<NormalLaw, NormalLaw::Hertz>{});
+}
+
+void Simulation::compute_forces() {
+  impl_->kernel(*this);
+  // Rigid clumps: total force and torque about the centre of mass.
+  for (auto& c : impl_->clumps) {
+    c.force = {};
+    c.torque = {};
+    for (std::size_t k = 0; k < c.members.size(); ++k) {
+      const std::size_t i = c.members[k];
+      c.force += particles_.force[i];
+      c.torque += cross(c.offsets[k], particles_.force[i]) + particles_.torque[i];
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Velocity Verlet
+
+void Simulation::integrate_first_half() {
+  auto& p = particles_;
+  const double h = 0.5 * dt_;
+  const std::size_t n = p.size();
+#pragma omp parallel for num_threads(config_.threads) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.clump[i] >= 0) continue;
+    p.velocity[i] += p.force[i] * (h / p.mass[i]);
+    p.angular_velocity[i] += p.torque[i] * (h / p.inertia[i]);
+    p.position[i] += p.velocity[i] * dt_;
+  }
+  for (auto& c : impl_->clumps) {
+    c.velocity += c.force * (h / c.mass);
+    c.angular_momentum += c.torque * h;
+    c.centre += c.velocity * dt_;
+    const Vec3 omega = clump_angular_velocity(c, p);
+    const double wn = norm(omega);
+    if (wn > 0)
+      for (auto& r : c.offsets) r = rotate(r, omega * (1.0 / wn), wn * dt_);
+    for (std::size_t k = 0; k < c.members.size(); ++k) p.position[c.members[k]] = c.centre + c.offsets[k];
+    c.angular_velocity = clump_angular_velocity(c, p);
+    for (std::size_t k = 0; k < c.members.size(); ++k) {
+      p.velocity[c.members[k]] = c.velocity + cross(c.angular_velocity, c.offsets[k]);
+      p.angular_velocity[c.members[k]] = c.angular_velocity;
+    }
+  }
+}
+
+void Simulation::integrate_second_half() {
+  auto& p = particles_;
+  const double h = 0.5 * dt_;
+  const std::size_t n = p.size();
+#pragma omp parallel for num_threads(config_.threads) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.clump[i] >= 0) continue;
+    p.velocity[i] += p.force[i] * (h / p.mass[i]);
+    p.angular_velocity[i] += p.torque[i] * (h / p.inertia[i]);
+  }
+  for (auto& c : impl_->clumps) {
+    c.velocity += c.force * (h / c.mass);
+    c.angular_momentum += c.torque * h;
+    c.angular_velocity = clump_angular_velocity(c, p);
+    for (std::size_t k = 0; k < c.members.size(); ++k) {
+      p.velocity[c.members[k]] = c.velocity + cross(c.angular_velocity, c.offsets[k]);
+      p.angular_velocity[c.members[k]] = c.angular_velocity;
+    }
+  }
+}
+
+void Simulation::step() {
+  auto& im = *impl_;
+  if (!im.initialized) initialize();
+  if (step_count_ == 0 && !im.list_valid) {  // forces at t = 0 for the first half kick
+    rebuild_neighbours();
+    compute_forces();
+  }
+  integrate_first_half();
+  time_ += dt_;
+  for (std::size_t iw = 0; iw < walls_.size(); ++iw) {
+    Wall& w = walls_[iw];
+    if (wall_motions_[iw]) {
+      wall_motions_[iw](time_, w);
+    } else {
+      w.origin += w.velocity * dt_;
+      const double wn = norm(w.angular_velocity);
+      if (wn > 0) {
+        const Vec3 k = w.angular_velocity * (1.0 / wn);
+        w.axis = rotate(w.axis, k, wn * dt_);
+        w.reference = rotate(w.reference, k, wn * dt_);
+      }
+    }
+    im.wall_speed_seen = std::max(im.wall_speed_seen, norm(w.velocity));
+  }
+  // Rebuild when a particle has moved more than half the skin since the last build.
+  bool rebuild = !im.list_valid || im.position_at_build.size() != particles_.size();
+  if (!rebuild) {
+    const double limit2 = 0.25 * im.skin * im.skin;
+    const std::size_t n = particles_.size();
+    const Vec3* x = particles_.position.data();
+    const Vec3* x0 = im.position_at_build.data();
+    for (std::size_t i = 0; i < n; ++i)
+      if (norm2(x[i] - x0[i]) > limit2) {
+        rebuild = true;
+        break;
+      }
+  }
+  if (rebuild) rebuild_neighbours();
+  compute_forces();
+  integrate_second_half();
+  ++step_count_;
+  check_stability();
+}
+
+void Simulation::run(std::int64_t steps, const std::vector<Observer*>& observers) {
+  for (std::int64_t s = 0; s < steps; ++s) {
+    step();
+    for (auto* o : observers) o->on_step(*this);
+  }
+  for (auto* o : observers) o->on_finish(*this);
+}
+
+void Simulation::check_stability() {
+  auto& im = *impl_;
+  if (im.max_overlap_fraction > config_.max_overlap_fraction)
+    throw InstabilityError(fmt::format(
+        "unstable at t = {:.6g} s (step {}): an overlap reached {:.1f} % of a radius (limit {:.1f} %). "
+        "The time step {:.3g} s is too large for the contact stiffness and speeds, or the particles "
+        "are too soft for the load: lower the time step (Rayleigh safety factor {:.2f}), slow the walls, "
+        "or raise Young's modulus.",
+        time_, step_count_, 100 * im.max_overlap_fraction, 100 * config_.max_overlap_fraction, dt_,
+        config_.rayleigh_safety));
+  if (config_.stability_check_interval <= 0 || step_count_ % config_.stability_check_interval != 0) return;
+  const auto& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3& x = p.position[i];
+    const Vec3& v = p.velocity[i];
+    if (!std::isfinite(x.x + x.y + x.z + v.x + v.y + v.z))
+      throw InstabilityError(fmt::format(
+          "unstable at t = {:.6g} s (step {}): particle {} has a non-finite position or velocity. "
+          "Lower the time step (now {:.3g} s, Rayleigh {:.3g} s) or check the inputs (zero radius, mass).",
+          time_, step_count_, p.id[i], dt_, rayleigh_dt_));
+  }
+  double mass = 0;
+  for (double m : p.mass) mass += m;
+  const double scale = im.energy_scale + 0.5 * mass * im.wall_speed_seen * im.wall_speed_seen;
+  const double ke = kinetic_energy_J();
+  if (scale > 0 && ke > config_.energy_blowup_factor * scale)
+    throw InstabilityError(fmt::format(
+        "unstable at t = {:.6g} s (step {}): kinetic energy {:.3g} J is {:.0f} times the energy the "
+        "set-up can supply ({:.3g} J). Lower the time step (now {:.3g} s) or check wall motions.",
+        time_, step_count_, ke, ke / scale, scale, dt_));
+}
+
+double Simulation::kinetic_energy_J() const {
+  const auto& p = particles_;
+  double e = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    e += 0.5 * p.mass[i] * norm2(p.velocity[i]) + 0.5 * p.inertia[i] * norm2(p.angular_velocity[i]);
+  return e;
+}
+double Simulation::max_overlap_fraction() const { return impl_->max_overlap_fraction; }
+std::int64_t Simulation::contact_count() const { return impl_->contacts; }
+
+// ---------------------------------------------------------------------------------------------
+// Save / load
+
+namespace {
+constexpr char kMagic[] = "PUMPSIM-DEM-STATE-1";
+
+struct Writer {
+  std::string out;
+  template <class T> void pod(const T& v) { out.append(reinterpret_cast<const char*>(&v), sizeof(T)); }
+  template <class T> void vec(const std::vector<T>& v) {
+    pod<std::uint64_t>(v.size());
+    if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), sizeof(T) * v.size());
+  }
+  void str(const std::string& s) {
+    pod<std::uint64_t>(s.size());
+    out += s;
+  }
+};
+
+struct Reader {
+  const std::string& in;
+  std::string path;
+  std::size_t at = 0;
+  void need(std::size_t n) {
+    if (at + n > in.size())
+      throw InputError(path, 0, 0, fmt::format("truncated DEM state file: needed {} more bytes at offset {}", n, at));
+  }
+  template <class T> T pod() {
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, in.data() + at, sizeof(T));
+    at += sizeof(T);
+    return v;
+  }
+  template <class T> void vec(std::vector<T>& v) {
+    const auto n = pod<std::uint64_t>();
+    if (n > in.size()) throw InputError(path, 0, 0, "corrupt DEM state file: impossible array length");
+    need(n * sizeof(T));
+    v.resize(n);
+    if (n) std::memcpy(v.data(), in.data() + at, n * sizeof(T));
+    at += n * sizeof(T);
+  }
+  std::string str() {
+    const auto n = pod<std::uint64_t>();
+    need(n);
+    std::string s = in.substr(at, n);
+    at += n;
+    return s;
+  }
+};
+
+void write_material(Writer& w, const ElasticMaterial& m) {
+  w.str(m.name);
+  w.pod(m.density_kg_m3);
+  w.pod(m.youngs_modulus_Pa);
+  w.pod(m.poisson_ratio);
+}
+ElasticMaterial read_material(Reader& r) {
+  ElasticMaterial m;
+  m.name = r.str();
+  m.density_kg_m3 = r.pod<double>();
+  m.youngs_modulus_Pa = r.pod<double>();
+  m.poisson_ratio = r.pod<double>();
+  return m;
+}
+}  // namespace
+
+void Simulation::save(const std::string& path) const {
+  Writer w;
+  w.str(kMagic);
+  w.pod(config_);
+  w.pod(model_.normal); w.pod(model_.damping); w.pod(model_.tangential); w.pod(model_.rolling); w.pod(model_.cohesion);
+  w.pod<std::uint64_t>(materials_.phases.size());
+  for (const auto& m : materials_.phases) write_material(w, m);
+  w.pod<std::uint64_t>(materials_.walls.size());
+  for (const auto& m : materials_.walls) write_material(w, m);
+  w.vec(materials_.pair_table);
+  w.vec(materials_.wall_pair_table);
+  const auto& p = particles_;
+  w.vec(p.position); w.vec(p.velocity); w.vec(p.angular_velocity); w.vec(p.force); w.vec(p.torque);
+  w.vec(p.radius); w.vec(p.mass); w.vec(p.inertia); w.vec(p.phase); w.vec(p.id); w.vec(p.clump);
+  w.vec(p.contact_count);
+  w.pod<std::uint64_t>(walls_.size());
+  for (const auto& wall : walls_) {
+    w.str(wall.name);
+    w.pod(wall.shape); w.pod(wall.material); w.pod(wall.origin); w.pod(wall.axis); w.pod(wall.reference);
+    w.pod(wall.radius); w.pod(wall.tube_radius); w.pod(wall.top_radius); w.pod(wall.length);
+    w.pod(wall.sweep_rad); w.pod(wall.inside); w.pod(wall.velocity); w.pod(wall.angular_velocity);
+    w.pod(wall.force); w.pod(wall.torque);
+  }
+  w.pod(time_); w.pod(dt_); w.pod(rayleigh_dt_); w.pod(step_count_); w.pod(builds_);
+  const auto& im = *impl_;
+  w.pod(im.list_valid);
+  w.vec(im.row_start); w.vec(im.neighbours); w.vec(im.shear); w.vec(im.rolling); w.vec(im.position_at_build);
+  w.vec(im.wall_shear); w.vec(im.wall_rolling);
+  w.pod(im.energy_scale); w.pod(im.wall_speed_seen); w.pod(im.initialized);
+  w.pod<std::uint64_t>(im.clumps.size());
+  for (const auto& c : im.clumps) {
+    w.vec(c.members); w.vec(c.offsets);
+    w.pod(c.mass); w.pod(c.centre); w.pod(c.velocity); w.pod(c.angular_momentum); w.pod(c.angular_velocity);
+    w.pod(c.force); w.pod(c.torque);
+  }
+  write_file_atomic(path, w.out);
+}
+
+Simulation Simulation::load(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(path, 0, 0, "cannot open DEM state file");
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  const std::string data = buffer.str();
+  Reader r{data, path};
+  if (r.str() != kMagic) throw InputError(path, 0, 0, fmt::format("not a DEM state file (expected header {})", kMagic));
+  const auto config = r.pod<SimulationConfig>();
+  ContactModel model;
+  model.normal = r.pod<NormalLaw>(); model.damping = r.pod<DampingLaw>(); model.tangential = r.pod<TangentialLaw>();
+  model.rolling = r.pod<RollingLaw>(); model.cohesion = r.pod<CohesionLaw>();
+  MaterialSet mats;
+  const auto nph = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < nph; ++k) mats.phases.push_back(read_material(r));
+  const auto nwm = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < nwm; ++k) mats.walls.push_back(read_material(r));
+  r.vec(mats.pair_table);
+  r.vec(mats.wall_pair_table);
+  Simulation sim(std::move(mats), model, config);
+  auto& p = sim.particles_;
+  r.vec(p.position); r.vec(p.velocity); r.vec(p.angular_velocity); r.vec(p.force); r.vec(p.torque);
+  r.vec(p.radius); r.vec(p.mass); r.vec(p.inertia); r.vec(p.phase); r.vec(p.id); r.vec(p.clump);
+  r.vec(p.contact_count);
+  const auto nw = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < nw; ++k) {
+    Wall wall;
+    wall.name = r.str();
+    wall.shape = r.pod<WallShape>(); wall.material = r.pod<int>(); wall.origin = r.pod<Vec3>();
+    wall.axis = r.pod<Vec3>(); wall.reference = r.pod<Vec3>(); wall.radius = r.pod<double>();
+    wall.tube_radius = r.pod<double>(); wall.top_radius = r.pod<double>(); wall.length = r.pod<double>();
+    wall.sweep_rad = r.pod<double>(); wall.inside = r.pod<bool>(); wall.velocity = r.pod<Vec3>();
+    wall.angular_velocity = r.pod<Vec3>(); wall.force = r.pod<Vec3>(); wall.torque = r.pod<Vec3>();
+    sim.walls_.push_back(wall);
+    sim.wall_motions_.push_back(nullptr);
+  }
+  sim.time_ = r.pod<double>(); sim.dt_ = r.pod<double>(); sim.rayleigh_dt_ = r.pod<double>();
+  sim.step_count_ = r.pod<std::int64_t>(); sim.builds_ = r.pod<std::int64_t>();
+  auto& im = *sim.impl_;
+  const bool list_valid = r.pod<bool>();
+  r.vec(im.row_start); r.vec(im.neighbours); r.vec(im.shear); r.vec(im.rolling); r.vec(im.position_at_build);
+  r.vec(im.wall_shear); r.vec(im.wall_rolling);
+  const double energy_scale = r.pod<double>(), wall_speed = r.pod<double>();
+  const bool initialized = r.pod<bool>();
+  const auto nc = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < nc; ++k) {
+    Clump c;
+    r.vec(c.members); r.vec(c.offsets);
+    c.mass = r.pod<double>(); c.centre = r.pod<Vec3>(); c.velocity = r.pod<Vec3>();
+    c.angular_momentum = r.pod<Vec3>(); c.angular_velocity = r.pod<Vec3>(); c.force = r.pod<Vec3>();
+    c.torque = r.pod<Vec3>();
+    im.clumps.push_back(std::move(c));
+  }
+  if (r.at != data.size()) throw InputError(path, 0, 0, "DEM state file has trailing bytes (corrupt?)");
+  if (initialized) {
+    // Mix and select the kernel again; keep the saved time step, list and energy scale.
+    const double dt = sim.dt_;
+    sim.initialize();
+    sim.dt_ = dt;
+    im.list_valid = list_valid;
+    im.energy_scale = energy_scale;
+  }
+  im.wall_speed_seen = wall_speed;
+  return sim;
+}
+
+}  // namespace pumpsim::dem

@@ -1,0 +1,88 @@
+// The paper's mesocalibration tests (section 2.3) in the DEM give their inputs back.
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "models/dem/cases/calibration.hpp"
+
+using namespace pumpsim::dem;
+
+namespace {
+// All with the paper's glass sphere (12 mm) on its stainless-steel plate. The tilt tests' CDT
+// torque flips sign at rest, which lets the sphere creep at about mu_r g dt / 0.4; with the
+// paper's stiff glass (dt = 4.7e-6 s) that creep stays far below the detection threshold.
+CalibrationInput paper(CalibrationTest test) {
+  CalibrationInput in;
+  in.test = test;
+  return in;
+}
+
+std::string run_command(const std::string& args) {
+  const std::string cmd = std::string(PUMPSIM_BINARY) + " " + args + " 2>/dev/null";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
+  std::string out;
+  char buf[4096];
+  while (pipe && fgets(buf, sizeof buf, pipe.get())) out += buf;
+  return out;
+}
+}  // namespace
+
+TEST_CASE("Calibration eq. 1: free fall and rebound give back e = sqrt(h/H) (paper's glass on steel)", "[dem][calibration]") {
+  for (double e : {0.3, 0.6, 0.9}) {
+    CalibrationInput in;  // the paper's glass and steel, 12 mm, H = 100 mm
+    in.restitution = e;
+    const auto r = run_calibration(in);
+    INFO("e = " << e << ", measured " << r.measured);
+    CHECK(r.measured == Approx(e).epsilon(0.02));
+  }
+}
+
+TEST_CASE("Calibration eq. 2: a sphere on a slowly tilting plate rolls at tan(theta) = mu_r", "[dem][calibration]") {
+  for (double mu_r : {0.05, 0.083}) {
+    auto in = paper(CalibrationTest::Roll);
+    in.rolling_friction = mu_r;
+    const auto r = run_calibration(in);
+    INFO("mu_r = " << mu_r << ", measured " << r.measured);
+    CHECK(r.measured == Approx(mu_r).epsilon(0.02));
+  }
+}
+
+TEST_CASE("Calibration eq. 3: a bonded triplet on a slowly tilting plate slides at tan(theta) = mu_s", "[dem][calibration]") {
+  auto in = paper(CalibrationTest::Slide);
+  in.static_friction = 0.178;
+  const auto r = run_calibration(in);
+  CHECK(r.measured == Approx(0.178).epsilon(0.02));
+}
+
+TEST_CASE("Calibration: the cohesive rolling test gives back the surface energy", "[dem][calibration]") {
+  auto in = paper(CalibrationTest::Cohesion);
+  in.surface_energy_J_m2 = 0.374;
+  const auto r = run_calibration(in);
+  CHECK(r.measured == Approx(0.374).epsilon(0.02));
+}
+
+TEST_CASE("CLI: pumpsim dem calibrate --json prints test, input and measured", "[dem][cli]") {
+  const auto j = nlohmann::json::parse(run_command("dem calibrate --test drop --restitution 0.5 --json"));
+  CHECK(j.at("test") == "drop");
+  CHECK(j.at("input").get<double>() == Approx(0.5));
+  CHECK(j.at("measured").get<double>() == Approx(0.5).epsilon(0.02));
+}
+
+TEST_CASE("CLI: pumpsim dem impact --json prints the contact figures", "[dem][cli]") {
+  const auto j = nlohmann::json::parse(run_command(
+      "dem impact --radius-m 0.005 --density-kg-m3 2500 --youngs-modulus-pa 5e7 --poisson 0.25 "
+      "--velocity-m-s 1 --restitution 0.5 --json"));
+  for (const char* key : {"contact_duration_s", "max_overlap_m", "max_force_N", "rebound_velocity_m_s", "restitution"})
+    CHECK(j.contains(key));
+  CHECK(j.at("restitution").get<double>() == Approx(0.5).epsilon(0.02));
+  CHECK(j.at("rebound_velocity_m_s").get<double>() == Approx(0.5).epsilon(0.02));
+}
+
+TEST_CASE("CLI: bad dem input exits 2 and names the flag", "[dem][cli]") {
+  const std::string cmd = std::string(PUMPSIM_BINARY) + " dem impact --restitution 1.5 > /dev/null 2>&1";
+  CHECK(WEXITSTATUS(std::system(cmd.c_str())) == 2);
+  const std::string cmd2 = std::string(PUMPSIM_BINARY) + " dem calibrate --test jump > /dev/null 2>&1";
+  CHECK(WEXITSTATUS(std::system(cmd2.c_str())) == 2);
+}

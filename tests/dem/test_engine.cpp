@@ -1,0 +1,197 @@
+// Engine: walls' geometry, registry checks, time step, determinism, save/load, instability,
+// wall force records.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <random>
+
+#include "models/dem/contact/registry.hpp"
+#include "models/dem/engine/simulation.hpp"
+#include "models/dem/io/progress.hpp"
+#include "models/dem/io/time_series.hpp"
+#include "models/dem/io/vtk.hpp"
+#include "src/core/units.hpp"
+
+using namespace pumpsim::dem;
+using pumpsim::units::pi;
+
+namespace {
+MaterialSet bed_materials() {
+  MaterialSet m;
+  m.phases = {{"glass", 2500, 5e7, 0.25}, {"mortar", 2200, 2e7, 0.3}};
+  m.walls = {{"steel", 7750, 2e11, 0.3}};
+  InteractionCoefficients c{0.3, 0.18, 0.08, 0, 5e4};
+  m.set_pair(0, 0, c);
+  m.set_pair(0, 1, c);
+  m.set_pair(1, 1, c);
+  m.set_wall_pair(0, 0, c);
+  m.set_wall_pair(1, 0, c);
+  return m;
+}
+
+Simulation small_bed(int threads, int n = 400) {
+  SimulationConfig cfg;
+  cfg.threads = threads;
+  cfg.time_step_s = 2e-5;
+  ContactModel model;
+  model.rolling = RollingLaw::Cdt;
+  model.cohesion = CohesionLaw::Sjkr;
+  Simulation sim(bed_materials(), model, cfg);
+  sim.add_wall(make_plane("floor", 0, {0, 0, 0}, {0, 0, 1}));
+  sim.add_wall(make_cylinder("tube", 0, {0, 0, 0}, {0, 0, 1}, 0.03, 0.0));
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int placed = 0;
+  for (int k = 0; placed < n; ++k)
+    for (int i = -3; i <= 3 && placed < n; ++i)
+      for (int j = -3; j <= 3 && placed < n; ++j) {
+        if (i * i + j * j > 9) continue;
+        const double rr = 0.0035 + 0.0005 * u(rng);
+        sim.add_particle({i * 0.0082 + 1e-4 * u(rng), j * 0.0082 + 1e-4 * u(rng), 0.005 + k * 0.0082}, {}, rr,
+                         placed % 2);
+        ++placed;
+      }
+  sim.initialize();
+  return sim;
+}
+
+bool same_state(const Simulation& a, const Simulation& b) {
+  const auto& pa = a.particles();
+  const auto& pb = b.particles();
+  return pa.size() == pb.size() &&
+         std::memcmp(pa.position.data(), pb.position.data(), pa.size() * sizeof(Vec3)) == 0 &&
+         std::memcmp(pa.velocity.data(), pb.velocity.data(), pa.size() * sizeof(Vec3)) == 0 &&
+         std::memcmp(pa.angular_velocity.data(), pb.angular_velocity.data(), pa.size() * sizeof(Vec3)) == 0;
+}
+}  // namespace
+
+TEST_CASE("Walls: closest points of plane, disc, cylinder, torus segment and cone", "[dem][walls]") {
+  const double r = 0.004;
+  auto plane = make_plane("p", 0, {0, 0, 1}, {0, 0, 1});
+  auto g = wall_contact_geometry(plane, {0.3, -2, 1.003}, r);
+  CHECK(g.candidate);
+  CHECK(g.overlap == Approx(0.001));
+  CHECK(g.normal.z == Approx(1));
+  auto disc = make_disc("d", 0, {0, 0, 0}, {1, 0, 0}, 0.05);
+  CHECK(wall_contact_geometry(disc, {0.002, 0.01, 0}, r).overlap == Approx(0.002));
+  CHECK_FALSE(wall_contact_geometry(disc, {0.002, 0.06, 0}, r).candidate);
+  // Horizontal pipe along x, radius 50 mm: a sphere 47 mm off the axis overlaps by 1 mm.
+  auto pipe = make_cylinder("c", 0, {0, 0, 0}, {1, 0, 0}, 0.05, 3.2);
+  g = wall_contact_geometry(pipe, {1.0, 0, -0.047}, r);
+  CHECK(g.overlap == Approx(0.001));
+  CHECK(g.normal.z == Approx(1));
+  CHECK_FALSE(wall_contact_geometry(pipe, {3.3, 0, -0.047}, r).candidate);
+  // Bend: centre (3.2, 0, 0.35), in the x-z plane, from direction -z sweeping 90 deg towards +x.
+  auto bend = make_torus("t", 0, {3.2, 0, 0.35}, {0, -1, 0}, {0, 0, -1}, 0.35, 0.05, pi / 2);
+  const double a = pi / 4;  // half-way round the bend, 47 mm outward from the tube centre line
+  const Vec3 centre_line{3.2 + 0.35 * std::sin(a), 0, 0.35 - 0.35 * std::cos(a)};
+  const Vec3 outward{std::sin(a), 0, -std::cos(a)};
+  g = wall_contact_geometry(bend, centre_line + outward * 0.047, r);
+  REQUIRE(g.candidate);
+  CHECK(g.overlap == Approx(0.001));
+  CHECK(dot(g.normal, outward) == Approx(-1));
+  CHECK_FALSE(wall_contact_geometry(bend, {3.2 - 0.1, 0, 0.0}, r).candidate);  // before the bend
+  // Slump cone: bottom radius 100 mm, top 50 mm, height 300 mm; a sphere near the wall at mid height.
+  auto cone = make_cone("k", 0, {0, 0, 0}, {0, 0, 1}, 0.1, 0.05, 0.3);
+  const double slope = std::atan2(0.05, 0.3);  // generatrix leans inwards by this angle
+  const double wall_r = 0.075;                 // radius at z = 0.15
+  const Vec3 inward{-std::cos(slope), 0, -std::sin(slope)};
+  g = wall_contact_geometry(cone, Vec3{wall_r, 0, 0.15} + inward * 0.003, r);
+  CHECK(g.overlap == Approx(0.001));
+  CHECK(dot(g.normal, inward) == Approx(1));
+}
+
+TEST_CASE("Contact registry: unknown keywords and jkr with sjkr are refused, naming the laws", "[dem]") {
+  CHECK_NOTHROW(make_contact_model("hertz", "viscous", "mindlin", "cdt", "sjkr"));
+  CHECK_NOTHROW(make_contact_model("jkr", "viscous", "mindlin", "epsd", "none"));
+  CHECK_THROWS_WITH(make_contact_model("hertz", "viscous", "mindlin", "ctd", "none"),
+                    Catch::Contains("unknown rolling law 'ctd'") && Catch::Contains("cdt"));
+  CHECK_THROWS_WITH(make_contact_model("jkr", "viscous", "mindlin", "cdt", "sjkr"),
+                    Catch::Contains("'jkr'") && Catch::Contains("'sjkr'"));
+}
+
+TEST_CASE("Rayleigh time step: pi R sqrt(rho/G) / (0.1631 nu + 0.8766)", "[dem]") {
+  const ElasticMaterial glass{"glass", 2500, 5e7, 0.25};
+  // G = 5e7 / 2.5 = 2e7 Pa: pi * 0.004 * sqrt(1.25e-4) / 0.917375 = 1.53150e-4 s.
+  CHECK(rayleigh_time_step(0.004, glass) == Approx(1.53150e-4).epsilon(1e-4));
+  MaterialSet m = bed_materials();
+  Simulation sim(m, ContactModel{}, SimulationConfig{});
+  sim.add_particle({0, 0, 0.01}, {}, 0.004, 0);
+  sim.initialize();
+  CHECK(sim.rayleigh_time_step_s() == Approx(1.53150e-4).epsilon(1e-4));
+  CHECK(sim.time_step_s() == Approx(0.2 * 1.53150e-4).epsilon(1e-4));
+}
+
+TEST_CASE("Engine: the same input and thread count give bit-identical results (1 and 2 threads)", "[dem]") {
+  for (int threads : {1, 2}) {
+    Simulation a = small_bed(threads), b = small_bed(threads);
+    a.run(1500);
+    b.run(1500);
+    INFO("threads = " << threads);
+    CHECK(same_state(a, b));
+    CHECK(a.contact_count() > 0);
+  }
+  // 1 and 2 threads agree to round-off (the sums are ordered differently).
+  Simulation one = small_bed(1), two = small_bed(2);
+  one.run(300);
+  two.run(300);
+  double worst = 0;
+  for (std::size_t i = 0; i < one.particles().size(); ++i)
+    worst = std::max(worst, norm(one.particles().position[i] - two.particles().position[i]));
+  CHECK(worst < 1e-9);
+}
+
+TEST_CASE("Engine: a saved and loaded state continues bit-identically", "[dem]") {
+  Simulation straight = small_bed(2);
+  straight.run(1200);
+  Simulation first = small_bed(2);
+  first.run(600);
+  const std::string path = "build-dem-test-state.bin";
+  first.save(path);
+  Simulation resumed = Simulation::load(path);
+  std::remove(path.c_str());
+  resumed.run(600);
+  CHECK(resumed.step_count() == straight.step_count());
+  CHECK(same_state(resumed, straight));
+}
+
+TEST_CASE("Engine: a settled bed's weight is carried by the floor (wall force record)", "[dem]") {
+  Simulation sim = small_bed(1, 150);
+  sim.run(30000);
+  double weight = 0;
+  for (double m : sim.particles().mass) weight += m * 9.81;
+  const auto& floor = sim.walls()[0];
+  const auto& tube = sim.walls()[1];
+  // The floor and the tube's friction together carry the weight (Janssen); the tube takes a part.
+  CHECK(-(floor.force.z + tube.force.z) == Approx(weight).epsilon(0.01));
+  CHECK(-floor.force.z > 0.5 * weight);
+  CHECK(sim.kinetic_energy_J() < 1e-4 * weight * 0.02);  // at rest: far below m g h
+}
+
+TEST_CASE("Engine: an unstable run stops with a message saying what to change", "[dem]") {
+  MaterialSet m = bed_materials();
+  SimulationConfig cfg;
+  cfg.time_step_s = 5e-3;  // 30 x the Rayleigh step: 1 mm per step at 0.2 m/s
+  Simulation sim(m, ContactModel{}, cfg);
+  sim.add_wall(make_plane("floor", 0, {0, 0, 0}, {0, 0, 1}));
+  sim.add_particle({0, 0, 0.0041}, {0, 0, -0.2}, 0.004, 0);
+  sim.initialize();
+  CHECK_THROWS_WITH(sim.run(1000), Catch::Contains("unstable") && Catch::Contains("lower the time step"));
+}
+
+TEST_CASE("Output: VTK snapshot, time series CSV and progress text", "[dem]") {
+  Simulation sim = small_bed(1, 20);
+  sim.run(10);
+  const std::string vtk = vtk_snapshot(sim.particles(), sim.time_s());
+  CHECK(vtk.rfind("# vtk DataFile Version 3.0", 0) == 0);
+  CHECK(vtk.find("POINTS 20 double") != std::string::npos);
+  for (const char* field : {"velocity_m_s", "radius_m", "phase", "contact_count"})
+    CHECK(vtk.find(field) != std::string::npos);
+  TimeSeriesObserver ts("", 5);
+  ts.add_column("kinetic_energy_J", [](const Simulation& s) { return s.kinetic_energy_J(); });
+  sim.run(20, {&ts});
+  CHECK(ts.rows().size() == 4);
+  CHECK(ts.csv().rfind("time_s,kinetic_energy_J\n", 0) == 0);
+  CHECK(progress_text(0.42, 0.084, 3.1e6, 12) == "42% t=0.0840 s  3.10e+06 particle-steps/s  12 s left");
+}
