@@ -1,0 +1,54 @@
+// Generating the concrete plug: a dense random packing of CAP and MP spheres inside a straight
+// length of pipe, without overlaps beyond a small tolerance, reproducible from a seed.
+//
+// Method (collective rearrangement, in the spirit of Jodrey & Tory 1985 and Bezrukov et al.
+// 2002): centres are drawn uniformly in the pipe at full size, then in each sweep every
+// overlapping pair is pushed apart along its line of centres (Gauss-Seidel, over-relaxed, each
+// partner moving in inverse proportion to its volume) and every sphere is put back inside the
+// pipe, until the largest overlap is below the tolerance. Optionally the radii start smaller
+// (`initial_scale` < 1) and grow in steps of 1 %; measured slower for these plugs, so off by
+// default. Deterministic for a seed (own uniform from mt19937_64, no library distribution).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "models/dem/engine/vec3.hpp"
+#include "models/dem/mix/particles.hpp"
+
+namespace pumpsim::dem {
+
+struct PlugSpec {
+  // The pipe segment in its own frame: axis +x from x = 0 to x = length_m, centred on y = z = 0.
+  double pipe_radius_m = 0.05;
+  double length_m = 0.935;
+  std::vector<ParticleClass> classes;  // sizes and phases
+  std::vector<long> counts;            // per class
+  std::uint64_t seed = 1;
+  double overlap_tolerance = 0.005;  // largest overlap / smaller radius accepted at the end
+  double initial_scale = 1.0;        // radii at the first stage, relative to full size
+  int max_sweeps = 4000;             // total relaxation sweeps before giving up
+};
+
+struct PlugParticle {
+  Vec3 position;  // m, pipe frame
+  double radius_m = 0;
+  int class_index = 0;  // into PlugSpec::classes
+  ParticleKind kind = ParticleKind::CAP;
+};
+
+struct Plug {
+  std::vector<PlugParticle> particles;
+  double max_overlap_fraction = 0;  // largest overlap / smaller radius, at the end
+  double max_wall_penetration_m = 0;  // largest (centre radius + r - pipe radius), <= 0 inside
+  double solid_fraction = 0;        // particle volume / segment volume
+  int sweeps = 0;
+};
+
+// Throws InfeasibleError when the packing cannot reach the tolerance within max_sweeps (the
+// solid fraction asked for is too high for this method), naming what was reached.
+Plug generate_plug(const PlugSpec& spec);
+
+// Largest overlap / smaller radius over all pairs (cell list; for checks and tests).
+double max_pair_overlap_fraction(const std::vector<PlugParticle>& particles);
+
+}  // namespace pumpsim::dem
