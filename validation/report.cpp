@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 
+#include "models/analytical/circuit_terms.hpp"
 #include "models/analytical/kaplan_eq13.hpp"
 #include "models/analytical/kaplan_model.hpp"
 #include "src/core/errors.hpp"
@@ -155,6 +156,15 @@ ValidationReport build_validation_report(const std::string& data_file, std::vect
   report.rows = std::move(rows);
   if (report.rows.empty()) throw InputError(data_file, 0, 0, "the measurement table has no rows");
 
+  std::vector<std::string> undensed;
+  for (const auto& row : report.rows)
+    if (row.section == MeasuredSection::Vertical && !row.density_kg_m3) undensed.push_back(row.test_id);
+  if (!undensed.empty())
+    report.notes.push_back(fmt::format(
+        "{} vertical row(s) have no density_kg_m3 (first: {}); their lift rho g h uses each model's "
+        "default (the analytical models: an assumed {} kg/m3)", undensed.size(), undensed.front(),
+        circuit_terms::kAssumedDensity_kg_m3));
+
   // References first: they are checked against the data before any model runs.
   std::map<std::string, size_t> column_of;
   std::vector<Diagnostic> errors;
@@ -233,6 +243,7 @@ std::string report_markdown(const ValidationReport& report) {
   for (const auto& m : report.models) md += fmt::format("- Model `{}`: {}.\n", m.name, m.description);
   for (const auto& r : report.references) md += fmt::format("- Reference `{}`: {}.\n", r.name, r.description);
 
+  for (const auto& note : report.notes) md += fmt::format("- Note: {}.\n", note);
   md += "\n## Errors against the measured losses\n\n"
         "MAPE: mean |predicted - measured| / measured; bias: the signed mean of the same; RMSE in MPa/m; "
         "largest: the largest |relative error| and its row.\n\n"
@@ -344,6 +355,7 @@ nlohmann::json report_json(const ValidationReport& report) {
   j["data_file"] = report.data_file;
   j["references_file"] = report.references_file;
   j["n_rows"] = report.rows.size();
+  j["notes"] = report.notes;
   j["models"] = nlohmann::json::object();
   for (const auto& c : report.models) j["models"][c.name] = summary(c);
   j["references"] = nlohmann::json::object();

@@ -33,6 +33,7 @@ struct ValidationReport {
   std::vector<MeasuredCase> rows;
   std::vector<PredictionColumn> models, references;
   std::optional<Table7Reconciliation> table7;  // when the references hold Table 7's rows
+  std::vector<std::string> notes;  // about the data (e.g. rising rows without a density)
 };
 
 // Runs every model on every row and matches each reference to its row (by test id, and the flow

@@ -47,6 +47,8 @@ StraightLoss JgjModel::straight_loss(const Concrete& concrete, double diameter_m
   StraightLoss out;
   out.velocity_m_s = velocity;
   out.loss_Pa_per_m = jgj::loss_Pa_per_m(*concrete.slump_m, velocity, radius, valve_switch_ratio_, alpha2_);
+  if (concrete.layer_thickness_m || concrete.filling_coefficient)
+    out.notes.push_back("jgj does not use the layer thickness e or the filling coefficient k given for this case");
   return out;
 }
 

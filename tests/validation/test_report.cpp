@@ -115,3 +115,18 @@ TEST_CASE("Report: a row a model cannot predict is named by file and line", "[va
     CHECK_THAT(e.what(), Contains("needs the slump"));
   }
 }
+
+TEST_CASE("Report: vertical rows without a density are noted and lift the assumed density", "[validation]") {
+  auto rows = load_measurements(data_path("pumping_test.csv"));
+  rows.resize(1);  // A1-15
+  rows[0].section = MeasuredSection::Vertical;
+  const auto kaplan = KaplanModel::make({});
+  const ValidationReport report = build_validation_report("data.csv", rows, "", {}, {kaplan.get()});
+  REQUIRE(report.notes.size() == 1);
+  CHECK_THAT(report.notes[0], Contains("assumed 2400 kg/m3"));
+  CHECK_THAT(report_markdown(report), Contains("1 vertical row(s) have no density_kg_m3 (first: A1-15)"));
+  // one metre rising one metre: friction of a metre plus 2400 x 9.81 x 1 = 23544 Pa
+  const double friction = kaplan->predict(load_measurements(data_path("pumping_test.csv"))[0].to_case())
+                              .sections.front().pressure_loss_Pa_per_m;
+  CHECK(report.models[0].predicted_Pa_per_m[0].value() == Approx(friction + 23544.0).epsilon(1e-9));
+}
