@@ -1,6 +1,7 @@
 #include "validation/report.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -78,7 +79,9 @@ Table7Reconciliation reconcile_table7(const ValidationReport& report) {
       if (!ref.predicted_Pa_per_m[i]) continue;
       matched.push_back(rows[i]);
       calculated.push_back(*ref.predicted_Pa_per_m[i]);
-      eq13.push_back(kaplan_si->predict(rows[i].to_case()).sections.front().pressure_loss_Pa_per_m);
+      const SectionResult eq13_row = kaplan_si->predict(rows[i].to_case()).sections.front();
+      eq13.push_back(eq13_row.pressure_loss_Pa_per_m);
+      if (eq13_row.regime == "sheared") ++t.eq13_sheared_rows;
       measured_eq13.push_back(rows[i].measured_Pa_per_m);
       const double r = units::pa_to_mpa(*ref.predicted_Pa_per_m[i]) / rows[i].rheology.mu_ll_Pas;
       const double flow_m3h = std::round(units::m3s_to_m3h(rows[i].flow_m3_s) * 1000) / 1000;
@@ -89,7 +92,6 @@ Table7Reconciliation reconcile_table7(const ValidationReport& report) {
           rows[i].rheology.tau0_Pa, rows[i].rheology.mu_Pas, rows[i].mean_velocity_m_s(), R);
       if (*ref.predicted_Pa_per_m[i] > ceiling) ++t.calculated_above_ceiling;
       if (rows[i].measured_Pa_per_m > ceiling) ++t.measured_above_ceiling;
-      if (kaplan_si->predict(rows[i].to_case()).sections.front().regime == "sheared") ++t.eq13_sheared_rows;
     }
     for (const auto& [flow, range] : ratio) t.per_flow_ratio_range.push_back({flow, range});
     if (matched.empty()) continue;

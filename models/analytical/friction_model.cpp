@@ -1,5 +1,6 @@
 #include "models/analytical/friction_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 

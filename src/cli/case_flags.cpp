@@ -1,11 +1,14 @@
 #include "src/cli/case_flags.hpp"
 
+#include <filesystem>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
 #include "src/io/tables.hpp"
+
+#include <unistd.h>
 
 namespace pumpsim::cli {
 
@@ -163,9 +166,6 @@ std::string describe(const CaseInputs& in, const Case& c) {
 }
 
 }  // namespace pumpsim::cli
-
-#include <filesystem>
-#include <unistd.h>
 
 namespace pumpsim::cli {
 
