@@ -1,5 +1,6 @@
 // pumpsim validate: every model on every measured row, side by side with the measured values and
 // the paper's reference predictions; writes report.md/csv/json and plots.
+#include <algorithm>
 #include <cstdio>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -66,12 +67,15 @@ int cmd_validate(const Args& args) {
   report.command = command;
 
   const auto written = write_validation_report(report, out);
-  fmt::print("{:<26} {:>4} {:>9} {:>9} {:>11} {:>10}\n", "predictor", "n", "MAPE %", "bias %",
+  size_t width = 9;
+  for (const auto* group : {&report.models, &report.references})
+    for (const auto& c : *group) width = std::max(width, c.name.size() + (c.reference ? 8 : 0));
+  fmt::print("{:<{}} {:>4} {:>9} {:>9} {:>11} {:>10}\n", "predictor", width, "n", "MAPE %", "bias %",
              "RMSE MPa/m", "largest %");
   for (const auto* group : {&report.models, &report.references})
     for (const auto& c : *group)
-      fmt::print("{:<26} {:>4} {:>9.2f} {:>+9.2f} {:>11.4f} {:>10.1f}\n",
-                 c.reference ? c.name + " (paper)" : c.name, c.metrics.n, c.metrics.mape_percent,
+      fmt::print("{:<{}} {:>4} {:>9.2f} {:>+9.2f} {:>11.4f} {:>10.1f}\n",
+                 c.reference ? c.name + " (paper)" : c.name, width, c.metrics.n, c.metrics.mape_percent,
                  c.metrics.bias_percent, c.metrics.rmse * 1e-6, c.metrics.max_abs_percent);
   if (report.table7 && report.table7->fitted_layer_thickness_m)
     fmt::print("Table 7: the calculated row is the plug form of eq. (13) with e = {:.3f} mm\n",
