@@ -182,3 +182,27 @@ TEST_CASE("CLI help: every command of this area shows a worked example", "[cli]"
     CHECK_THAT(r.out, Contains(std::string("pumpsim ") + command + " --"));
   }
 }
+
+TEST_CASE("CLI sweep and predict: a failing point or a bad circuit file writes nothing", "[cli]") {
+  const fs::path out = scratch("sweep-bad");
+  // jgj refuses slumps of 300 mm and more: the sweep stops before printing or writing anything.
+  const Run r = pumpsim("sweep --mix B1 --vary slump-mm --from 200 --to 320 --steps 4 --models jgj --out " +
+                        out.string());
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.out, Contains("outside the formula's range"));
+  CHECK_THAT(r.out, !Contains("MPa/m"));
+  CHECK_FALSE(fs::exists(out));
+
+  const fs::path circuit = scratch("circuit.csv");
+  {
+    std::ofstream f(circuit);
+    f << "section_id,kind,length_m,bend_angle_deg,bend_radius_m,rise_m,diameter_mm,label,source\n"
+         "1,straight,10,,,0,100,run,test\n"
+         "2,bend,5,90,0.35,0,100,elbow,test\n";  // arc of 90 deg at 0.35 m is 0.5498 m, not 5 m
+  }
+  const Run p = pumpsim("predict --mix B1 --flow-m3h 15 --circuit " + circuit.string());
+  CHECK(p.exit_code == 3);
+  CHECK_THAT(p.out, Contains(circuit.string() + ":3:"));
+  CHECK_THAT(p.out, Contains("centreline arc"));
+  fs::remove(circuit);
+}
