@@ -108,7 +108,8 @@ int cmd_sweep(const Args& args) {
     PlotSpec spec;
     spec.title = fmt::format("Loss per metre of straight pipe against {} ({})", flag.name,
                              base.mix_id.empty() ? std::string("rheology from flags") : "mix " + base.mix_id);
-    spec.x_label = flag.name + (flag.unit.empty() ? "" : " (" + flag.unit + ")");
+    spec.x_label = flag.name;  // the flag's name carries its unit
+    spec.key_position = "outside right top";
     spec.y_label = "loss per metre (MPa/m)";
     spec.y_min = 0.0;
     const int points[] = {7, 5, 9, 11, 13, 15};
