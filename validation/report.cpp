@@ -13,6 +13,7 @@
 #include "models/analytical/kaplan_model.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
+#include "src/io/csv.hpp"
 #include "src/io/output.hpp"
 #include "src/io/plot.hpp"
 #include "validation/evaluate.hpp"
@@ -135,6 +136,24 @@ std::string safe_file_name(const std::string& text) {
   return out;
 }
 
+// Where a reference row sits in its file (ReferencePrediction keeps no line): line and the column
+// of `field`, or {0, 0} when the file cannot be read again.
+std::pair<int, int> locate_reference(const std::string& file, const ReferencePrediction& ref,
+                                     const std::string& field) {
+  try {
+    const CsvTable t = read_csv(file);
+    const int id = t.index("test_id"), name = t.index("reference"), column = t.index(field);
+    if (id < 0 || name < 0) return {0, 0};
+    for (const auto& row : t.rows) {
+      if (static_cast<int>(row.fields.size()) <= std::max({id, name, column})) continue;
+      if (row.fields[id].text == ref.test_id && row.fields[name].text == ref.reference)
+        return {row.line, column >= 0 ? row.fields[column].column : 0};
+    }
+  } catch (const std::exception&) {
+  }
+  return {0, 0};
+}
+
 std::vector<const PredictionColumn*> all_columns(const ValidationReport& report) {
   std::vector<const PredictionColumn*> out;
   for (const auto& c : report.models) out.push_back(&c);
@@ -186,14 +205,16 @@ ValidationReport build_validation_report(const std::string& data_file, std::vect
       if (!match || report.rows[i].section == MeasuredSection::Horizontal) match = i;
     }
     if (!match) {
-      errors.push_back({references_file, 0, 0,
+      const auto [line, col] = locate_reference(references_file, ref, "test_id");
+      errors.push_back({references_file, line, col,
                         fmt::format("reference '{}' for test_id '{}' matches no row of {}",
                                     ref.reference, ref.test_id, data_file)});
       continue;
     }
     const auto& row = report.rows[*match];
     if (std::abs(row.flow_m3_s - ref.flow_m3_s) > 1e-9 * row.flow_m3_s) {
-      errors.push_back({references_file, 0, 0,
+      const auto [line, col] = locate_reference(references_file, ref, "flow_m3h");
+      errors.push_back({references_file, line, col,
                         fmt::format("reference '{}' for test_id '{}' is at {} m3/h but the measured row "
                                     "({}:{}) is at {} m3/h", ref.reference, ref.test_id,
                                     units::m3s_to_m3h(ref.flow_m3_s), row.file, row.line,

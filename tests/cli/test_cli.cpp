@@ -206,3 +206,22 @@ TEST_CASE("CLI sweep and predict: a failing point or a bad circuit file writes n
   CHECK_THAT(p.out, Contains("centreline arc"));
   fs::remove(circuit);
 }
+
+TEST_CASE("CLI validate: a reference at another flow than its row is located and refused", "[cli]") {
+  const fs::path refs = scratch("refs.csv");
+  const fs::path out = scratch("refs-out");
+  {
+    std::ifstream in("data/reference_predictions.csv");
+    std::ofstream f(refs);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("B1-20,B1,20,paper_dem", 0) == 0) line.replace(0, 21, "B1-20,B1,25,paper_dem");
+      f << line << "\n";
+    }
+  }
+  const Run r = pumpsim("validate --references " + refs.string() + " --out " + out.string());
+  CHECK(r.exit_code == 3);
+  CHECK_THAT(r.out, Contains(refs.string() + ":26:10: error: reference 'paper_dem' for test_id 'B1-20' is at 25 m3/h"));
+  CHECK_FALSE(fs::exists(out));
+  fs::remove(refs);
+}
