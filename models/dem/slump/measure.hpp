@@ -1,0 +1,57 @@
+// Measuring a slump test from particle positions, as GB/T 50080-2016 measures the concrete:
+//  - slump: the drop of the top of the concrete (the standard: cone height minus the highest point
+//    of the slumped concrete). The "top" is made robust to a single particle perched on the
+//    heap: the plan around the axis is cut into square columns one largest-particle diameter
+//    wide; each column's top is its highest particle top (z + r); the top of the concrete is the
+//    median of the tops of the columns whose centres lie within `axis_radius` of the axis.
+//  - slump-flow: the mean of the largest spread diameter and the diameter perpendicular to it
+//    (the standard's two diameters). The spread along a direction is the extent of the continuous
+//    mass in a strip along that line through the axis: walking out from the axis, a particle
+//    extends the edge when it starts less than `gap` beyond the edge reached so far, so an
+//    aggregate that rolled away alone (which the standard's ruler ignores) is not counted.
+#pragma once
+#include <vector>
+
+#include "models/dem/engine/vec3.hpp"
+
+namespace pumpsim::dem {
+
+struct SlumpGauge {
+  double axis_x_m = 0, axis_y_m = 0;  // the cone's axis on the plate
+  double axis_radius_m = 0.05;        // columns whose centres lie this close count for the top
+  double column_m = 0.02;             // column width (use the largest particle diameter)
+  double strip_half_width_m = 0.02;   // half-width of the strip a spread diameter is read in
+  double gap_m = 0.02;                // largest gap the continuous mass may have
+  double angle_step_deg = 1;          // directions scanned for the largest diameter
+};
+
+// A gauge with the widths set from the particles: column, strip half-width and gap all equal to
+// the largest diameter; axis radius as given.
+SlumpGauge gauge_for(const std::vector<double>& radii, double axis_radius_m);
+
+// Height of the top of the concrete at the axis, m above the plate (0 when no column is near).
+double top_height_m(const std::vector<Vec3>& positions, const std::vector<double>& radii, const SlumpGauge& g);
+
+// Extent of the continuous mass along the line through the axis at angle theta (rad) in the
+// plate's plane, from edge to edge, m.
+double spread_diameter_m(const std::vector<Vec3>& positions, const std::vector<double>& radii,
+                         const SlumpGauge& g, double theta_rad);
+
+struct SlumpFlow {
+  double largest_m = 0;        // the largest diameter over the directions scanned
+  double largest_angle_rad = 0;
+  double perpendicular_m = 0;  // the diameter at right angles to it
+  double mean_m = 0;           // slump-flow = (largest + perpendicular) / 2
+};
+SlumpFlow slump_flow(const std::vector<Vec3>& positions, const std::vector<double>& radii, const SlumpGauge& g);
+
+// The surface of the heap along a line through the axis: for bins of width `bin_m` of the signed
+// distance s along the line, the highest particle top among the particles in the strip
+// (NaN where the bin is empty). s_m holds the bin centres.
+struct HeightProfile {
+  std::vector<double> s_m, height_m;
+};
+HeightProfile height_profile(const std::vector<Vec3>& positions, const std::vector<double>& radii,
+                             const SlumpGauge& g, double theta_rad, double half_length_m, double bin_m);
+
+}  // namespace pumpsim::dem

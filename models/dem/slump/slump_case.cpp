@@ -1,0 +1,269 @@
+#include "models/dem/slump/slump_case.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fmt/format.h>
+#include <memory>
+
+#include "models/dem/io/vtk.hpp"
+#include "models/dem/mix/particles.hpp"
+#include "models/dem/slump/packing.hpp"
+#include "src/core/errors.hpp"
+#include "src/core/units.hpp"
+#include "src/io/output.hpp"
+#include "src/io/tables.hpp"
+
+namespace pumpsim::dem {
+
+namespace {
+
+ElasticMaterial elastic_material(const std::string& name, const Material& m, double density_kg_m3,
+                                 double shear_modulus_scale) {
+  if (!m.shear_modulus_Pa || !m.poisson_ratio)
+    throw InputError(data_path("materials.csv"), 0, 0,
+                     fmt::format("material '{}' needs shear_modulus_GPa and poisson_ratio for the DEM", m.name));
+  ElasticMaterial e;
+  e.name = name;
+  e.density_kg_m3 = density_kg_m3;
+  e.poisson_ratio = *m.poisson_ratio;
+  e.youngs_modulus_Pa = 2 * (*m.shear_modulus_Pa * shear_modulus_scale) * (1 + e.poisson_ratio);  // E = 2 G (1 + nu)
+  return e;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double total_mass(const Particles& p) {
+  double m = 0;
+  for (double x : p.mass) m += x;
+  return m;
+}
+
+const char* stage_name(SlumpStage s) {
+  switch (s) {
+    case SlumpStage::Settle: return "settle";
+    case SlumpStage::Lift: return "lift";
+    case SlumpStage::Flow: return "flow";
+  }
+  return "?";
+}
+
+}  // namespace
+
+MaterialSet mix_material_set(const MixInputs& inputs, const ExcessPasteResult& ept,
+                             const MixContactParameters& contact, double shear_modulus_scale) {
+  const Material& coarse = find_material(inputs.materials, "coarse_glass");
+  const Material& fine = find_material(inputs.materials, "fine_glass");
+  const Material& steel = find_material(inputs.materials, "stainless_steel");
+  MaterialSet m;
+  m.phases.resize(2);
+  m.phases[kPhaseCap] = elastic_material("CAP", coarse, ept.cap_density_kg_m3, shear_modulus_scale);
+  m.phases[kPhaseMp] = elastic_material("MP", fine, ept.mp_density_kg_m3, shear_modulus_scale);
+  m.walls = {elastic_material("stainless steel", steel, steel.density_kg_m3, shear_modulus_scale)};
+  m.set_pair(kPhaseCap, kPhaseCap, contact[PairType::CapCap]);
+  m.set_pair(kPhaseCap, kPhaseMp, contact[PairType::MpCap]);
+  m.set_pair(kPhaseMp, kPhaseMp, contact[PairType::MpMp]);
+  m.set_wall_pair(kPhaseCap, 0, contact[PairType::CapWall]);
+  m.set_wall_pair(kPhaseMp, 0, contact[PairType::MpWall]);
+  return m;
+}
+
+ContactModel slump_contact_model() { return make_contact_model("jkr", "viscous", "mindlin", "cdt", "none"); }
+
+SlumpResult run_slump(const SlumpSpec& spec) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  if (!(spec.lift_speed_m_s > 0)) throw UsageError("the cone's lift speed must be > 0 m/s");
+  if (!(spec.fill_height_factor >= 1)) throw UsageError("the fill height factor must be >= 1");
+  SlumpResult r;
+  r.mix_id = spec.mix_id;
+  r.reduction = spec.reduction;
+  r.cone = spec.cone;
+
+  // The mix's particles (EPT) and coefficients.
+  const MixInputs inputs = load_mix_inputs(spec.mix_id);
+  const ExcessPasteResult ept = excess_paste_of(inputs);
+  const MixContactParameters contact = load_contact_parameters(data_path("contact_parameters.csv"), spec.mix_id);
+  const std::vector<ParticleClass> classes = particle_classes(ept, spec.reduction.mp_diameter_m);
+
+  // Filling: a random packing in the cone continued upwards (the collar).
+  const SlumpCone& cone = spec.cone;
+  const double fill_height = cone.height_m * spec.fill_height_factor;
+  const double fill_top_radius = cone.radius_at_height(fill_height);
+  if (!(fill_top_radius > 0)) throw UsageError("the fill height factor leaves no opening at the top of the collar");
+  PackingSpec packing_spec;
+  packing_spec.region = frustum_region(cone.bottom_radius_m, fill_top_radius, fill_height);
+  packing_spec.classes = classes;
+  packing_spec.counts = particle_counts(classes, packing_spec.region.volume_m3 * spec.fill_solid_fraction);
+  packing_spec.seed = spec.reduction.seed;
+  const Packing packing = pack_region(packing_spec);
+
+  SimulationConfig config;
+  config.threads = spec.reduction.threads;
+  config.rayleigh_safety = spec.rayleigh_safety;
+  Simulation sim(mix_material_set(inputs, ept, contact, spec.reduction.shear_modulus_scale), slump_contact_model(),
+                 config);
+  r.contact_model = sim.contact_model().describe();
+  sim.add_wall(make_plane("plate", 0, {0, 0, 0}, {0, 0, 1}));
+  const std::size_t cone_wall =
+      sim.add_wall(make_cone("cone", 0, {0, 0, 0}, {0, 0, 1}, cone.bottom_radius_m, fill_top_radius, fill_height));
+  for (const auto& s : packing.spheres)
+    sim.add_particle(s.position, {}, s.radius_m, s.kind == ParticleKind::CAP ? kPhaseCap : kPhaseMp);
+  sim.initialize();
+  r.generated = static_cast<long>(sim.particles().size());
+  r.time_step_s = sim.time_step_s();
+  const double dt = sim.time_step_s();
+  const std::int64_t sample_every = std::max<std::int64_t>(1, std::llround(spec.sample_interval_s / dt));
+  const SlumpGauge gauge = gauge_for(sim.particles().radius, cone.top_radius_m);
+  SlumpGauge history_gauge = gauge;
+  history_gauge.angle_step_deg = 5;
+  const double d_max = gauge.column_m;
+
+  std::unique_ptr<VtkSnapshotObserver> snapshots;
+  if (!spec.snapshot_folder.empty() && spec.snapshot_interval_s > 0)
+    snapshots = std::make_unique<VtkSnapshotObserver>(
+        spec.snapshot_folder, "slump", std::max<std::int64_t>(1, std::llround(spec.snapshot_interval_s / dt)));
+
+  double particle_steps = 0;
+  auto last_print = std::chrono::steady_clock::now();
+  SlumpStage stage = SlumpStage::Settle;
+  auto sample = [&](double fill_top) {
+    const auto& p = sim.particles();
+    SlumpSample s;
+    s.time_s = sim.time_s();
+    s.stage = stage;
+    s.cone_lift_m = sim.walls()[cone_wall].origin.z;
+    s.kinetic_energy_J = sim.kinetic_energy_J();
+    s.rms_speed_m_s = rms_speed_m_s(s.kinetic_energy_J, total_mass(p));
+    s.top_height_m = top_height_m(p.position, p.radius, gauge);
+    s.slump_m = stage == SlumpStage::Settle ? 0.0 : fill_top - s.top_height_m;
+    s.spread_x_m = spread_diameter_m(p.position, p.radius, gauge, 0);
+    s.spread_y_m = spread_diameter_m(p.position, p.radius, gauge, 0.5 * units::pi);
+    s.slump_flow_m = slump_flow(p.position, p.radius, history_gauge).mean_m;
+    for (const auto& x : p.position)
+      if (std::fabs(x.x) > spec.plate_half_width_m || std::fabs(x.y) > spec.plate_half_width_m) ++s.off_plate;
+    r.history.push_back(s);
+    if (spec.progress && seconds_since(last_print) > 5) {
+      last_print = std::chrono::steady_clock::now();
+      const double elapsed = seconds_since(wall_start);
+      std::fprintf(stderr, "%s\n",
+                   fmt::format("slump {}: {:<6} t={:.3f} s  cone +{:.0f} mm  top {:.0f} mm  flow {:.0f} mm  "
+                               "v_rms {:.4f} m/s  {} particles  {:.2e} particle-steps/s  {:.0f} s elapsed",
+                               spec.mix_id, stage_name(stage), s.time_s, units::m_to_mm(s.cone_lift_m),
+                               units::m_to_mm(s.top_height_m), units::m_to_mm(s.slump_flow_m), s.rms_speed_m_s,
+                               p.size(), elapsed > 0 ? particle_steps / elapsed : 0.0, elapsed)
+                       .c_str());
+    }
+    return s;
+  };
+  auto advance = [&]() {
+    sim.step();
+    particle_steps += static_cast<double>(sim.particles().size());
+    if (snapshots) snapshots->on_step(sim);
+  };
+
+  // 1. Settling with the cone fixed.
+  FlowStopMonitor settle(spec.settle_stop);
+  while (sim.time_s() < spec.settle_max_s) {
+    advance();
+    if (sim.step_count() % sample_every != 0) continue;
+    const SlumpSample s = sample(0);
+    if (settle.update(s.time_s, s.rms_speed_m_s, s.time_s >= spec.settle_min_s)) break;
+  }
+  r.settled = settle.stopped();
+  r.settle_end_s = sim.time_s();
+  if (!r.settled)
+    r.notes.push_back(fmt::format("the fill did not come to rest (rms speed below {:g} m/s) within {:g} s; "
+                                  "the lift started anyway",
+                                  spec.settle_stop.speed_m_s, spec.settle_max_s));
+
+  // 2. Strike-off at the rim.
+  const std::size_t before = sim.particles().size();
+  sim.remove_particles([&](std::size_t i) { return sim.particles().position[i].z <= cone.height_m; });
+  r.struck_off = static_cast<long>(before - sim.particles().size());
+  const auto& p0 = sim.particles();
+  r.particles = static_cast<long>(p0.size());
+  for (auto ph : p0.phase) (ph == kPhaseCap ? r.cap_particles : r.mp_particles) += 1;
+  r.particle_mass_kg = total_mass(p0);
+  r.concrete_density_kg_m3 = r.particle_mass_kg / cone.volume_m3();
+  r.fill_height_m = top_height_m(p0.position, p0.radius, gauge);
+  r.fill_profile = height_profile(p0.position, p0.radius, gauge, 0, 1.5 * cone.bottom_radius_m, 0.5 * d_max);
+  if (r.fill_height_m < 0.97 * cone.height_m)
+    r.notes.push_back(fmt::format("the settled fill reaches {:.0f} mm at the axis, below the {:.0f} mm rim; the "
+                                  "slump is measured from the fill height",
+                                  units::m_to_mm(r.fill_height_m), units::m_to_mm(cone.height_m)));
+
+  // 3. Lift, then flow until it stops.
+  sim.wall(cone_wall).velocity = {0, 0, spec.lift_speed_m_s};
+  stage = SlumpStage::Lift;
+  r.lift_start_s = sim.time_s();
+  FlowStopMonitor stop(spec.flow_stop);
+  while (sim.time_s() - r.lift_start_s < spec.max_flow_time_s) {
+    advance();
+    if (sim.step_count() % sample_every != 0) continue;
+    const SlumpSample s = sample(r.fill_height_m);
+    if (stage == SlumpStage::Lift && s.cone_lift_m > s.top_height_m + d_max) {
+      stage = SlumpStage::Flow;
+      r.cone_cleared_s = s.time_s;
+    }
+    if (stop.update(s.time_s, s.rms_speed_m_s, stage == SlumpStage::Flow)) break;
+  }
+  r.flow_stopped = stop.stopped();
+  r.end_s = sim.time_s();
+  r.steps = sim.step_count();
+  if (!r.flow_stopped)
+    r.notes.push_back(fmt::format("the flow had not stopped {:g} s after the lift started (rms speed {:.4f} m/s); "
+                                  "the final figures are those of that moment",
+                                  spec.max_flow_time_s, r.history.empty() ? 0.0 : r.history.back().rms_speed_m_s));
+
+  // 4. Final measures.
+  const auto& p = sim.particles();
+  r.top_height_m = top_height_m(p.position, p.radius, gauge);
+  r.slump_m = r.fill_height_m - r.top_height_m;
+  r.flow = slump_flow(p.position, p.radius, gauge);
+  const double half_length = std::max(0.6 * r.flow.largest_m + 0.05, 1.5 * cone.bottom_radius_m);
+  r.final_profile_largest = height_profile(p.position, p.radius, gauge, r.flow.largest_angle_rad, half_length, 0.5 * d_max);
+  r.final_profile_perpendicular = height_profile(p.position, p.radius, gauge, r.flow.largest_angle_rad + 0.5 * units::pi,
+                                                 half_length, 0.5 * d_max);
+  const double rim = sim.walls()[cone_wall].origin.z;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3& x = p.position[i];
+    if (std::fabs(x.x) > spec.plate_half_width_m || std::fabs(x.y) > spec.plate_half_width_m) ++r.off_plate;
+    if (x.z < 0) ++r.below_plate;
+    if (x.z > rim) ++r.carried_by_cone;
+  }
+  r.particles_at_end = static_cast<long>(p.size());
+  r.mass_at_end_kg = total_mass(p);
+  r.stages = flow_stages([&] {
+    std::vector<double> t;
+    for (const auto& s : r.history) t.push_back(s.time_s);
+    return t;
+  }(), [&] {
+    std::vector<double> e;
+    for (const auto& s : r.history) e.push_back(s.kinetic_energy_J);
+    return e;
+  }(), r.lift_start_s);
+  if (!spec.snapshot_folder.empty()) {
+    write_vtk_snapshot(join_path(spec.snapshot_folder, "slump_final.vtk"), p, sim.time_s());
+    r.snapshots = (snapshots ? snapshots->snapshots_written() : 0) + 1;
+  }
+  r.wall_time_s = seconds_since(wall_start);
+  r.particle_steps_per_s = r.wall_time_s > 0 ? particle_steps / r.wall_time_s : 0;
+  return r;
+}
+
+std::string slump_history_csv(const SlumpResult& r) {
+  std::string out =
+      "time_s,stage,cone_lift_mm,kinetic_energy_J,rms_speed_m_s,top_height_mm,slump_mm,spread_x_mm,spread_y_mm,"
+      "slump_flow_mm,off_plate\n";
+  for (const auto& s : r.history)
+    out += fmt::format("{:.5f},{},{:.2f},{:.6e},{:.6e},{:.2f},{:.2f},{:.2f},{:.2f},{:.2f},{}\n", s.time_s,
+                       stage_name(s.stage), units::m_to_mm(s.cone_lift_m), s.kinetic_energy_J, s.rms_speed_m_s,
+                       units::m_to_mm(s.top_height_m), units::m_to_mm(s.slump_m), units::m_to_mm(s.spread_x_m),
+                       units::m_to_mm(s.spread_y_m), units::m_to_mm(s.slump_flow_m), s.off_plate);
+  return out;
+}
+
+}  // namespace pumpsim::dem

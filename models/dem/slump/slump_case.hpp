@@ -1,0 +1,107 @@
+// The slump test in the DEM (Hao et al. 2021, sections 3.4.1 and 4.1): the GB/T 50080 cone filled
+// with a mix's CAP and MP (Excess Paste Theory, models/dem/mix), standing on a steel plate; the
+// particles settle under gravity with the cone fixed, the excess above the rim is struck off, the
+// cone is lifted at 0.06 m/s, and the run goes on until the flow stops (a kinetic-energy
+// criterion). Reduced as the pumping case is (models/dem/cases/reduction.hpp).
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "models/dem/cases/reduction.hpp"
+#include "models/dem/contact/registry.hpp"
+#include "models/dem/engine/simulation.hpp"
+#include "models/dem/mix/contact_parameters.hpp"
+#include "models/dem/mix/excess_paste.hpp"
+#include "models/dem/mix/mix_inputs.hpp"
+#include "models/dem/slump/cone.hpp"
+#include "models/dem/slump/flow_stop.hpp"
+#include "models/dem/slump/measure.hpp"
+
+namespace pumpsim::dem {
+
+// The materials of a mix's DEM: phase kPhaseCap (coarse glass, the CAP density of the EPT), phase
+// kPhaseMp (fine glass, the MP density), wall material 0 (stainless steel, the plate and the
+// cone), every shear modulus times `shear_modulus_scale`; pair coefficients from the mix's rows of
+// data/contact_parameters.csv.
+MaterialSet mix_material_set(const MixInputs& inputs, const ExcessPasteResult& ept,
+                             const MixContactParameters& contact, double shear_modulus_scale);
+
+// Hertz-Mindlin with JKR cohesion, viscous damping from e, constant directional torque rolling
+// friction: EDEM's model as the paper used it (section 3.4.1).
+ContactModel slump_contact_model();
+
+struct SlumpSpec {
+  std::string mix_id = "B1";
+  DemReduction reduction;
+  SlumpCone cone;                // GB/T 50080: 100 / 200 / 300 mm
+  double lift_speed_m_s = 0.06;  // section 2.2.1
+  // Filling (assumed, README dem-slump): particles generated at this solid fraction in the cone
+  // continued upwards by `fill_height_factor` (a collar on the rim), settled with the cone fixed,
+  // then those with their centre above the rim struck off, as the standard strikes off the top.
+  double fill_solid_fraction = 0.55;
+  double fill_height_factor = 1.12;
+  FlowStopCriterion settle_stop{0.01, 0.05};
+  double settle_min_s = 0.1, settle_max_s = 1.0;
+  // The flow has stopped (once the cone has cleared the concrete) when the rms speed stayed below
+  // 5 mm/s for 0.1 s.
+  FlowStopCriterion flow_stop{0.005, 0.1};
+  double max_flow_time_s = 10;  // after the lift starts; the run ends there if it has not stopped
+  double plate_half_width_m = 0.75;  // the steel plate, 1500 mm x 1500 mm (GB/T 50080)
+  double sample_interval_s = 0.01;    // history
+  double snapshot_interval_s = 0.25;  // VTK snapshots (with snapshot_folder)
+  std::string snapshot_folder;        // empty: no snapshots
+  double rayleigh_safety = 0.2;       // time step = safety x Rayleigh time step of the smallest
+  bool progress = true;               // a progress line on stderr every few seconds
+};
+
+enum class SlumpStage { Settle = 0, Lift = 1, Flow = 2 };  // Flow: the cone has cleared the concrete
+
+struct SlumpSample {
+  double time_s = 0;
+  SlumpStage stage = SlumpStage::Settle;
+  double cone_lift_m = 0;        // height of the cone's rim above the plate
+  double kinetic_energy_J = 0;
+  double rms_speed_m_s = 0;
+  double top_height_m = 0;       // top of the concrete at the axis (measure.hpp)
+  double slump_m = 0;            // fill height - top height (0 before the lift)
+  double spread_x_m = 0, spread_y_m = 0;  // diameters along the plate's x and y axes
+  double slump_flow_m = 0;       // the standard's mean of two perpendicular diameters
+  long off_plate = 0;            // particles beyond the plate's edge
+};
+
+struct SlumpResult {
+  std::string mix_id;
+  DemReduction reduction;
+  std::string contact_model;
+  SlumpCone cone;
+  long generated = 0, struck_off = 0, particles = 0, cap_particles = 0, mp_particles = 0;
+  double particle_mass_kg = 0;           // after strike-off
+  double concrete_density_kg_m3 = 0;     // mass / cone volume (the bulk density the fill reached)
+  double fill_height_m = 0;              // top at the axis when the lift starts
+  double top_height_m = 0;               // at the end
+  double slump_m = 0;                    // fill height - final top height
+  SlumpFlow flow;                        // final
+  long off_plate = 0, below_plate = 0, carried_by_cone = 0;
+  long particles_at_end = 0;
+  double mass_at_end_kg = 0;
+  double time_step_s = 0;
+  std::int64_t steps = 0;
+  double settle_end_s = 0, lift_start_s = 0, cone_cleared_s = -1, end_s = 0;
+  bool settled = false, flow_stopped = false;
+  FlowStages stages;
+  double wall_time_s = 0, particle_steps_per_s = 0;
+  std::vector<SlumpSample> history;
+  HeightProfile fill_profile, final_profile_largest, final_profile_perpendicular;
+  int snapshots = 0;
+  std::vector<std::string> notes;
+};
+
+// Throws UsageError / InputError for bad inputs, InfeasibleError when the filling cannot be made,
+// InstabilityError when the run becomes unstable.
+SlumpResult run_slump(const SlumpSpec& spec);
+
+// The history as CSV (header names carry the unit).
+std::string slump_history_csv(const SlumpResult& r);
+
+}  // namespace pumpsim::dem
