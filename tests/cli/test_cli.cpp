@@ -225,3 +225,20 @@ TEST_CASE("CLI validate: a reference at another flow than its row is located and
   CHECK_FALSE(fs::exists(out));
   fs::remove(refs);
 }
+
+TEST_CASE("CLI predict: flags override the mix, and --e-mm/--k reach the model", "[cli]") {
+  // B1 with tau0 = 500 Pa: tau0_LL + eta U = 401.25 Pa <= 500 Pa, plug: 40 x 401.245 = 16049.8 Pa/m
+  Run r = pumpsim("predict --mix B1 --tau0-pa 500 --flow-m3h 15 --diameter-mm 100 --json", false);
+  REQUIRE(r.exit_code == 0);
+  auto j = nlohmann::json::parse(r.out);
+  CHECK(j["sections"][0]["regime"] == "plug");
+  CHECK(j["sections"][0]["pressure_loss_Pa_per_m"].get<double>() == Approx(16049.8).epsilon(1e-5));
+  // e = 1 mm: 20783 Pa/m (tests/analytical); k = 0.5 doubles U to 1.06103 m/s
+  r = pumpsim("predict --mix B1 --flow-m3h 15 --diameter-mm 100 --e-mm 1 --k 0.5 --json", false);
+  REQUIRE(r.exit_code == 0);
+  j = nlohmann::json::parse(r.out);
+  CHECK(j["sections"][0]["velocity_m_s"].get<double>() == Approx(1.061033).epsilon(1e-5));
+  r = pumpsim("predict --mix B1 --flow-m3h 15 --diameter-mm 100 --e-mm 1 --json", false);
+  j = nlohmann::json::parse(r.out);
+  CHECK(j["sections"][0]["pressure_loss_Pa_per_m"].get<double>() == Approx(20783.0).epsilon(1e-4));
+}
