@@ -47,7 +47,9 @@ int cmd_validate(const Args& args) {
     references_file = vm["references"].as<std::string>() == "none" ? std::string()
                                                                       : vm["references"].as<std::string>();
 
-  const auto names = model_list(vm["models"].as<std::string>());
+  std::vector<std::string> names;
+  for (const auto& name : model_list(vm["models"].as<std::string>()))
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
   if (names.empty()) throw UsageError("--models: no model named");
   std::vector<std::unique_ptr<PressureModel>> models;
   std::vector<const PressureModel*> pointers;
