@@ -20,6 +20,7 @@ int cmd_predict(const Args& args);
 int cmd_validate(const Args& args);
 int cmd_sweep(const Args& args);
 int cmd_mix(const Args& args);
+int cmd_export(const Args& args);
 int cmd_dem(const Args& args);
 
 const std::vector<Command>& commands() {
@@ -29,6 +30,7 @@ const std::vector<Command>& commands() {
       {"validate", "every model against the measured data: report, metrics, plots", cmd_validate},
       {"sweep", "every model's loss per metre over a range of one input", cmd_sweep},
       {"mix", "Excess Paste Theory: a mix's DEM phases, paste layer and particles", cmd_mix},
+      {"export", "the DEM pump case as a LIGGGHTS 3.8 input deck (full scale, for a cluster)", cmd_export},
       {"dem", "the DEM engine: impact and calibration tests, speed benchmark", cmd_dem},
       {"diagnose", "residual -> missing effect -> corrected model, before and after", cmd_diagnose},
       {"synth", "a synthetic measurement table with an injected effect and noise", cmd_synth},

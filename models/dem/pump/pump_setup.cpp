@@ -1,0 +1,50 @@
+#include "models/dem/pump/pump_setup.hpp"
+
+#include <fmt/format.h>
+
+#include "models/dem/mix/mix_inputs.hpp"
+#include "src/core/errors.hpp"
+#include "src/core/units.hpp"
+#include "src/io/tables.hpp"
+
+namespace pumpsim::dem {
+
+PumpSetup make_pump_setup(const PumpSetupSpec& spec) {
+  PumpSetup s;
+  s.spec = spec;
+  s.path = paper_pipe_path();
+  if (!(spec.piston_speed_m_s > 0)) throw UsageError("the piston speed must be positive");
+  if (spec.piston_start_m < 0 || spec.piston_start_m + spec.plug_length_m > s.path.horizontal_length_m + 1e-12)
+    throw InfeasibleError(fmt::format(
+        "the plug ({:.3f} m from a piston at {:.3f} m) must lie in the {:.2f} m horizontal pipe",
+        spec.plug_length_m, spec.piston_start_m, s.path.horizontal_length_m));
+  const MixInputs in = load_mix_inputs(spec.mix_id);
+  s.ept = excess_paste_of(in, spec.zeta);
+  s.classes = particle_classes(s.ept, spec.reduction.mp_diameter_m);
+  const double radius = 0.5 * s.path.diameter_m;
+  const double solid = spec.solid_fraction * units::pi * radius * radius * spec.plug_length_m;
+  const auto counts = particle_counts(s.classes, solid);
+  const double mean = number_mean_diameter_m(s.classes, counts);
+  // Gu et al. (quoted in section 2.3): sample size / mean particle size > 11.5.
+  if (s.path.diameter_m / mean <= 11.5)
+    throw InfeasibleError(fmt::format(
+        "pipe / mean particle diameter = {:.0f} mm / {:.2f} mm = {:.2f} is not above 11.5 (Gu et al., "
+        "section 2.3); use a smaller --mp-diameter-mm",
+        units::m_to_mm(s.path.diameter_m), units::m_to_mm(mean), s.path.diameter_m / mean));
+  PlugSpec plug;
+  plug.pipe_radius_m = radius;
+  plug.length_m = spec.plug_length_m;
+  plug.classes = s.classes;
+  plug.counts = counts;
+  plug.seed = spec.reduction.seed;
+  s.plug = generate_plug(plug);
+  for (auto& p : s.plug.particles) p.position.x += spec.piston_start_m;
+  s.contacts = load_contact_parameters(data_path("contact_parameters.csv"), spec.mix_id);
+  const double front = spec.piston_start_m + spec.plug_length_m;
+  s.front_at_bend_s = (s.path.horizontal_length_m - front) / spec.piston_speed_m_s;
+  s.tail_leaves_bend_s =
+      (s.path.horizontal_length_m + s.path.bend_length_m() - spec.piston_start_m) / spec.piston_speed_m_s;
+  return s;
+}
+
+}  // namespace pumpsim::dem
