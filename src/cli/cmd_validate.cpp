@@ -2,6 +2,7 @@
 // the paper's reference predictions; writes report.md/csv/json and plots.
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -19,7 +20,7 @@ int cmd_validate(const Args& args) {
                         "measurement table (default: the bundled data/pumping_test.csv)")(
       "references", po::value<std::string>()->value_name("FILE"),
       "reference predictions shown beside the models (default: data/reference_predictions.csv "
-      "with the bundled data, none otherwise; 'none' to leave them out)")(
+      "with the bundled data file, none with other data; 'none' to leave them out)")(
       "models", po::value<std::string>()->default_value("all"),
       "models, comma-separated, or 'all' (every registered model)")(
       "out", po::value<std::string>()->value_name("DIR"), "output folder (required)");
@@ -40,8 +41,10 @@ int cmd_validate(const Args& args) {
   const std::string out = vm["out"].as<std::string>();
   check_output_folder(out);
 
-  const bool bundled = !vm.count("data");
-  const std::string data_file = bundled ? data_path("pumping_test.csv") : vm["data"].as<std::string>();
+  const std::string bundled_data = data_path("pumping_test.csv");
+  const std::string data_file = vm.count("data") ? vm["data"].as<std::string>() : bundled_data;
+  std::error_code same_error;
+  const bool bundled = std::filesystem::equivalent(data_file, bundled_data, same_error);
   std::string references_file = bundled ? data_path("reference_predictions.csv") : std::string();
   if (vm.count("references"))
     references_file = vm["references"].as<std::string>() == "none" ? std::string()
