@@ -19,16 +19,26 @@ int CsvTable::index(std::string_view column_name) const {
 
 namespace {
 
+// Length of the line end at `pos` ("\r\n", "\n" or a lone "\r"), 0 when there is none.
+size_t line_end_length(std::string_view text, size_t pos) {
+  if (pos >= text.size()) return 0;
+  if (text[pos] == '\n') return 1;
+  if (text[pos] != '\r') return 0;
+  return pos + 1 < text.size() && text[pos + 1] == '\n' ? 2 : 1;
+}
+
 // Splits one logical record starting at `pos`; advances `pos` and `line` past it. A quoted field
-// may span lines.
+// may span lines; columns count from the start of the line they are on.
 std::vector<CsvField> split_record(std::string_view text, size_t& pos, int& line,
                                    const std::string& file) {
   std::vector<CsvField> fields;
-  const size_t line_start = pos;
-  const int first_line = line;
+  size_t line_start = pos;
+  const auto column_at = [&](size_t at) { return static_cast<int>(at - line_start) + 1; };
   CsvField field;
   field.column = 1;
+  field.line = line;
   bool quoted = false, was_quoted = false;
+  int quote_line = 0, quote_column = 0;
   while (pos < text.size()) {
     const char c = text[pos];
     if (quoted) {
@@ -42,43 +52,51 @@ std::vector<CsvField> split_record(std::string_view text, size_t& pos, int& line
         ++pos;
         continue;
       }
-      if (c == '\n') ++line;
+      if (const size_t end = line_end_length(text, pos)) {  // a line break inside the quotes
+        field.text += text.substr(pos, end);
+        pos += end;
+        ++line;
+        line_start = pos;
+        continue;
+      }
       field.text += c;
       ++pos;
       continue;
     }
     if (c == '"') {
       if (!trim(field.text).empty() || was_quoted)
-        throw InputError(file, line, static_cast<int>(pos - line_start) + 1,
+        throw InputError(file, line, column_at(pos),
                          "unexpected '\"' inside an unquoted field (quote the whole field)");
       field.text.clear();
       quoted = was_quoted = true;
+      quote_line = line;
+      quote_column = column_at(pos);
       ++pos;
       continue;
     }
     if (c == ',') {
       fields.push_back(field);
       field = CsvField{};
-      field.column = static_cast<int>(pos - line_start) + 2;
+      field.column = column_at(pos) + 1;
+      field.line = line;
       was_quoted = false;
       ++pos;
       continue;
     }
     if (c == '\n' || c == '\r') break;
     if (was_quoted && c != ' ' && c != '\t')
-      throw InputError(file, line, static_cast<int>(pos - line_start) + 1,
+      throw InputError(file, line, column_at(pos),
                        "text after a closing quote (expected ',' or the end of the line)");
     field.text += c;
     ++pos;
   }
   if (quoted)
-    throw InputError(file, first_line, 0, "a quoted field is not closed before the end of the file");
+    throw InputError(file, quote_line, quote_column,
+                     "the quoted field starting here is not closed before the end of the file");
   if (!was_quoted) field.text = std::string(trim(field.text));
   fields.push_back(field);
   for (auto& f : fields) f.text = std::string(trim(f.text));
-  // consume the line end
-  if (pos < text.size() && text[pos] == '\r') ++pos;
-  if (pos < text.size() && text[pos] == '\n') ++pos;
+  pos += line_end_length(text, pos);
   ++line;
   return fields;
 }
@@ -98,12 +116,10 @@ CsvTable parse_csv(std::string_view text, const std::string& file) {
   bool have_header = false;
   while (pos < text.size()) {
     // comments and blank lines
-    const size_t eol = text.find('\n', pos);
-    const std::string_view raw_line =
-        text.substr(pos, eol == std::string_view::npos ? std::string_view::npos : eol - pos);
-    const std::string_view stripped = trim(raw_line);
+    const size_t eol = std::min(text.find_first_of("\r\n", pos), text.size());
+    const std::string_view stripped = trim(text.substr(pos, eol - pos));
     if (stripped.empty() || stripped.front() == '#') {
-      pos = eol == std::string_view::npos ? text.size() : eol + 1;
+      pos = eol + line_end_length(text, eol);
       ++line;
       continue;
     }
@@ -177,17 +193,17 @@ CheckedTable check_table(CsvTable table, const TableSchema& schema) {
   std::vector<std::string> extra;
   for (size_t i = 0; i < table.header.size(); ++i) {
     const auto& h = table.header[i];
-    if (h.text.empty()) add(table.header_line, h.column, "empty column name in the header");
+    if (h.text.empty()) add(h.line, h.column, "empty column name in the header");
     for (size_t j = 0; j < i; ++j)
       if (table.header[j].text == h.text)
-        add(table.header_line, h.column, fmt::format("column '{}' appears twice", h.text));
+        add(h.line, h.column, fmt::format("column '{}' appears twice", h.text));
     if (!h.text.empty() && !find_spec(h.text)) {
       if (schema.extra_numeric_columns)
         extra.push_back(h.text);
       else {
         std::vector<std::string> known;
         for (const auto& c : schema.columns) known.push_back(c.name);
-        add(table.header_line, h.column,
+        add(h.line, h.column,
             fmt::format("unknown column '{}' in a {}; expected columns: {}", h.text, schema.what,
                         fmt::join(known, ", ")));
       }
@@ -209,7 +225,7 @@ CheckedTable check_table(CsvTable table, const TableSchema& schema) {
       const ColumnSpec* spec = find_spec(name);
       if (!spec) {  // a covariate: numeric or blank
         if (!cell.text.empty() && !parse_number(cell.text))
-          add(row.line, cell.column,
+          add(cell.line, cell.column,
               fmt::format("column '{}' is not in the {} schema, so it is read as a numeric "
                           "covariate; expected a number or a blank cell, got '{}'",
                           name, schema.what, cell.text));
@@ -217,7 +233,7 @@ CheckedTable check_table(CsvTable table, const TableSchema& schema) {
       }
       if (cell.text.empty()) {
         if (!spec->blank_ok)
-          add(row.line, cell.column,
+          add(cell.line, cell.column,
               fmt::format("column '{}' is blank; expected {}", name,
                           spec->type == ColumnType::Number ? describe_range(*spec)
                                                            : std::string("a value")));
@@ -228,13 +244,13 @@ CheckedTable check_table(CsvTable table, const TableSchema& schema) {
         const bool low = value && (spec->min_exclusive ? *value <= spec->min : *value < spec->min);
         const bool high = value && *value > spec->max;
         if (!value || low || high)
-          add(row.line, cell.column,
+          add(cell.line, cell.column,
               fmt::format("column '{}'{}: expected {}, got '{}'", name,
                           spec->meaning.empty() ? "" : fmt::format(" ({})", spec->meaning),
                           describe_range(*spec), cell.text));
       } else if (spec->type == ColumnType::Choice) {
         if (std::find(spec->choices.begin(), spec->choices.end(), cell.text) == spec->choices.end())
-          add(row.line, cell.column,
+          add(cell.line, cell.column,
               fmt::format("column '{}': expected one of {}, got '{}'", name,
                           fmt::join(spec->choices, ", "), cell.text));
       }
@@ -257,7 +273,7 @@ CheckedTable check_table(CsvTable table, const TableSchema& schema) {
           shown += fmt::format("{}{}={}", shown.empty() ? "" : ", ", k, i >= 0 ? row.fields[i].text : "");
         }
         const int i0 = table.index(schema.key_columns.front());
-        add(row.line, i0 >= 0 ? row.fields[i0].column : 0,
+        add(i0 >= 0 ? row.fields[i0].line : row.line, i0 >= 0 ? row.fields[i0].column : 0,
             fmt::format("duplicate id ({}): already used on line {}", shown, it->second));
       }
     }

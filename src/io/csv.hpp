@@ -3,6 +3,7 @@
 //
 // Format: RFC 4180 fields (double quotes for commas), first non-comment line is the header,
 // lines starting with '#' are comments (used for notes on assumptions), blank lines are skipped.
+// A line ends at "\n", "\r\n" or a lone "\r".
 #pragma once
 #include <limits>
 #include <map>
@@ -16,6 +17,7 @@ namespace pumpsim {
 struct CsvField {
   std::string text;
   int column = 0;  // 1-based character column where the field starts
+  int line = 0;    // 1-based line where it starts (a quoted field before it may span lines)
 };
 
 struct CsvRow {

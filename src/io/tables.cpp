@@ -55,7 +55,7 @@ std::string data_dir() {
 
 std::string data_path(const std::string& name) { return data_dir() + "/" + name; }
 
-std::vector<MeasuredCase> load_measurements(const std::string& path) {
+static std::vector<MeasuredCase> measurements_from_table(CsvTable table) {
   TableSchema schema;
   schema.what = "measurement table";
   schema.extra_numeric_columns = true;
@@ -64,7 +64,8 @@ std::vector<MeasuredCase> load_measurements(const std::string& path) {
       text("test_id"),
       text("mix_id"),
       choice("section", {"horizontal", "vertical", "bend"}),
-      number("diameter_mm", "inner pipe diameter, mm", 0, true, 2000),
+      // 1 mm floor as for --pipe-diameter-mm: a vanishing diameter overflowed Q / (pi R^2)
+      number("diameter_mm", "inner pipe diameter, mm", 1, false, 2000),
       number("flow_m3h", "pumping flow rate, m3/h", 0, true, 1000),
       number("tau0_Pa", "yield stress of the bulk, Pa", 0),
       number("mu_Pas", "plastic viscosity of the bulk, Pa.s", 0, true),
@@ -77,7 +78,8 @@ std::vector<MeasuredCase> load_measurements(const std::string& path) {
       optional_column(number("bend_radius_m", "centreline radius of a bend row, m", 0, true, 100)),
       text("source", false),
   };
-  const CheckedTable t = load_table(path, schema);
+  const CheckedTable t = check_table(std::move(table), schema);
+  const std::string& path = t.file();
   std::vector<MeasuredCase> out;
   std::vector<Diagnostic> errors;
   for (const auto& row : t.rows()) {
@@ -111,12 +113,23 @@ std::vector<MeasuredCase> load_measurements(const std::string& path) {
   return out;
 }
 
-std::vector<Mix> load_mixes(const std::string& path) {
+std::vector<MeasuredCase> load_measurements(const std::string& path) {
+  return measurements_from_table(read_csv(path));
+}
+
+std::vector<MeasuredCase> load_measurements_from_text(std::string_view text,
+                                                      const std::string& name) {
+  return measurements_from_table(parse_csv(text, name));
+}
+
+static std::vector<Mix> mixes_from_table(CsvTable table) {
   TableSchema schema;
   schema.what = "mix table";
   schema.key_columns = {"mix_id"};
+  // At most 10000 kg in a cubic metre of concrete (steel is 7850 kg/m3): unbounded masses let
+  // MixProportions::total() overflow to infinity.
   const auto kg = [](const char* name, const char* what) {
-    return number(name, std::string(what) + ", kg per m3 of concrete", 0);
+    return number(name, std::string(what) + ", kg per m3 of concrete", 0, false, 10000);
   };
   schema.columns = {
       text("mix_id"),
@@ -140,7 +153,7 @@ std::vector<Mix> load_mixes(const std::string& path) {
       optional_column(number("surface_energy_J_m2", "surface energy, J/m2", 0, false, 100)),
       text("source"),
   };
-  const CheckedTable t = load_table(path, schema);
+  const CheckedTable t = check_table(std::move(table), schema);
   std::vector<Mix> out;
   for (const auto& row : t.rows()) {
     Mix m;
@@ -166,6 +179,12 @@ std::vector<Mix> load_mixes(const std::string& path) {
     out.push_back(std::move(m));
   }
   return out;
+}
+
+std::vector<Mix> load_mixes(const std::string& path) { return mixes_from_table(read_csv(path)); }
+
+std::vector<Mix> load_mixes_from_text(std::string_view text, const std::string& name) {
+  return mixes_from_table(parse_csv(text, name));
 }
 
 std::map<std::string, Material> load_materials(const std::string& path) {
@@ -216,7 +235,7 @@ Grading load_grading(const std::string& path) {
   return g;
 }
 
-Circuit load_circuit(const std::string& path) {
+static Circuit circuit_from_table(CsvTable table) {
   TableSchema schema;
   schema.what = "circuit table";
   schema.key_columns = {"section_id"};
@@ -227,11 +246,12 @@ Circuit load_circuit(const std::string& path) {
       optional_column(number("bend_angle_deg", "bend angle, degrees", 0, true, 360)),
       optional_column(number("bend_radius_m", "centreline bend radius, m", 0, true, 1e3)),
       number("rise_m", "height gained along the section, m", -1e4, false, 1e4),
-      number("diameter_mm", "inner diameter, mm", 0, true, 2000),
+      number("diameter_mm", "inner diameter, mm", 1, false, 2000),  // 1 mm floor as above
       text("label", false),
       text("source"),
   };
-  const CheckedTable t = load_table(path, schema);
+  const CheckedTable t = check_table(std::move(table), schema);
+  const std::string& path = t.file();
   Circuit c;
   c.id = path;
   std::vector<Diagnostic> errors;
@@ -243,8 +263,11 @@ Circuit load_circuit(const std::string& path) {
     s.diameter_m = units::mm_to_m(t.required_number(row, "diameter_mm"));
     s.label = t.text(row, "label");
     if (s.label.empty()) s.label = t.text(row, "kind");
+    const auto cell = [&](const char* column) -> const CsvField& {
+      return row.fields[t.raw().index(column)];
+    };
     if (std::abs(s.rise_m) > s.length_m * (1 + 1e-9) + 1e-12)
-      errors.push_back({path, row.line, t.raw().rows.empty() ? 0 : row.fields[t.raw().index("rise_m")].column,
+      errors.push_back({path, cell("rise_m").line, cell("rise_m").column,
                         fmt::format("rise_m = {} is larger than the section's length {} m", s.rise_m,
                                     s.length_m)});
     if (s.is_bend()) {
@@ -259,12 +282,12 @@ Circuit load_circuit(const std::string& path) {
       s.bend_radius_m = *radius;
       const double arc = s.bend_angle_rad * s.bend_radius_m;
       if (std::abs(arc - s.length_m) > 0.01 * arc)
-        errors.push_back({path, row.line, row.fields[t.raw().index("length_m")].column,
+        errors.push_back({path, cell("length_m").line, cell("length_m").column,
                           fmt::format("a bend's length_m must be its centreline arc, radius x angle "
                                       "= {:.4f} m; got {} m",
                                       arc, s.length_m)});
       if (s.bend_radius_m < s.radius_m())
-        errors.push_back({path, row.line, row.fields[t.raw().index("bend_radius_m")].column,
+        errors.push_back({path, cell("bend_radius_m").line, cell("bend_radius_m").column,
                           fmt::format("bend radius {} m is smaller than the pipe radius {} m",
                                       s.bend_radius_m, s.radius_m())});
     }
@@ -272,6 +295,12 @@ Circuit load_circuit(const std::string& path) {
   }
   if (!errors.empty()) throw InputError(errors);
   return c;
+}
+
+Circuit load_circuit(const std::string& path) { return circuit_from_table(read_csv(path)); }
+
+Circuit load_circuit_from_text(std::string_view text, const std::string& name) {
+  return circuit_from_table(parse_csv(text, name));
 }
 
 std::vector<ReferencePrediction> load_reference_predictions(const std::string& path) {

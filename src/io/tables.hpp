@@ -3,6 +3,7 @@
 #pragma once
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "src/core/case.hpp"
@@ -40,6 +41,12 @@ std::vector<Mix> load_mixes(const std::string& path);
 std::map<std::string, Material> load_materials(const std::string& path);
 Grading load_grading(const std::string& path);
 Circuit load_circuit(const std::string& path);
+// The same loaders and checks for a table already in memory; `name` stands for the file in
+// messages (the fuzz targets of bench/fuzz feed these bytes).
+std::vector<MeasuredCase> load_measurements_from_text(std::string_view text,
+                                                      const std::string& name);
+std::vector<Mix> load_mixes_from_text(std::string_view text, const std::string& name);
+Circuit load_circuit_from_text(std::string_view text, const std::string& name);
 std::vector<ReferencePrediction> load_reference_predictions(const std::string& path);
 std::vector<SlumpReference> load_slump_references(const std::string& path);
 
