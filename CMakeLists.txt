@@ -39,3 +39,7 @@ if(PUMPSIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+if(PUMPSIM_FUZZ)
+  add_subdirectory(bench/fuzz)      # libFuzzer targets (clang), run by scripts/fuzz.sh
+endif()

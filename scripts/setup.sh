@@ -8,8 +8,12 @@ packages=(
   libeigen3-dev libgsl-dev libboost-program-options-dev libfmt-dev catch2
   nlohmann-json3-dev gnuplot-nox
 )
+# The static checks that scripts/test.sh runs (scripts/check_static.sh).
+packages+=(cppcheck clang-tidy-14)
 # Optional extras: LIGGGHTS for the side-by-side benchmark and exported decks.
 if [[ "${PUMPSIM_WITH_LIGGGHTS:-0}" == 1 ]]; then packages+=(liggghts); fi
+# Only for scripts/fuzz.sh: clang and its libFuzzer runtime.
+if [[ "${PUMPSIM_FUZZ:-0}" == 1 ]]; then packages+=(clang-14 libclang-rt-14-dev); fi
 
 missing=()
 for p in "${packages[@]}"; do
