@@ -157,6 +157,8 @@ TEST_CASE("Diagnose: with no effect injected it claims none, over 20 seeds", "[d
   }
   // Each diagnosis tests its best candidate at 5 % (Bonferroni over ~25 candidates, so far less per
   // candidate): 2 false claims in 20 would already be a rate near 10 %.
+  std::printf("no-effect diagnoses: %d false claims of an effect in %d seeds; %d noise verdicts\n", claims, seeds,
+              noise_verdicts);
   CHECK(claims <= 2);
   CHECK(noise_verdicts >= 16);  // the structure test's family-wise 5 % (and the constant part's 5 %)
 }

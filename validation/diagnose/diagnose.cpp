@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <numeric>
 #include <random>
+#include <map>
 #include <set>
 
 #include "src/core/errors.hpp"
@@ -32,6 +33,39 @@ std::vector<std::size_t> choose_sample(std::size_t n, std::size_t limit, std::ui
   std::sort(all.begin(), all.end());
   return all;
 }
+
+// The working cases, each copy stripped to the covariates a candidate reads: the effect models
+// copy the Case on every prediction, and a Case without unneeded covariates copies much faster.
+class CaseCache {
+ public:
+  explicit CaseCache(const std::vector<Case>& cases) : cases_(cases) {}
+  void prepare(const Candidate& c) {
+    const std::string k = key(c);
+    if (stripped_.count(k)) return;
+    std::vector<Case> v = cases_;
+    for (auto& one : v) {
+      std::map<std::string, double> kept;
+      for (const auto& e : c.effects)
+        if (auto it = one.covariates.find(e->covariate()); it != one.covariates.end()) kept.insert(*it);
+      one.covariates = std::move(kept);
+    }
+    stripped_.emplace(k, std::move(v));
+  }
+  // prepare(c) must have been called (before any parallel region).
+  const std::vector<Case>& for_candidate(const Candidate& c) const { return stripped_.at(key(c)); }
+
+ private:
+  static std::string key(const Candidate& c) {
+    std::set<std::string> names;
+    for (const auto& e : c.effects)
+      if (!e->covariate().empty()) names.insert(e->covariate());
+    std::string k;
+    for (const auto& n : names) k += n + "\n";
+    return k;
+  }
+  const std::vector<Case>& cases_;
+  std::map<std::string, std::vector<Case>> stripped_;
+};
 
 struct Folds {
   std::vector<int> of_position;  // fold of each sample position
@@ -118,15 +152,16 @@ CvSummary summarise(const std::vector<std::vector<double>>& per_fold) {
 // Fits every candidate on the sample (multi-start), then on every CV fold (warm-started from the
 // full fit), all in parallel.
 void evaluate_candidates(std::vector<CandidateResult>& results, const std::shared_ptr<const PressureModel>& base,
-                         const std::vector<Case>& cases, const std::vector<double>& measured,
+                         CaseCache& cache, const std::vector<double>& measured,
                          const std::vector<std::size_t>& sample, const Folds& folds,
                          const DiagnoseOptions& options, const std::string& stage) {
-  const FitData all{&cases, &measured, sample};
   std::atomic<int> done{0};
   const int count = static_cast<int>(results.size());
+  for (const auto& r : results) cache.prepare(r.candidate);
 #pragma omp parallel for schedule(dynamic)
   for (int c = 0; c < count; ++c) {
     auto& r = results[c];
+    const FitData all{&cache.for_candidate(r.candidate), &measured, sample};
     const std::vector<std::vector<double>> starts =
         r.fit.values.empty() ? std::vector<std::vector<double>>{} : std::vector<std::vector<double>>{r.fit.values};
     r.fit = fit_candidate(base, r.candidate, all, starts, true);
@@ -144,7 +179,7 @@ void evaluate_candidates(std::vector<CandidateResult>& results, const std::share
   for (int t = 0; t < tasks; ++t) {
     const int c = t / folds.count, fold = t % folds.count;
     const auto& r = results[c];
-    per_fold[c][fold] = heldout_errors(base, r.candidate, cases, measured, sample, folds, fold,
+    per_fold[c][fold] = heldout_errors(base, r.candidate, cache.for_candidate(r.candidate), measured, sample, folds, fold,
                                        r.fit.ok ? r.fit.values : std::vector<double>{});
     const int k = ++done;
     if (k % 50 == 0 || k == tasks) {
@@ -158,6 +193,7 @@ void evaluate_candidates(std::vector<CandidateResult>& results, const std::share
     r.cv_mape_percent = s.mape_percent;
     r.fold_errors_percent = s.fold_errors_percent;
     if (r.fit.ok) {
+      const FitData all{&cache.for_candidate(r.candidate), &measured, sample};
       const auto model = r.candidate.build(base, r.fit.values);
       const std::vector<double> res = relative_residuals(*model, all);
       double sum = 0;
@@ -248,26 +284,37 @@ Diagnosis diagnose(const std::shared_ptr<const PressureModel>& base, const std::
   for (std::size_t i = 0; i < rows.size(); ++i)
     before_residual[i] = (measured[i] - d.before_Pa_per_m[i]) / measured[i];
 
-  // 2. Structure, on every row.
-  std::vector<std::string> skipped;
-  d.columns = numeric_columns(cases, &skipped);
-  const std::vector<Grouping> groupings = {group_rows(cases, GroupBy::Mix), group_rows(cases, GroupBy::Series)};
-  say(options, fmt::format("  residual structure: {} columns, 2 groupings, {} permutations", d.columns.size(),
-                           options.permutations));
-  d.before_structure = analyse_residual(before_residual, d.columns, groupings, options.permutations, options.seed,
-                                        options.alpha);
-  d.before_structure.skipped.insert(d.before_structure.skipped.begin(), skipped.begin(), skipped.end());
-
-  // 3. The working sample, its folds, and the candidates.
+  // 2. The working set (every row, or a random sample of a large table) and its structure.
   const std::vector<std::size_t> sample = choose_sample(rows.size(), options.sample_rows, options.seed);
   d.sample_size = sample.size();
   if (sample.size() < rows.size())
-    d.notes.push_back(fmt::format("The table has {} rows: fits and cross-validation use a random sample of "
-                                  "{} rows (seed {}); the chosen correction is refitted on every row.",
+    d.notes.push_back(fmt::format("The table has {} rows: the structure tests, fits and cross-validation use a "
+                                  "random sample of {} rows (seed {}); the chosen correction is refitted on every "
+                                  "row, and the errors before and after are over every row.",
                                   rows.size(), sample.size(), options.seed));
-  std::vector<Case> sample_cases;
-  for (std::size_t i : sample) sample_cases.push_back(cases[i]);
-  const Folds folds = make_folds(sample_cases, options.cv_groups, options.max_folds, options.seed);
+  std::vector<Case> work_cases;
+  std::vector<double> work_measured, work_residual;
+  for (std::size_t i : sample) {
+    work_cases.push_back(cases[i]);
+    work_measured.push_back(measured[i]);
+    work_residual.push_back(before_residual[i]);
+  }
+  std::vector<std::size_t> work_rows(sample.size());
+  std::iota(work_rows.begin(), work_rows.end(), 0);
+
+  std::vector<std::string> skipped;
+  const std::vector<DataColumn> work_columns = numeric_columns(work_cases, &skipped);
+  d.columns = numeric_columns(cases, nullptr);
+  const std::vector<Grouping> groupings = {group_rows(work_cases, GroupBy::Mix),
+                                           group_rows(work_cases, GroupBy::Series)};
+  say(options, fmt::format("  residual structure: {} columns, 2 groupings, {} permutations", work_columns.size(),
+                           options.permutations));
+  d.before_structure = analyse_residual(work_residual, work_columns, groupings, options.permutations, options.seed,
+                                        options.alpha);
+  d.before_structure.skipped.insert(d.before_structure.skipped.begin(), skipped.begin(), skipped.end());
+
+  // 3. Folds and candidates.
+  const Folds folds = make_folds(work_cases, options.cv_groups, options.max_folds, options.seed);
   d.cv_grouping = folds.description;
   d.folds = folds.count;
 
@@ -278,13 +325,23 @@ Diagnosis diagnose(const std::shared_ptr<const PressureModel>& base, const std::
   };
   for (const auto& info : effect_catalogue())
     if (!info.needs_covariate && wanted(info.kind)) singles.push_back({{make_effect(info.kind)}});
-  int covariate_count = 0;
+  // The most telling columns, skipping one that duplicates a column already taken (|r| > 0.99,
+  // e.g. flow and velocity in one pipe size): it would only repeat the same candidates.
+  std::vector<const DataColumn*> taken;
   for (const auto& test : d.before_structure.ranked) {
-    if (test.is_group || covariate_count >= options.covariate_columns) continue;
-    const auto column = std::find_if(d.columns.begin(), d.columns.end(),
+    if (test.is_group || static_cast<int>(taken.size()) >= options.covariate_columns) continue;
+    const auto column = std::find_if(work_columns.begin(), work_columns.end(),
                                      [&](const DataColumn& c) { return c.name == test.name; });
-    if (column == d.columns.end()) continue;
-    ++covariate_count;
+    if (column == work_columns.end()) continue;
+    const bool duplicate = std::any_of(taken.begin(), taken.end(), [&](const DataColumn* t) {
+      return std::fabs(stats::pearson(t->values, column->values)) > 0.99;
+    });
+    if (duplicate) {
+      d.notes.push_back(fmt::format("Column {} is not tried as a covariate: it duplicates a column already tried "
+                                    "(|r| > 0.99).", column->name));
+      continue;
+    }
+    taken.push_back(&*column);
     const double reference = stats::mean(column->values);
     const double spread = stats::standard_deviation(column->values);
     if (wanted("covariate_linear"))
@@ -293,6 +350,9 @@ Diagnosis diagnose(const std::shared_ptr<const PressureModel>& base, const std::
       for (const auto& target : covariate_via_targets())
         singles.push_back({{make_effect("covariate_via", column->name, target, reference, spread)}});
   }
+  CaseCache cache(work_cases);
+  for (const auto& cand : singles) cache.prepare(cand);
+  cache.prepare(Candidate{});
 
   std::vector<CandidateResult> results;
   {
@@ -301,7 +361,7 @@ Diagnosis diagnose(const std::shared_ptr<const PressureModel>& base, const std::
   }
   for (const auto& cand : singles) {
     std::string why;
-    if (!applicable(base, cand, cases, measured, sample, &why)) {
+    if (!applicable(base, cand, cache.for_candidate(cand), work_measured, work_rows, &why)) {
       d.not_applicable.push_back(fmt::format("{}: {}", cand.name(), why));
       continue;
     }
@@ -311,7 +371,7 @@ Diagnosis diagnose(const std::shared_ptr<const PressureModel>& base, const std::
   }
   say(options, fmt::format("  {} candidates ({} not applicable to {}); CV: {}", results.size() - 1,
                            d.not_applicable.size(), d.model, folds.description));
-  evaluate_candidates(results, base, cases, measured, sample, folds, options, "singles");
+  evaluate_candidates(results, base, cache, work_measured, work_rows, folds, options, "singles");
 
   // 4. Pairs of the best singles that beat the base model, where the data can carry them.
   if (options.pairs) {
@@ -328,13 +388,13 @@ Diagnosis diagnose(const std::shared_ptr<const PressureModel>& base, const std::
         const auto& rb = results[order[b]];
         CandidateResult p;
         p.candidate.effects = {ra.candidate.effects.front(), rb.candidate.effects.front()};
-        if (4 * p.candidate.parameter_count() > static_cast<int>(sample.size())) continue;
+        if (4 * p.candidate.parameter_count() > static_cast<int>(work_rows.size())) continue;
         p.fit.values = ra.fit.values;
         p.fit.values.insert(p.fit.values.end(), rb.fit.values.begin(), rb.fit.values.end());
         pairs.push_back(p);
       }
     if (!pairs.empty()) {
-      evaluate_candidates(pairs, base, cases, measured, sample, folds, options, "pairs");
+      evaluate_candidates(pairs, base, cache, work_measured, work_rows, folds, options, "pairs");
       results.insert(results.end(), pairs.begin(), pairs.end());
     }
   }
@@ -366,7 +426,7 @@ Diagnosis diagnose(const std::shared_ptr<const PressureModel>& base, const std::
   if (best >= 0) {
     const auto& b = results[best];
     const auto best_model = b.candidate.build(base, b.fit.values);
-    const FitData all{&cases, &measured, sample};
+    const FitData all{&cache.for_candidate(b.candidate), &work_measured, work_rows};
     const std::vector<double> best_res = relative_residuals(*best_model, all);
     std::vector<int> tied = {best};
     for (int i = 0; i < static_cast<int>(results.size()); ++i) {
@@ -375,7 +435,8 @@ Diagnosis diagnose(const std::shared_ptr<const PressureModel>& base, const std::
       const std::vector<double> diff = differences(r.fold_errors_percent, b.fold_errors_percent);
       const double se = stats::standard_deviation(diff) / std::sqrt(static_cast<double>(diff.size()));
       r.ties_with_best = stats::mean(diff) <= se + 1e-12;
-      const std::vector<double> res = relative_residuals(*r.candidate.build(base, r.fit.values), all);
+      const FitData own{&cache.for_candidate(r.candidate), &work_measured, work_rows};
+      const std::vector<double> res = relative_residuals(*r.candidate.build(base, r.fit.values), own);
       double gap = 0;
       for (std::size_t k = 0; k < res.size(); ++k) gap = std::max(gap, std::fabs(res[k] - best_res[k]));
       r.same_predictions_as_best = gap < 1e-6;
@@ -400,13 +461,13 @@ Diagnosis diagnose(const std::shared_ptr<const PressureModel>& base, const std::
   d.candidates = results;
 
   // 6. The corrected model, refitted on every row; errors after.
-  const FitData every{&cases, &measured, [&] {
-                        std::vector<std::size_t> v(rows.size());
-                        std::iota(v.begin(), v.end(), 0);
-                        return v;
-                      }()};
   if (d.chosen >= 0) {
     const auto& c = d.candidates[d.chosen];
+    CaseCache every_case(cases);
+    every_case.prepare(c.candidate);
+    std::vector<std::size_t> all_rows(rows.size());
+    std::iota(all_rows.begin(), all_rows.end(), 0);
+    const FitData every{&every_case.for_candidate(c.candidate), &measured, all_rows};
     d.chosen_candidate = c.candidate;
     say(options, fmt::format("  chosen: {}; refitting on all {} rows", c.candidate.name(), rows.size()));
     d.final_fit = sample.size() == rows.size() ? c.fit : fit_candidate(base, c.candidate, every, {c.fit.values}, false);
@@ -421,17 +482,22 @@ Diagnosis diagnose(const std::shared_ptr<const PressureModel>& base, const std::
   d.after = error_metrics(d.after_Pa_per_m, measured);
   std::vector<double> after_residual(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) after_residual[i] = (measured[i] - d.after_Pa_per_m[i]) / measured[i];
-  d.after_structure = analyse_residual(after_residual, d.columns, groupings, options.permutations, options.seed + 1,
-                                       options.alpha);
+  std::vector<double> work_after_residual;
+  for (std::size_t i : sample) work_after_residual.push_back(after_residual[i]);
+  d.after_structure = analyse_residual(work_after_residual, work_columns, groupings, options.permutations,
+                                       options.seed + 1, options.alpha);
 
   // 7. The other grouping, a harder test of the same choice (e.g. leave a whole mix series out).
   const GroupBy other = options.cv_groups == GroupBy::Mix ? GroupBy::Series : GroupBy::Mix;
-  const Folds folds2 = make_folds(sample_cases, other, options.max_folds, options.seed);
-  if (group_rows(sample_cases, other).labels.size() >= 3) {
+  const Folds folds2 = make_folds(work_cases, other, options.max_folds, options.seed);
+  if (group_rows(work_cases, other).labels.size() >= 3) {
     d.second_grouping = folds2.description;
-    d.before_cv2_mape_percent = cv_of(base, Candidate{}, {}, cases, measured, sample, folds2);
+    d.before_cv2_mape_percent =
+        cv_of(base, Candidate{}, {}, cache.for_candidate(Candidate{}), work_measured, work_rows, folds2);
+    cache.prepare(d.chosen_candidate);
     d.after_cv2_mape_percent = d.chosen >= 0 ? cv_of(base, d.chosen_candidate, d.candidates[d.chosen].fit.values,
-                                                     cases, measured, sample, folds2)
+                                                     cache.for_candidate(d.chosen_candidate), work_measured,
+                                                     work_rows, folds2)
                                              : d.before_cv2_mape_percent;
   }
   say(options, fmt::format("  done: MAPE {:.2f} % -> {:.2f} %, CV MAPE {:.2f} % -> {:.2f} %", d.before.mape_percent,

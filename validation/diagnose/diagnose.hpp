@@ -5,7 +5,7 @@
 //  3. Candidates: every library effect the model responds to, and, for the most telling columns,
 //     a term linear in the column (covariate_linear) and the column acting through each model
 //     input the model responds to (covariate_via); then pairs of the three best singles.
-//  4. Each fitted by least squares on the relative residuals (fit.hpp) and compared by its
+//  4. Each fitted by least squares on the log residuals (fit.hpp) and compared by its
 //     leave-group-out cross-validated MAPE (folds in parallel), AICc as a second opinion. The best
 //     is kept only if its per-fold errors beat the base model's by a one-sided paired t-test,
 //     Bonferroni-corrected over the candidates tried; among candidates within one standard error

@@ -84,7 +84,10 @@ int residual_callback(const gsl_vector* x, void* params, gsl_vector* f) {
   const auto& ctx = *static_cast<const FitContext*>(params);
   const auto model = ctx.candidate->build(*ctx.base, values_of(ctx.specs, x));
   const std::vector<double> r = relative_residuals(*model, *ctx.data);
-  for (std::size_t i = 0; i < r.size(); ++i) gsl_vector_set(f, i, r[i]);
+  // Least squares on log(pred / meas) = log(1 + r): unbiased for multiplicative errors to O(sigma^2 / 2),
+  // where squared relative residuals pull the fit low by about 2 sigma^2.
+  for (std::size_t i = 0; i < r.size(); ++i)
+    gsl_vector_set(f, i, r[i] > -1.0 && r[i] < kFailedResidual ? std::log1p(r[i]) : kFailedResidual);
   return GSL_SUCCESS;
 }
 
@@ -156,7 +159,9 @@ FitResult fit_candidate(const std::shared_ptr<const PressureModel>& base, const 
   const std::size_t p = ctx.specs.size(), n = data.rows.size();
 
   if (p == 0) {
-    out.ssr = sum_of_squares(relative_residuals(*base, data));
+    std::vector<double> r = relative_residuals(*base, data);
+    for (double& v : r) v = v > -1.0 && v < kFailedResidual ? std::log1p(v) : kFailedResidual;
+    out.ssr = sum_of_squares(r);
     out.ok = std::isfinite(out.ssr);
     return out;
   }
@@ -214,6 +219,7 @@ FitResult fit_candidate(const std::shared_ptr<const PressureModel>& base, const 
     if (spec.transform == ParameterTransform::Log) slope = e.value;
     if (spec.transform == ParameterTransform::Logit) slope = e.value * (1.0 - e.value);
     e.std_error = std::fabs(slope) * se_coordinate;
+    e.identified = std::isfinite(se_coordinate) && se_coordinate > 0 && se_coordinate < 10;
     if (std::isfinite(se_coordinate)) {
       e.ci_low = from_fit_coordinate(spec, coordinate - t * se_coordinate);
       e.ci_high = from_fit_coordinate(spec, coordinate + t * se_coordinate);

@@ -1,5 +1,5 @@
 // Fitting a candidate correction (a base model plus zero, one or two effects) to measured losses
-// by nonlinear least squares on the relative residuals (pred - meas) / meas, with GSL's
+// by nonlinear least squares on the log residuals log(pred / meas) (errors are relative), with GSL's
 // trust-region Levenberg-Marquardt (gsl_multifit_nlinear) and a finite-difference Jacobian.
 #pragma once
 #include <memory>
@@ -29,13 +29,16 @@ struct ParameterEstimate {
   double value = 0;
   double std_error = 0;            // delta method through the fit coordinate
   double ci_low = 0, ci_high = 0;  // 95 % (Student t, n - p dof), mapped from the fit coordinate
+  // False when the data do not pin the parameter down: its fit coordinate's standard error is zero
+  // (a flat or degenerate Jacobian), not finite, or larger than 10 (coordinates are of order one).
+  bool identified = true;
 };
 
 struct FitResult {
   bool ok = false;                 // finite, at least one step possible
   std::vector<double> values;      // best parameter values
   std::vector<ParameterEstimate> estimates;
-  double ssr = 0;                  // sum of squared relative residuals at the optimum
+  double ssr = 0;                  // sum of squared log residuals at the optimum
   int rows = 0;
   int iterations = 0;
   std::string message;             // why it failed or what GSL said

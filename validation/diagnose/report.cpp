@@ -30,7 +30,8 @@ Json estimates_json(const FitResult& fit) {
   Json p = Json::object();
   for (const auto& e : fit.estimates)
     p[e.name] = {{"value", e.value}, {"std_error", number_or_null(e.std_error)},
-                 {"ci95_low", number_or_null(e.ci_low)}, {"ci95_high", number_or_null(e.ci_high)}, {"unit", e.unit}};
+                 {"ci95_low", number_or_null(e.ci_low)}, {"ci95_high", number_or_null(e.ci_high)}, {"unit", e.unit},
+                 {"identified", e.identified}};
   return p;
 }
 
@@ -198,8 +199,10 @@ std::string diagnosis_markdown(const Diagnosis& d, const std::vector<std::string
     const auto& c = d.candidates[i];
     std::string params;
     for (const auto& e : c.fit.estimates)
-      params += fmt::format("{}{} = {:.4g} [{:.4g}, {:.4g}] {}", params.empty() ? "" : "; ", e.name, e.value, e.ci_low,
-                            e.ci_high, e.unit);
+      params += e.identified ? fmt::format("{}{} = {:.4g} [{:.4g}, {:.4g}] {}", params.empty() ? "" : "; ", e.name,
+                                           e.value, e.ci_low, e.ci_high, e.unit)
+                             : fmt::format("{}{} = {:.4g} {} (not identified)", params.empty() ? "" : "; ", e.name,
+                                           e.value, e.unit);
     if (!c.note.empty()) params += (params.empty() ? "" : "; ") + c.note;
     s += fmt::format("| {}{} | {} | {} | {} | {} | {} | {} | {} |\n", c.candidate.name(),
                      static_cast<int>(i) == d.chosen ? " (chosen)" : "", c.candidate.parameter_count(),
@@ -251,12 +254,12 @@ std::string diagnosis_markdown(const Diagnosis& d, const std::vector<std::string
       s += fmt::format("- `{}`: {}. {}.\n", e->name(), e->equation(), e->meaning());
     s += "\nParameters refitted on every row (95 % confidence intervals):\n\n";
     for (const auto& e : d.final_fit.estimates)
-      s += fmt::format("- {} = {:.5g} {} (standard error {:.3g}; 95 % CI [{:.5g}, {:.5g}])\n", e.name, e.value,
-                       e.unit, e.std_error, e.ci_low, e.ci_high);
+      s += fmt::format("- {} = {:.5g} {} (standard error {:.3g}; 95 % CI [{:.5g}, {:.5g}]){}\n", e.name, e.value,
+                       e.unit, e.std_error, e.ci_low, e.ci_high, e.identified ? "" : " -- not identified by these data");
     if (!d.ties.empty()) {
       s += "\nExplain the data equally well (within one standard error of the best CV error): ";
       for (std::size_t i = 0; i < d.ties.size(); ++i) s += (i ? ", " : "") + std::string("`") + d.ties[i] + "`";
-      s += ". The data cannot tell these apart; the one with fewest parameters was kept.\n";
+      s += ". The data cannot tell these apart (\"same predictions\" in the table marks those that predict every row identically); the one with fewest parameters, then lowest CV error, was kept.\n";
     }
   } else {
     s += "No effect is supported: no candidate improves the cross-validated error beyond what the noise explains "

@@ -116,6 +116,22 @@ StructureReport analyse_residual(const std::vector<double>& residual, const std:
         "not significant (p = {:.3g}).",
         out.ranked.empty() ? 1.0 : out.ranked.front().p_adjusted, out.ranked.size(), permutations,
         100 * out.mean_residual, out.constant.p_two_sided);
+  } else if ([&] {
+               // Significant only because the table is large: every significant test explains under
+               // 1 % of the residual's variance and the mean is under 5 % of its spread.
+               const double spread = stats::standard_deviation(residual);
+               if (constant_part && std::fabs(out.mean_residual) >= 0.05 * spread) return false;
+               for (const auto& r : out.ranked)
+                 if (r.p_adjusted < alpha && r.r_squared >= 0.01) return false;
+               return true;
+             }()) {
+    double largest = 0;
+    for (const auto& r : out.ranked) largest = std::max(largest, r.r_squared);
+    out.small = true;
+    out.verdict = fmt::format(
+        "The residual carries structure that is statistically detectable ({} rows) but small: no column or "
+        "grouping explains more than {:.2f} % of its variance, and its mean {:+.3f} % is under 5 % of its spread.",
+        residual.size(), 100 * largest, 100 * out.mean_residual);
   } else {
     std::string what;
     if (constant_part)

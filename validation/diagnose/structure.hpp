@@ -42,6 +42,7 @@ struct StructureReport {
   int permutations = 0;
   double alpha = 0.05;
   bool is_noise = false;   // no test and no constant part significant at alpha
+  bool small = false;      // significant, but every significant part negligible in size
   std::string verdict;     // one plain sentence
   std::vector<std::string> skipped;
 };
