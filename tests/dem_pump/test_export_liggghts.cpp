@@ -59,8 +59,8 @@ TEST_CASE("LIGGGHTS export: the default deck has the paper's 4 mm MP, real modul
   CHECK(deck.find("youngsModulus peratomtype 4.925e+09") != std::string::npos);  // 2 x 1.97 GPa x 1.25
   CHECK(deck.find("stage 2: piston turning about the bend centre") != std::string::npos);
   CHECK(deck.find("stage 3: piston up the vertical pipe") != std::string::npos);
-  // Travel until the front tops the vertical pipe: 3.2 + 0.5498 + 1.2 - 0.1 = 4.8498 m at 0.53 m/s
-  CHECK(deck.find("to t = 9.150 s") != std::string::npos);
+  // Travel until the front tops the vertical pipe: 3.2 + 0.5498 + 1.2 - 0.1 = 4.8498 m at 0.53 m/s = 9.1505 s
+  CHECK(deck.find("to t = 9.151 s") != std::string::npos);
   std::system(("rm -rf " + dir).c_str());
 }
 
