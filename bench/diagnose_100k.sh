@@ -15,9 +15,8 @@ trap 'rm -rf "$work"' EXIT
   --random-covariate fines_pct=0:10 --random-covariate dummy_temperature_C=5:35 \
   --noise-percent 2 --seed 1 --out "$work/big.csv"
 
-start=$(date +%s.%N)
-"$pumpsim" diagnose --data "$work/big.csv" --out "$work/diag" --quiet
-end=$(date +%s.%N)
-seconds=$(echo "$end - $start" | bc)
-echo "diagnose on 100,000 rows: ${seconds} s wall (limit 60 s); $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+# Wall time is what the issue asks for; CPU time (user + sys) shows what a busy machine hides.
+TIMEFORMAT="diagnose on 100,000 rows: %R s wall, %U s user + %S s sys CPU (limit: 60 s wall)"
+time "$pumpsim" diagnose --data "$work/big.csv" --out "$work/diag" --quiet
+echo "machine: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg) (other jobs share the cores)"
 grep -E '"effect"|"covariate"' "$work/diag/diagnosis.json" | head -2

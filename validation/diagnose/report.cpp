@@ -9,6 +9,7 @@
 #include "src/io/output.hpp"
 #include "src/io/plot.hpp"
 #include "validation/diagnose/corrected_model.hpp"
+#include "validation/stats.hpp"
 
 namespace pumpsim {
 
@@ -59,8 +60,14 @@ std::vector<const DataColumn*> plotted_columns(const Diagnosis& d) {
   std::vector<const DataColumn*> out;
   for (const auto& t : d.before_structure.ranked) {
     if (t.is_group) continue;
-    for (const auto& c : d.columns)
-      if (c.name == t.name) out.push_back(&c);
+    for (const auto& c : d.columns) {
+      if (c.name != t.name) continue;
+      // A column that duplicates one already shown (|r| > 0.99, flow and velocity) adds nothing.
+      const bool duplicate = std::any_of(out.begin(), out.end(), [&](const DataColumn* o) {
+        return std::fabs(stats::pearson(o->values, c.values)) > 0.99;
+      });
+      if (!duplicate) out.push_back(&c);
+    }
     if (out.size() == 3) break;
   }
   return out;
