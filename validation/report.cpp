@@ -12,6 +12,7 @@
 #include "models/analytical/kaplan_eq13.hpp"
 #include "models/analytical/kaplan_model.hpp"
 #include "src/core/errors.hpp"
+#include "src/core/mix_density.hpp"
 #include "src/core/units.hpp"
 #include "src/io/csv.hpp"
 #include "src/io/output.hpp"
@@ -165,6 +166,28 @@ std::string column_title(const PredictionColumn& c) {
 }
 
 }  // namespace
+
+std::string fill_densities_from_mixes(std::vector<MeasuredCase>& rows, const std::vector<Mix>& mixes,
+                                      const std::string& mixes_file,
+                                      const std::map<std::string, Material>& materials,
+                                      const std::string& materials_file) {
+  std::map<std::string, double> density_of;  // by mix id, computed once per mix
+  std::vector<std::string> filled;
+  for (auto& row : rows) {
+    if (row.section != MeasuredSection::Vertical || row.density_kg_m3) continue;
+    const auto mix = std::find_if(mixes.begin(), mixes.end(), [&](const Mix& m) { return m.id == row.mix_id; });
+    if (mix == mixes.end() || !(mix->kg_per_m3.total() > 0)) continue;
+    auto it = density_of.find(mix->id);
+    if (it == density_of.end())
+      it = density_of.emplace(mix->id, concrete_density_kg_m3(*mix, materials, materials_file)).first;
+    row.density_kg_m3 = it->second;
+    filled.push_back(row.test_id);
+  }
+  if (filled.empty()) return "";
+  return fmt::format("{} vertical row(s) without density_kg_m3 (first: {}) take their mix's density from "
+                     "`{}` and `{}` (batch mass / absolute volume, assumed no air)",
+                     filled.size(), filled.front(), mixes_file, materials_file);
+}
 
 ValidationReport build_validation_report(const std::string& data_file, std::vector<MeasuredCase> rows,
                                          const std::string& references_file,

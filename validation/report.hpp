@@ -4,12 +4,15 @@
 // prediction), written second, so a bad input leaves nothing behind.
 #pragma once
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "src/core/case.hpp"
+#include "src/core/materials.hpp"
+#include "src/core/mix.hpp"
 #include "src/core/pressure_model.hpp"
 #include "src/io/tables.hpp"
 #include "validation/metrics.hpp"
@@ -39,6 +42,14 @@ struct ValidationReport {
 // Runs every model on every row and matches each reference to its row (by test id, and the flow
 // must agree). Throws InputError naming the file and line of the row a model cannot predict, or
 // the reference that matches no row. `progress` gets one line per model.
+// Each vertical row without a density_kg_m3 whose mix_id is in `mixes` takes that mix's concrete
+// density (src/core/mix_density.hpp: batch mass / absolute volume) for its lift. Returns a note for
+// the report naming how many rows were filled and from which tables ("" when none was).
+std::string fill_densities_from_mixes(std::vector<MeasuredCase>& rows, const std::vector<Mix>& mixes,
+                                      const std::string& mixes_file,
+                                      const std::map<std::string, Material>& materials,
+                                      const std::string& materials_file);
+
 ValidationReport build_validation_report(const std::string& data_file, std::vector<MeasuredCase> rows,
                                          const std::string& references_file,
                                          const std::vector<ReferencePrediction>& references,

@@ -5,6 +5,7 @@
 #include <fmt/ranges.h>
 
 #include "src/core/errors.hpp"
+#include "src/core/mix_density.hpp"
 #include "src/core/units.hpp"
 #include "src/io/tables.hpp"
 
@@ -55,7 +56,10 @@ const NumericFlag& numeric_flag(const std::string& name) {
 void add_case_flags(po::options_description& options, bool with_circuit) {
   options.add_options()("mix", po::value<std::string>(),
                         "mix id from the mix table (A1 ... C3): its rheology, slump and density")(
-      "mixes", po::value<std::string>(), "mix table (default: the bundled data/mixes.csv)");
+      "mixes", po::value<std::string>()->value_name("FILE"),
+      "mix table (default: the bundled data/mixes.csv)")(
+      "materials", po::value<std::string>()->value_name("FILE"),
+      "material table for the mix's density (default: the bundled data/materials.csv)");
   for (const auto& f : numeric_flags()) {
     const std::string help =
         f.unit.empty() ? f.meaning : fmt::format("{}, {}", f.meaning, f.unit);
@@ -83,13 +87,17 @@ CaseInputs case_inputs_from(const po::variables_map& vm) {
     in.tau0_ll_Pa = mix.rheology.tau0_ll_Pa;
     in.mu_ll_Pas = mix.rheology.mu_ll_Pas;
     in.slump_m = mix.slump_m;
-    // Fresh density = the mass of one cubic metre's constituents (Table 4).
-    if (mix.kg_per_m3.total() > 0) {
-      in.density_kg_m3 = mix.kg_per_m3.total();
+    // Fresh density: batch mass over absolute volume (src/core/mix_density.hpp); a
+    // --density-kg-m3 flag replaces it, so the material table is read only when it is needed.
+    if (mix.kg_per_m3.total() > 0 && !vm.count("density-kg-m3")) {
+      const std::string materials_file =
+          vm.count("materials") ? vm["materials"].as<std::string>() : data_path("materials.csv");
+      in.density_kg_m3 = concrete_density_kg_m3(mix, load_materials(materials_file), materials_file);
       in.density_from_mix = true;
     }
-  } else if (vm.count("mixes")) {
-    throw UsageError("--mixes names a mix table; pick a mix from it with --mix");
+  } else if (vm.count("mixes") || vm.count("materials")) {
+    throw UsageError(fmt::format("--{} gives a table for a mix; pick the mix with --mix",
+                                 vm.count("mixes") ? "mixes" : "materials"));
   }
   for (const auto& f : numeric_flags())
     if (auto v = optional_quantity(vm, f.name, f.unit, f.min, f.max)) f.set(in, *v);
@@ -151,7 +159,7 @@ std::string describe(const CaseInputs& in, const Case& c) {
   if (c.concrete.slump_m) text += fmt::format(", slump {} mm", units::m_to_mm(*c.concrete.slump_m));
   if (c.concrete.density_kg_m3)
     text += fmt::format(", density {:.1f} kg/m3{}", *c.concrete.density_kg_m3,
-                        in.density_from_mix ? " (sum of the Table 4 proportions)" : "");
+                        in.density_from_mix ? " (Table 4 batch mass / absolute volume, assumed no air)" : "");
   if (c.concrete.layer_thickness_m)
     text += fmt::format(", e = {} mm", units::m_to_mm(*c.concrete.layer_thickness_m));
   if (c.concrete.filling_coefficient) text += fmt::format(", k = {}", *c.concrete.filling_coefficient);

@@ -19,7 +19,7 @@ struct CaseInputs {
   std::string mix_source;      // where the mix's numbers came from (file)
   std::optional<double> tau0_Pa, mu_Pas, tau0_ll_Pa, mu_ll_Pas;
   std::optional<double> slump_m, density_kg_m3, layer_thickness_m, filling_coefficient;
-  bool density_from_mix = false;  // Table 4 proportions summed
+  bool density_from_mix = false;  // from the mix's masses and absolute volume (mix_density.hpp)
   double flow_m3_s = 0;
   std::optional<double> diameter_m;
   double length_m = 1.0;
@@ -38,7 +38,7 @@ struct NumericFlag {
 const std::vector<NumericFlag>& numeric_flags();
 const NumericFlag& numeric_flag(const std::string& name);  // UsageError listing the names
 
-// Adds --mix, --mixes, every numeric flag, --circuit and --bends.
+// Adds --mix, --mixes, --materials, every numeric flag, --circuit and --bends.
 void add_case_flags(po::options_description& options, bool with_circuit);
 // Reads them (the mix table is loaded when --mix is given). Flags override the mix's values.
 CaseInputs case_inputs_from(const po::variables_map& vm);

@@ -21,6 +21,11 @@ int cmd_validate(const Args& args) {
       "references", po::value<std::string>()->value_name("FILE"),
       "reference predictions shown beside the models (default: data/reference_predictions.csv "
       "with the bundled data file, none with other data; 'none' to leave them out)")(
+      "mixes", po::value<std::string>()->value_name("FILE"),
+      "mix table giving vertical rows without density_kg_m3 their mix's density (default: the bundled "
+      "data/mixes.csv with the bundled data file, none with other data)")(
+      "materials", po::value<std::string>()->value_name("FILE"),
+      "material table for those densities (default: the bundled data/materials.csv)")(
       "models", po::value<std::string>()->default_value("all"),
       "models, comma-separated, or 'all' (every registered model)")(
       "out", po::value<std::string>()->value_name("DIR"), "output folder (required)");
@@ -63,10 +68,25 @@ int cmd_validate(const Args& args) {
   auto rows = load_measurements(data_file);
   const auto references =
       references_file.empty() ? std::vector<ReferencePrediction>{} : load_reference_predictions(references_file);
+  const std::string mixes_file =
+      vm.count("mixes") ? vm["mixes"].as<std::string>() : bundled ? data_path("mixes.csv") : std::string();
+  if (mixes_file.empty() && vm.count("materials"))
+    throw UsageError("--materials is for the densities of a mix table: give --mixes FILE with it");
+  const bool needs_density = std::any_of(rows.begin(), rows.end(), [](const MeasuredCase& row) {
+    return row.section == MeasuredSection::Vertical && !row.density_kg_m3;
+  });
+  std::string density_note;
+  if (!mixes_file.empty() && needs_density) {  // the tables are read only when a row needs them
+    const std::string materials_file =
+        vm.count("materials") ? vm["materials"].as<std::string>() : data_path("materials.csv");
+    density_note = fill_densities_from_mixes(rows, load_mixes(mixes_file), mixes_file,
+                                             load_materials(materials_file), materials_file);
+  }
 
   ValidationReport report = build_validation_report(
       data_file, std::move(rows), references_file, references, pointers,
       [](const std::string& line) { std::fprintf(stderr, "validate: %s\n", line.c_str()); });
+  if (!density_note.empty()) report.notes.insert(report.notes.begin(), density_note);
   std::string command = "pumpsim validate";
   for (const auto& a : args) command += " " + a;
   report.command = command;

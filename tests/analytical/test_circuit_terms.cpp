@@ -46,8 +46,9 @@ TEST_CASE("Circuit terms: bends by equivalent length", "[analytical]") {
 }
 
 TEST_CASE("Circuit terms: lift rho g h", "[analytical]") {
-  // B1's fresh density from Table 4 (sum of the proportions) 2704.5 kg/m3, 3 m: 2704.5 x 9.81 x 3
-  CHECK(circuit_terms::lift_pressure_Pa(2704.5, 3.0) == Approx(79593.4).epsilon(1e-6));
+  // B1's fresh density (src/core/mix_density.hpp: 2704.5 kg / 1.163067 m3) 2325.317 kg/m3, 3 m:
+  // 2325.317 x 9.81 x 3 = 68434.1 Pa
+  CHECK(circuit_terms::lift_pressure_Pa(2325.317, 3.0) == Approx(68434.1).epsilon(1e-6));
   CHECK(circuit_terms::lift_pressure_Pa(2400, -2.0) == Approx(-47088.0).epsilon(1e-9));
 }
 
@@ -55,18 +56,18 @@ TEST_CASE("Circuit prediction: kaplan on the pumping-test circuit sums friction,
   Case c;
   c.id = "B1 circuit";
   c.concrete.rheology = {28.0, 20.1, 12.2, 2.2};
-  c.concrete.density_kg_m3 = 2704.5;
+  c.concrete.density_kg_m3 = 2325.317;  // B1 (src/core/mix_density.hpp)
   c.operating.flow_m3_s = 15.0 / 3600;
   c.circuit = pumping_test_circuit();
   const auto b = KaplanModel::make({})->predict(c);
   REQUIRE(b.sections.size() == 4);
   // friction: 11490.55 Pa/m along 59.65 + 1.09956 + 0.54978 + 3 = 64.29934 m = 738829 Pa
-  // bends (table): 0.2 + 0.1 MPa = 300000 Pa; lift: 2704.5 x 9.81 x 3.35 = 88879.3 Pa
-  // total = 1127708 Pa
+  // bends (table): 0.2 + 0.1 MPa = 300000 Pa; lift: 2325.317 x 9.81 x 3.35 = 76418.1 Pa
+  // total = 1115247 Pa
   CHECK(b.sections[1].bend_Pa == Approx(200000.0));
-  CHECK(b.sections[2].lift_Pa == Approx(2704.5 * 9.81 * 0.35));
+  CHECK(b.sections[2].lift_Pa == Approx(7983.98).epsilon(1e-6));  // 2325.317 x 9.81 x 0.35
   CHECK(b.sections[3].friction_Pa == Approx(3 * 11490.55).epsilon(1e-5));
-  CHECK(b.total_pressure_Pa == Approx(738829 + 300000 + 88879.3).epsilon(1e-5));
+  CHECK(b.total_pressure_Pa == Approx(738829 + 300000 + 76418.1).epsilon(1e-5));
   CHECK(b.warnings.empty());
 
   // Without a density: the assumed 2400 kg/m3, with a warning.

@@ -242,3 +242,68 @@ TEST_CASE("CLI predict: flags override the mix, and --e-mm/--k reach the model",
   j = nlohmann::json::parse(r.out);
   CHECK(j["sections"][0]["pressure_loss_Pa_per_m"].get<double>() == Approx(20783.0).epsilon(1e-4));
 }
+
+TEST_CASE("CLI predict: the lift of --mix B1 uses batch mass / absolute volume, 2325.3 kg/m3", "[cli]") {
+  // The pumping-test circuit's 3 m vertical pipe: 2325.317 x 9.81 x 3 = 68434.1 Pa (not the
+  // 79593 Pa of the summed Table 4 masses, 2704.5 kg/m3)
+  Run r = pumpsim("predict --mix B1 --flow-m3h 15 --circuit data/circuits/pumping_test.csv --json", false);
+  REQUIRE(r.exit_code == 0);
+  auto j = nlohmann::json::parse(r.out);
+  CHECK(j["sections"][3]["lift_Pa"].get<double>() == Approx(68434.1).epsilon(1e-5));
+  CHECK(j["warnings"].empty());
+  const Run table = pumpsim("predict --mix B1 --flow-m3h 15 --diameter-mm 100");
+  CHECK_THAT(table.out, Contains("density 2325.3 kg/m3 (Table 4 batch mass / absolute volume"));
+  // --density-kg-m3 replaces it: 2400 x 9.81 x 3 = 70632 Pa
+  r = pumpsim("predict --mix B1 --density-kg-m3 2400 --flow-m3h 15 --circuit data/circuits/pumping_test.csv "
+              "--json", false);
+  REQUIRE(r.exit_code == 0);
+  j = nlohmann::json::parse(r.out);
+  CHECK(j["sections"][3]["lift_Pa"].get<double>() == Approx(70632.0).epsilon(1e-6));
+  // A material table without the slag B1 holds is refused, naming the file.
+  const fs::path materials = scratch("materials.csv");
+  {
+    std::ifstream in("data/materials.csv");
+    std::ofstream f(materials);
+    std::string line;
+    while (std::getline(in, line))
+      if (line.rfind("slag,", 0) != 0) f << line << "\n";
+  }
+  const Run bad = pumpsim("predict --mix B1 --materials " + materials.string() +
+                          " --flow-m3h 15 --diameter-mm 100");
+  CHECK(bad.exit_code == 3);
+  CHECK_THAT(bad.out, Contains(materials.string()));
+  CHECK_THAT(bad.out, Contains("material 'slag'"));
+  fs::remove(materials);
+}
+
+TEST_CASE("CLI validate: a vertical row without a density takes its mix's, with --mixes", "[cli]") {
+  const fs::path data = scratch("vertical.csv");
+  const fs::path out = scratch("vertical-out");
+  {
+    std::ofstream f(data);
+    f << "test_id,mix_id,section,diameter_mm,flow_m3h,tau0_Pa,mu_Pas,tau0_ll_Pa,mu_ll_Pas,measured_MPa_per_m\n"
+         "V1,B1,vertical,100,15,28,20.1,12.2,2.2,0.06\n";
+  }
+  // One metre rising one metre: friction 11490.55 Pa + 2325.317 x 9.81 = 22811.2 Pa -> 0.034302 MPa/m
+  Run r = pumpsim("validate --data " + data.string() + " --models kaplan --mixes data/mixes.csv --out " +
+                  out.string(), false);
+  REQUIRE(r.exit_code == 0);
+  std::ifstream report(out / "report.md");
+  const std::string md((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
+  CHECK_THAT(md, Contains("1 vertical row(s) without density_kg_m3 (first: V1) take their mix's density"));
+  CHECK_THAT(md, Contains("| V1 | B1 | vertical | 15 | 0.0600 | 0.0343 |"));
+  fs::remove_all(out);
+  // Without --mixes (other data than the bundled file): the assumed 2400 kg/m3, noted.
+  r = pumpsim("validate --data " + data.string() + " --models kaplan --out " + out.string(), false);
+  REQUIRE(r.exit_code == 0);
+  std::ifstream plain(out / "report.md");
+  const std::string md2((std::istreambuf_iterator<char>(plain)), std::istreambuf_iterator<char>());
+  CHECK_THAT(md2, Contains("assumed 2400 kg/m3"));
+  CHECK_THAT(md2, Contains("| V1 | B1 | vertical | 15 | 0.0600 | 0.0350 |"));  // 11490.55 + 23544 Pa
+  fs::remove_all(out);
+  // --materials alone has nothing to apply to.
+  r = pumpsim("validate --data " + data.string() + " --materials data/materials.csv --out " + out.string());
+  CHECK(r.exit_code == 2);
+  CHECK_FALSE(fs::exists(out));
+  fs::remove(data);
+}
