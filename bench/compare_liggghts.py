@@ -11,6 +11,7 @@ the machine is shared.
 
 usage: bench/compare_liggghts.py [--pumpsim build-dem/pumpsim] [--steps 20000] [--repeat 2]
                                  [--cases cohesion,no-cohesion] [--skip-liggghts]
+                                 [--liggghts-restart settled.restart] [--pumpsim-state bed.state]
 """
 import argparse
 import json
@@ -71,6 +72,8 @@ def main():
     ap.add_argument("--cases", default="cohesion,no-cohesion")
     ap.add_argument("--skip-liggghts", action="store_true")
     ap.add_argument("--keep", action="store_true", help="keep the temporary folder")
+    ap.add_argument("--liggghts-restart", help="reuse a settled.restart from an earlier LIGGGHTS settle")
+    ap.add_argument("--pumpsim-state", help="reuse (or write) pumpsim's settled bed at this path")
     args = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="pumpsim_bench_")
     have_mpirun = shutil.which("mpirun") is not None
@@ -79,11 +82,14 @@ def main():
     base = os.path.join(tmp, "liggghts")
     if not args.skip_liggghts:
         shutil.copytree(SHARED, base)
-        print(f"LIGGGHTS: settling in {base} ...", flush=True)
-        run(["liggghts", "-in", "in.settle"], base, os.path.join(base, "settle.log"))
+        if args.liggghts_restart:
+            shutil.copy(args.liggghts_restart, os.path.join(base, "settled.restart"))
+        else:
+            print(f"LIGGGHTS: settling in {base} ...", flush=True)
+            run(["liggghts", "-in", "in.settle"], base, os.path.join(base, "settle.log"))
 
-    state = os.path.join(tmp, "pumpsim_bed.state")
-    print("pumpsim: settling ...", flush=True)
+    state = args.pumpsim_state or os.path.join(tmp, "pumpsim_bed.state")
+    print("pumpsim: settling (or loading the settled bed) ...", flush=True)
     run_json([args.pumpsim, "dem", "bench", "--steps", "1", "--state", state, "--json"], tmp,
              os.path.join(tmp, "pumpsim_settle.log"))
 

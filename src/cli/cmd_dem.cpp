@@ -18,6 +18,7 @@ int cmd_dem_impact(const Args& args);
 int cmd_dem_calibrate(const Args& args);
 int cmd_dem_bench(const Args& args);
 int cmd_dem_slump(const Args& args);
+int cmd_dem_pump(const Args& args);
 
 const std::vector<Command>& dem_subcommands() {
   static const std::vector<Command> table = {
@@ -25,6 +26,7 @@ const std::vector<Command>& dem_subcommands() {
       {"calibrate", "the paper's calibration tests in the DEM: drop, roll, slide, cohesion", cmd_dem_calibrate},
       {"bench", "the speed benchmark shared with LIGGGHTS (settled bed of 8 mm spheres)", cmd_dem_bench},
       {"slump", "the slump test (GB/T 50080 cone, lifted at 0.06 m/s) for a mix or all nine", cmd_dem_slump},
+      {"pump", "the reduced pumping case: plug through horizontal pipe, bend, vertical pipe", cmd_dem_pump},
   };
   return table;
 }
@@ -184,6 +186,7 @@ int cmd_dem_bench(const Args& args) {
     nlohmann::json j = {{"particles", r.particles}, {"steps", r.steps}, {"threads", r.threads},
                         {"cohesion_and_rolling", r.cohesion_and_rolling}, {"time_step_s", r.time_step_s},
                         {"settle_seconds", r.settle_seconds}, {"wall_seconds", r.wall_seconds},
+                        {"cpu_seconds", r.cpu_seconds},
                         {"particle_steps_per_second", r.particle_steps_per_second},
                         {"contacts_per_particle", r.contacts_per_particle}, {"bed_height_m", r.bed_height_m},
                         {"centre_of_mass_z_m", r.centre_of_mass_z_m}};

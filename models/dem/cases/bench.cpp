@@ -1,6 +1,7 @@
 #include "models/dem/cases/bench.hpp"
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <fstream>
 #include <random>
@@ -106,7 +107,9 @@ BenchResult run_bench(const BenchInput& in) {
   std::vector<Observer*> obs;
   if (in.progress) obs.push_back(&progress);
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   sim.run(in.steps, obs);
+  res.cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   res.time_step_s = sim.time_step_s();
   res.particle_steps_per_second = static_cast<double>(in.particles) * static_cast<double>(in.steps) / res.wall_seconds;

@@ -26,6 +26,7 @@ struct BenchResult {
   double time_step_s = 0;
   double settle_seconds = 0;        // wall-clock time of the settling phase (0 when loaded)
   double wall_seconds = 0;          // wall-clock time of the timed phase
+  double cpu_seconds = 0;           // process CPU time of the timed phase (all threads)
   double particle_steps_per_second = 0;
   double contacts_per_particle = 0; // 2 x particle-particle contacts / particles (LIGGGHTS contact/atom)
   double centre_of_mass_z_m = 0;    // LIGGGHTS's xcm(all,z)

@@ -10,8 +10,10 @@ namespace pumpsim::dem {
 
 enum class CohesionLaw { None, Sjkr };
 
-inline double sjkr_pair_area(double ri, double rj, double d) {
-  return -units::pi / 4 * ((d - ri - rj) * (d + ri - rj) * (d - ri + rj) * (d + ri + rj)) / (d * d);
+// (d + Ri - Rj)(d - Ri + Rj) = d^2 - (Ri - Rj)^2; inv_d = 1 / d (the caller has it).
+inline double sjkr_pair_area(double ri, double rj, double d, double inv_d) {
+  const double diff = ri - rj;
+  return -units::pi / 4 * ((d - ri - rj) * (d * d - diff * diff) * (d + ri + rj)) * (inv_d * inv_d);
 }
 inline double sjkr_wall_area(double r, double d) { return units::pi * (r * r - d * d); }
 inline double sjkr_force(double energy_density, double area) { return energy_density * area; }

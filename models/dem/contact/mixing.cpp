@@ -51,6 +51,7 @@ PairParameters mix_pair(const ElasticMaterial& a, const ElasticMaterial& b, cons
   p.rolling_friction = c.rolling_friction;
   p.surface_energy_J_m2 = c.surface_energy_J_m2;
   p.cohesion_energy_density_J_m3 = c.cohesion_energy_density_J_m3;
+  p.tangential_damping_ratio = std::sqrt(4 * p.effective_shear_Pa / p.effective_youngs_Pa);
   return p;
 }
 

@@ -92,16 +92,18 @@ inline bool compose_contact(const PairParameters& p, const ContactGeometry& g, d
   out.normal_force = fn;
   if constexpr (kTangential == TangentialLaw::MindlinHistory) {
     const Vec3 vt = g.relative_velocity - n * vn;
-    // Keep the spring in the current tangent plane, with its length (LIGGGHTS shear history).
+    // Keep the spring in the current tangent plane, with its length (LIGGGHTS shear history);
+    // the length correction is tiny (the normal turns little in a step), so its first order
+    // sqrt(old/new) = 1 + (old - new) / (2 new) is exact to round-off.
     const double old_len2 = norm2(shear);
     shear -= n * dot(shear, n);
     const double new_len2 = norm2(shear);
-    if (new_len2 > 0 && new_len2 != old_len2) shear *= std::sqrt(old_len2 / new_len2);
+    if (new_len2 > 0) shear *= 1.0 + 0.5 * (old_len2 - new_len2) / new_len2;
     shear += vt * dt;
     const double s_t = tangential_stiffness(p.effective_shear_Pa, contact_radius);
     double damping_t = 0;
     if constexpr (kDamping == DampingLaw::Viscous)
-      damping_t = -2 * kSqrtFiveSixths * p.damping_beta * std::sqrt(s_t * g.m_star);
+      damping_t = damping_n * p.tangential_damping_ratio;  // sqrt(S_t m*) = sqrt(S_n m*) sqrt(S_t/S_n)
     out.force += mindlin_coulomb_force(s_t, damping_t, p.friction * load, vt, shear);
   }
   if constexpr (kRolling == RollingLaw::Cdt) {

@@ -19,9 +19,9 @@ inline double tangential_stiffness(double g_star, double contact_radius) { retur
 inline Vec3 mindlin_coulomb_force(double s_t, double c_t, double mu_times_normal, const Vec3& v_t,
                                   Vec3& xi) {
   Vec3 spring = xi * (-s_t);
-  const double spring_mag = norm(spring);
-  if (spring_mag > mu_times_normal) {
-    const double scale = spring_mag > 0 ? mu_times_normal / spring_mag : 0.0;
+  const double spring_mag2 = norm2(spring);
+  if (spring_mag2 > mu_times_normal * mu_times_normal) {
+    const double scale = mu_times_normal / std::sqrt(spring_mag2);
     xi *= scale;
     return spring * scale;
   }

@@ -486,18 +486,19 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
           roll[k] = {};
           continue;
         }
-        const double dist = std::sqrt(dist2);
+        const double dist = std::sqrt(dist2), inv_dist = 1.0 / dist;
         ContactGeometry g;
         g.overlap = rsum - dist;
-        g.normal = d * (1.0 / dist);
+        g.normal = d * inv_dist;
         const double arm_i = ri - 0.5 * g.overlap, arm_j = rj - 0.5 * g.overlap;
         g.relative_velocity = vi - v[j] - cross(wi * arm_i + w[j] * arm_j, g.normal);
         g.relative_angular_velocity = wi - w[j];
-        g.r_star = ri * rj / rsum;
         const double mj = mass[j];
-        g.m_star = mi * mj / (mi + mj);
+        const double q = 1.0 / (rsum * (mi + mj));  // one division for R* and m*
+        g.r_star = ri * rj * (mi + mj) * q;
+        g.m_star = mi * mj * rsum * q;
         g.rolling_radius = g.r_star;
-        if constexpr (C == CohesionLaw::Sjkr) g.sjkr_area = sjkr_pair_area(ri, rj, dist);
+        if constexpr (C == CohesionLaw::Sjkr) g.sjkr_area = sjkr_pair_area(ri, rj, dist, inv_dist);
         else g.sjkr_area = 0;
         ContactResult res;
         if (!compose_contact<N, D, T, R, C>(pp_row[phase[j]], g, dt, shear[k], roll[k], res)) continue;
@@ -509,8 +510,8 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
         ++cnt[i];
         ++cnt[j];
         ++contacts;
-        const double frac = g.overlap / std::min(ri, rj);
-        if (frac > max_overlap) max_overlap = frac;
+        const double r_min = std::min(ri, rj);
+        if (g.overlap > max_overlap * r_min) max_overlap = g.overlap / r_min;  // divides rarely
       }
       f[i] += fi;
       tq[i] += ti;
@@ -521,9 +522,14 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
         const double ri = rad[i];
         for (std::size_t iw = 0; iw < nw; ++iw) {
           const Wall& wall = sim.walls_[iw];
-          const WallContactGeometry wg = wall_contact_geometry(wall, x[i], ri);
           Vec3& hs = im.wall_shear[i * nw + iw];
           Vec3& hr = im.wall_rolling[i * nw + iw];
+          if (!wall_may_touch(wall, x[i], ri, range)) {
+            hs = {};
+            hr = {};
+            continue;
+          }
+          const WallContactGeometry wg = wall_contact_geometry(wall, x[i], ri);
           if (!wg.candidate || wg.overlap <= -range) {
             hs = {};
             hr = {};
@@ -548,8 +554,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
           tq[i] += res.rolling_torque - n_x_ft * arm;
           wf[iw] -= res.force;
           wt[iw] -= cross(wg.contact_point - wall.origin, res.force) + res.rolling_torque;
-          const double frac = wg.overlap / ri;
-          if (frac > max_overlap) max_overlap = frac;
+          if (wg.overlap > max_overlap * ri) max_overlap = wg.overlap / ri;
         }
       }
     } else {

@@ -51,6 +51,29 @@ struct WallContactGeometry {
 };
 WallContactGeometry wall_contact_geometry(const Wall& wall, const Vec3& centre, double radius);
 
+// A cheap test (no square root) that a sphere cannot touch the wall within `range` beyond
+// contact; false means "skip", true means "compute wall_contact_geometry".
+inline bool wall_may_touch(const Wall& w, const Vec3& c, double r, double range) {
+  const Vec3 rel = c - w.origin;
+  switch (w.shape) {
+    case WallShape::Plane:
+    case WallShape::Disc:
+      return dot(rel, w.axis) < r + range;
+    case WallShape::Cylinder: {
+      const double s = dot(rel, w.axis);
+      const double rho2 = norm2(rel) - s * s;
+      if (w.inside) {
+        const double free = w.radius - r - range;  // the sphere touches when rho > free
+        return free <= 0 || rho2 > free * free;
+      }
+      const double reach = w.radius + r + range;
+      return rho2 < reach * reach;
+    }
+    default:
+      return true;
+  }
+}
+
 // Velocity of the wall's material point at p.
 inline Vec3 wall_point_velocity(const Wall& w, const Vec3& p) {
   return w.velocity + cross(w.angular_velocity, p - w.origin);
