@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <memory>
 #include <sstream>
 
@@ -30,8 +31,13 @@ std::string effect_help() {
   for (const auto& e : effect_catalogue()) {
     std::string params;
     for (const auto& p : e.parameters) params += fmt::format("{}{} [{}]", params.empty() ? "" : ", ", p.name, p.unit);
+    std::string equation = e.equation;
+    if (e.kind == "covariate_linear") equation = "dP/dL += a + b (x - x_ref), x_ref = mean of column x";
+    if (e.kind == "covariate_via")
+      equation = fmt::format("t -> t s exp(b (x - x_ref)), t one of {} (for the layer: e = e0 exp(...))",
+                             fmt::join(covariate_via_targets(), ", "));
     s += fmt::format("  {:<24} {}\n  {:<24}   params: {}\n", e.kind + (e.needs_target ? "[x:t]" : e.needs_covariate ? "[x]" : ""),
-                     e.equation, "", params);
+                     equation, "", params);
   }
   return s;
 }
