@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <gsl/gsl_cdf.h>
 #include <limits>
 #include <numeric>
@@ -187,6 +188,7 @@ std::vector<StructureTestResult> minp_permutation_tests(const std::vector<double
   const std::vector<double> observed = p_values(y, tests, prep, &statistic, &r_squared);
 
   std::vector<int> exceed(tests.size(), 0);
+  std::exception_ptr failure;  // an exception may not leave the parallel region: rethrown below
   if (permutations > 0 && !tests.empty()) {
 #pragma omp parallel
     {
@@ -194,21 +196,28 @@ std::vector<StructureTestResult> minp_permutation_tests(const std::vector<double
       std::vector<double> shuffled;
 #pragma omp for schedule(static)
       for (int b = 0; b < permutations; ++b) {
-        shuffled = y;
-        std::mt19937_64 rng(splitmix64(seed ^ (0x5bd1e995ULL * static_cast<std::uint64_t>(b + 1))));
-        for (std::size_t i = shuffled.size(); i > 1; --i) {
-          std::uniform_int_distribution<std::size_t> pick(0, i - 1);
-          std::swap(shuffled[i - 1], shuffled[pick(rng)]);
+        try {
+          shuffled = y;
+          std::mt19937_64 rng(
+              splitmix64(seed ^ (0x5bd1e995ULL * static_cast<std::uint64_t>(b + 1))));
+          for (std::size_t i = shuffled.size(); i > 1; --i) {
+            std::uniform_int_distribution<std::size_t> pick(0, i - 1);
+            std::swap(shuffled[i - 1], shuffled[pick(rng)]);
+          }
+          const std::vector<double> p = p_values(shuffled, tests, prep, nullptr, nullptr);
+          const double min_p = *std::min_element(p.begin(), p.end());
+          for (std::size_t t = 0; t < tests.size(); ++t)
+            if (min_p <= observed[t]) ++local[t];
+        } catch (...) {
+#pragma omp critical
+          if (!failure) failure = std::current_exception();
         }
-        const std::vector<double> p = p_values(shuffled, tests, prep, nullptr, nullptr);
-        const double min_p = *std::min_element(p.begin(), p.end());
-        for (std::size_t t = 0; t < tests.size(); ++t)
-          if (min_p <= observed[t]) ++local[t];
       }
 #pragma omp critical
       for (std::size_t t = 0; t < tests.size(); ++t) exceed[t] += local[t];
     }
   }
+  if (failure) std::rethrow_exception(failure);
 
   std::vector<StructureTestResult> out;
   for (std::size_t t = 0; t < tests.size(); ++t) {
