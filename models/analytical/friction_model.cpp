@@ -8,9 +8,15 @@
 
 namespace pumpsim {
 
+namespace {
+// The ModelOptions names CircuitOptions reads.
 std::vector<std::string> circuit_option_names() { return {"bend_equivalent_length", "density_kg_m3"}; }
+}  // namespace
 
-CircuitOptions circuit_options_from(const std::string& model, const ModelOptions& options) {
+CircuitOptions circuit_options_from(const std::string& model, const ModelOptions& options,
+                                    std::vector<std::string> own) {
+  for (auto& name : circuit_option_names()) own.push_back(name);
+  require_known_options(model, options, own);
   CircuitOptions out;
   if (auto it = options.find("bend_equivalent_length"); it != options.end()) {
     if (it->second != 0.0 && it->second != 1.0)

@@ -18,9 +18,10 @@ struct CircuitOptions {
   std::optional<double> density_kg_m3;
 };
 
-// The ModelOptions names CircuitOptions reads, for require_known_options.
-std::vector<std::string> circuit_option_names();
-CircuitOptions circuit_options_from(const std::string& model, const ModelOptions& options);
+// Checks the options of a FrictionModel: `own` (the model's) and the circuit options, nothing else
+// (UsageError naming them all), and reads the circuit options.
+CircuitOptions circuit_options_from(const std::string& model, const ModelOptions& options,
+                                    std::vector<std::string> own);
 
 // The loss per metre of straight horizontal pipe and its diagnostics.
 struct StraightLoss {

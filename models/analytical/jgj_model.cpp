@@ -9,18 +9,12 @@
 namespace pumpsim {
 
 std::unique_ptr<PressureModel> JgjModel::make(const ModelOptions& options) {
-  std::vector<std::string> known = {"valve_switch_ratio", "alpha2"};
-  for (auto& n : circuit_option_names()) known.push_back(n);
-  require_known_options("jgj", options, known);
-  const auto get = [&](const char* key, double fallback) {
-    const auto it = options.find(key);
-    return it == options.end() ? fallback : it->second;
-  };
-  const double ratio = get("valve_switch_ratio", jgj::kDefaultValveSwitchRatio);
-  const double alpha2 = get("alpha2", jgj::kDefaultAlpha2);
+  const CircuitOptions circuit = circuit_options_from("jgj", options, {"valve_switch_ratio", "alpha2"});
+  const double ratio = option_or(options, "valve_switch_ratio", jgj::kDefaultValveSwitchRatio);
+  const double alpha2 = option_or(options, "alpha2", jgj::kDefaultAlpha2);
   if (!(ratio >= 0)) throw UsageError(fmt::format("model 'jgj': valve_switch_ratio must be >= 0, got {}", ratio));
   if (!(alpha2 > 0)) throw UsageError(fmt::format("model 'jgj': alpha2 must be positive, got {}", alpha2));
-  return std::make_unique<JgjModel>(ratio, alpha2, circuit_options_from("jgj", options));
+  return std::make_unique<JgjModel>(ratio, alpha2, circuit);
 }
 
 JgjModel::JgjModel(double valve_switch_ratio, double alpha2, CircuitOptions circuit)

@@ -19,17 +19,12 @@ void check_layer(const std::string& where, double e_m, double k) {
 }  // namespace
 
 std::unique_ptr<PressureModel> KaplanModel::make(const ModelOptions& options) {
-  std::vector<std::string> known = {"layer_thickness_m", "filling_coefficient"};
-  for (auto& n : circuit_option_names()) known.push_back(n);
-  require_known_options("kaplan", options, known);
-  const auto get = [&](const char* key, double fallback) {
-    const auto it = options.find(key);
-    return it == options.end() ? fallback : it->second;
-  };
-  const double e = get("layer_thickness_m", kDefaultLayerThickness_m);
-  const double k = get("filling_coefficient", kDefaultFillingCoefficient);
+  const CircuitOptions circuit =
+      circuit_options_from("kaplan", options, {"layer_thickness_m", "filling_coefficient"});
+  const double e = option_or(options, "layer_thickness_m", kDefaultLayerThickness_m);
+  const double k = option_or(options, "filling_coefficient", kDefaultFillingCoefficient);
   check_layer("model 'kaplan'", e, k);
-  return std::make_unique<KaplanModel>(e, k, circuit_options_from("kaplan", options));
+  return std::make_unique<KaplanModel>(e, k, circuit);
 }
 
 KaplanModel::KaplanModel(double layer_thickness_m, double filling_coefficient, CircuitOptions circuit)

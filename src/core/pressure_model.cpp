@@ -51,4 +51,9 @@ void require_known_options(const std::string& model, const ModelOptions& options
   }
 }
 
+double option_or(const ModelOptions& options, const std::string& key, double fallback) {
+  const auto it = options.find(key);
+  return it == options.end() ? fallback : it->second;
+}
+
 }  // namespace pumpsim

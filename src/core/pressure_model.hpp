@@ -58,5 +58,7 @@ class ModelRegistry {
 // Rejects options the model does not know (called by factories).
 void require_known_options(const std::string& model, const ModelOptions& options,
                            const std::vector<std::string>& known);
+// The value of option `key`, or `fallback` when it is not given.
+double option_or(const ModelOptions& options, const std::string& key, double fallback);
 
 }  // namespace pumpsim

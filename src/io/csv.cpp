@@ -285,6 +285,40 @@ CheckedTable check_table(CsvTable table, const TableSchema& schema) {
   return checked;
 }
 
+ColumnSpec number_column(std::string name, std::string meaning, double min, bool min_exclusive,
+                         double max) {
+  ColumnSpec c;
+  c.name = std::move(name);
+  c.meaning = std::move(meaning);
+  c.min = min;
+  c.min_exclusive = min_exclusive;
+  c.max = max;
+  return c;
+}
+
+ColumnSpec text_column(std::string name, bool required) {
+  ColumnSpec c;
+  c.name = std::move(name);
+  c.type = ColumnType::Text;
+  c.required = required;
+  c.blank_ok = !required;
+  return c;
+}
+
+ColumnSpec choice_column(std::string name, std::vector<std::string> choices) {
+  ColumnSpec c;
+  c.name = std::move(name);
+  c.type = ColumnType::Choice;
+  c.choices = std::move(choices);
+  return c;
+}
+
+ColumnSpec optional_column(ColumnSpec column) {
+  column.required = false;
+  column.blank_ok = true;
+  return column;
+}
+
 CheckedTable load_table(const std::string& path, const TableSchema& schema) {
   return check_table(read_csv(path), schema);
 }

@@ -52,6 +52,19 @@ struct ColumnSpec {
   std::string meaning;  // "plastic viscosity of the bulk, Pa.s", used in messages
 };
 
+// Builders of the columns of a TableSchema.
+// A number column: value >= min (> min when min_exclusive), <= max.
+ColumnSpec number_column(std::string name, std::string meaning,
+                         double min = -std::numeric_limits<double>::infinity(),
+                         bool min_exclusive = false,
+                         double max = std::numeric_limits<double>::infinity());
+// A text column; one that is not required may also have blank cells.
+ColumnSpec text_column(std::string name, bool required = true);
+// A text column whose cells must be one of `choices`.
+ColumnSpec choice_column(std::string name, std::vector<std::string> choices);
+// The same column, but it may be absent, and its cells blank.
+ColumnSpec optional_column(ColumnSpec column);
+
 struct TableSchema {
   std::string what;  // "measurement table"
   std::vector<ColumnSpec> columns;

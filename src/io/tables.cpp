@@ -11,43 +11,6 @@
 
 namespace pumpsim {
 
-namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-ColumnSpec number(std::string name, std::string meaning, double min = -kInf, bool exclusive = false,
-                  double max = kInf) {
-  ColumnSpec c;
-  c.name = std::move(name);
-  c.meaning = std::move(meaning);
-  c.min = min;
-  c.min_exclusive = exclusive;
-  c.max = max;
-  return c;
-}
-ColumnSpec optional_column(ColumnSpec c) {
-  c.required = false;
-  c.blank_ok = true;
-  return c;
-}
-ColumnSpec text(std::string name, bool required = true) {
-  ColumnSpec c;
-  c.name = std::move(name);
-  c.type = ColumnType::Text;
-  c.required = required;
-  c.blank_ok = !required;
-  return c;
-}
-ColumnSpec choice(std::string name, std::vector<std::string> choices) {
-  ColumnSpec c;
-  c.name = std::move(name);
-  c.type = ColumnType::Choice;
-  c.choices = std::move(choices);
-  return c;
-}
-
-}  // namespace
-
 std::string data_dir() {
   if (const char* env = std::getenv("PUMPSIM_DATA_DIR"); env && *env) return env;
   return std::string(PUMPSIM_SOURCE_DIR) + "/data";
@@ -61,22 +24,22 @@ static std::vector<MeasuredCase> measurements_from_table(CsvTable table) {
   schema.extra_numeric_columns = true;
   schema.key_columns = {"test_id", "section"};
   schema.columns = {
-      text("test_id"),
-      text("mix_id"),
-      choice("section", {"horizontal", "vertical", "bend"}),
+      text_column("test_id"),
+      text_column("mix_id"),
+      choice_column("section", {"horizontal", "vertical", "bend"}),
       // 1 mm floor as for --pipe-diameter-mm: a vanishing diameter overflowed Q / (pi R^2)
-      number("diameter_mm", "inner pipe diameter, mm", 1, false, 2000),
-      number("flow_m3h", "pumping flow rate, m3/h", 0, true, 1000),
-      number("tau0_Pa", "yield stress of the bulk, Pa", 0),
-      number("mu_Pas", "plastic viscosity of the bulk, Pa.s", 0, true),
-      number("tau0_ll_Pa", "yield stress of the lubricating layer, Pa", 0),
-      number("mu_ll_Pas", "plastic viscosity of the lubricating layer, Pa.s", 0, true),
-      number("measured_MPa_per_m", "measured pressure loss per metre, MPa/m", 0, true, 100),
-      optional_column(number("slump_mm", "slump, mm", 0, false, 350)),
-      optional_column(number("density_kg_m3", "density of the fresh concrete, kg/m3", 0, true, 10000)),
-      optional_column(number("e_ll_mm", "lubricating layer thickness, mm", 0, true, 50)),
-      optional_column(number("bend_radius_m", "centreline radius of a bend row, m", 0, true, 100)),
-      text("source", false),
+      number_column("diameter_mm", "inner pipe diameter, mm", 1, false, 2000),
+      number_column("flow_m3h", "pumping flow rate, m3/h", 0, true, 1000),
+      number_column("tau0_Pa", "yield stress of the bulk, Pa", 0),
+      number_column("mu_Pas", "plastic viscosity of the bulk, Pa.s", 0, true),
+      number_column("tau0_ll_Pa", "yield stress of the lubricating layer, Pa", 0),
+      number_column("mu_ll_Pas", "plastic viscosity of the lubricating layer, Pa.s", 0, true),
+      number_column("measured_MPa_per_m", "measured pressure loss per metre, MPa/m", 0, true, 100),
+      optional_column(number_column("slump_mm", "slump, mm", 0, false, 350)),
+      optional_column(number_column("density_kg_m3", "density of the fresh concrete, kg/m3", 0, true, 10000)),
+      optional_column(number_column("e_ll_mm", "lubricating layer thickness, mm", 0, true, 50)),
+      optional_column(number_column("bend_radius_m", "centreline radius of a bend row, m", 0, true, 100)),
+      text_column("source", false),
   };
   const CheckedTable t = check_table(std::move(table), schema);
   const std::string& path = t.file();
@@ -129,13 +92,13 @@ static std::vector<Mix> mixes_from_table(CsvTable table) {
   // At most 10000 kg in a cubic metre of concrete (steel is 7850 kg/m3): unbounded masses let
   // MixProportions::total() overflow to infinity.
   const auto kg = [](const char* name, const char* what) {
-    return number(name, std::string(what) + ", kg per m3 of concrete", 0, false, 10000);
+    return number_column(name, std::string(what) + ", kg per m3 of concrete", 0, false, 10000);
   };
   schema.columns = {
-      text("mix_id"),
-      text("group", false),
-      number("w_c", "water-cement ratio", 0, true, 5),
-      number("sand_rate", "sand rate (fine / all aggregate)", 0, false, 1),
+      text_column("mix_id"),
+      text_column("group", false),
+      number_column("w_c", "water-cement ratio", 0, true, 5),
+      number_column("sand_rate", "sand rate (fine / all aggregate)", 0, false, 1),
       kg("water_kg_m3", "water"),
       kg("cement_kg_m3", "cement"),
       kg("fly_ash_kg_m3", "fly ash"),
@@ -144,14 +107,14 @@ static std::vector<Mix> mixes_from_table(CsvTable table) {
       kg("fine_aggregate_kg_m3", "fine aggregate"),
       kg("coarse_aggregate_kg_m3", "coarse aggregate"),
       kg("admixture_kg_m3", "admixture"),
-      optional_column(number("slump_mm", "slump, mm", 0, false, 350)),
-      optional_column(number("slump_flow_mm", "slump-flow, mm", 0, false, 1500)),
-      number("tau0_Pa", "yield stress of the bulk, Pa", 0),
-      number("mu_Pas", "plastic viscosity of the bulk, Pa.s", 0, true),
-      number("tau0_ll_Pa", "yield stress of the lubricating layer, Pa", 0),
-      number("mu_ll_Pas", "plastic viscosity of the lubricating layer, Pa.s", 0, true),
-      optional_column(number("surface_energy_J_m2", "surface energy, J/m2", 0, false, 100)),
-      text("source"),
+      optional_column(number_column("slump_mm", "slump, mm", 0, false, 350)),
+      optional_column(number_column("slump_flow_mm", "slump-flow, mm", 0, false, 1500)),
+      number_column("tau0_Pa", "yield stress of the bulk, Pa", 0),
+      number_column("mu_Pas", "plastic viscosity of the bulk, Pa.s", 0, true),
+      number_column("tau0_ll_Pa", "yield stress of the lubricating layer, Pa", 0),
+      number_column("mu_ll_Pas", "plastic viscosity of the lubricating layer, Pa.s", 0, true),
+      optional_column(number_column("surface_energy_J_m2", "surface energy, J/m2", 0, false, 100)),
+      text_column("source"),
   };
   const CheckedTable t = check_table(std::move(table), schema);
   std::vector<Mix> out;
@@ -192,11 +155,11 @@ std::map<std::string, Material> load_materials(const std::string& path) {
   schema.what = "material table";
   schema.key_columns = {"material"};
   schema.columns = {
-      text("material"),
-      number("density_kg_m3", "density, kg/m3", 0, true, 30000),
-      optional_column(number("shear_modulus_GPa", "shear modulus, GPa", 0, true, 1000)),
-      optional_column(number("poisson_ratio", "Poisson's ratio", -1, true, 0.5)),
-      text("source"),
+      text_column("material"),
+      number_column("density_kg_m3", "density, kg/m3", 0, true, 30000),
+      optional_column(number_column("shear_modulus_GPa", "shear modulus, GPa", 0, true, 1000)),
+      optional_column(number_column("poisson_ratio", "Poisson's ratio", -1, true, 0.5)),
+      text_column("source"),
   };
   const CheckedTable t = load_table(path, schema);
   std::map<std::string, Material> out;
@@ -217,9 +180,9 @@ Grading load_grading(const std::string& path) {
   schema.what = "grading table";
   schema.key_columns = {"size_mm"};
   schema.columns = {
-      number("size_mm", "particle diameter, mm", 0, true, 1000),
-      number("volume_percent", "share of the volume, %", 0, false, 100),
-      text("source"),
+      number_column("size_mm", "particle diameter, mm", 0, true, 1000),
+      number_column("volume_percent", "share of the volume, %", 0, false, 100),
+      text_column("source"),
   };
   const CheckedTable t = load_table(path, schema);
   Grading g;
@@ -240,15 +203,15 @@ static Circuit circuit_from_table(CsvTable table) {
   schema.what = "circuit table";
   schema.key_columns = {"section_id"};
   schema.columns = {
-      text("section_id"),
-      choice("kind", {"straight", "bend"}),
-      number("length_m", "centreline length, m", 0, true, 1e5),
-      optional_column(number("bend_angle_deg", "bend angle, degrees", 0, true, 360)),
-      optional_column(number("bend_radius_m", "centreline bend radius, m", 0, true, 1e3)),
-      number("rise_m", "height gained along the section, m", -1e4, false, 1e4),
-      number("diameter_mm", "inner diameter, mm", 1, false, 2000),  // 1 mm floor as above
-      text("label", false),
-      text("source"),
+      text_column("section_id"),
+      choice_column("kind", {"straight", "bend"}),
+      number_column("length_m", "centreline length, m", 0, true, 1e5),
+      optional_column(number_column("bend_angle_deg", "bend angle, degrees", 0, true, 360)),
+      optional_column(number_column("bend_radius_m", "centreline bend radius, m", 0, true, 1e3)),
+      number_column("rise_m", "height gained along the section, m", -1e4, false, 1e4),
+      number_column("diameter_mm", "inner diameter, mm", 1, false, 2000),  // 1 mm floor as above
+      text_column("label", false),
+      text_column("source"),
   };
   const CheckedTable t = check_table(std::move(table), schema);
   const std::string& path = t.file();
@@ -308,12 +271,12 @@ std::vector<ReferencePrediction> load_reference_predictions(const std::string& p
   schema.what = "reference prediction table";
   schema.key_columns = {"test_id", "reference"};
   schema.columns = {
-      text("test_id"),
-      text("mix_id"),
-      number("flow_m3h", "pumping flow rate, m3/h", 0, true, 1000),
-      text("reference"),
-      number("predicted_MPa_per_m", "predicted pressure loss per metre, MPa/m", 0, false, 100),
-      text("source"),
+      text_column("test_id"),
+      text_column("mix_id"),
+      number_column("flow_m3h", "pumping flow rate, m3/h", 0, true, 1000),
+      text_column("reference"),
+      number_column("predicted_MPa_per_m", "predicted pressure loss per metre, MPa/m", 0, false, 100),
+      text_column("source"),
   };
   const CheckedTable t = load_table(path, schema);
   std::vector<ReferencePrediction> out;
@@ -330,11 +293,11 @@ std::vector<SlumpReference> load_slump_references(const std::string& path) {
   schema.what = "slump reference table";
   schema.key_columns = {"mix_id", "reference"};
   schema.columns = {
-      text("mix_id"),
-      text("reference"),
-      number("slump_mm", "slump, mm", 0, false, 350),
-      number("slump_flow_mm", "slump-flow, mm", 0, false, 1500),
-      text("source"),
+      text_column("mix_id"),
+      text_column("reference"),
+      number_column("slump_mm", "slump, mm", 0, false, 350),
+      number_column("slump_flow_mm", "slump-flow, mm", 0, false, 1500),
+      text_column("source"),
   };
   const CheckedTable t = load_table(path, schema);
   std::vector<SlumpReference> out;

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <sys/wait.h>
@@ -40,6 +42,26 @@ fs::path scratch(const std::string& name) {
   fs::remove_all(p);
   return p;
 }
+
+void write_text(const fs::path& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+}
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+// Copies a text file line by line; `edit` may change a line, or return false to drop it.
+void copy_lines(const fs::path& from, const fs::path& to, const std::function<bool(std::string&)>& edit) {
+  std::ifstream in(from);
+  std::ofstream out(to);
+  std::string line;
+  while (std::getline(in, line))
+    if (edit(line)) out << line << "\n";
+}
+// The required columns of a measurement table (data/README.md), for one-row test tables.
+const std::string kMeasurementHeader =
+    "test_id,mix_id,section,diameter_mm,flow_m3h,tau0_Pa,mu_Pas,tau0_ll_Pa,mu_ll_Pas,measured_MPa_per_m\n";
 }  // namespace
 
 TEST_CASE("CLI predict: --json parses and carries the breakdown", "[cli]") {
@@ -113,11 +135,7 @@ TEST_CASE("CLI validate: the main job writes the report, JSON with every model a
 TEST_CASE("CLI validate: a bad data file exits 3 and leaves no output folder", "[cli]") {
   const fs::path out = scratch("bad-out");
   const fs::path bad = scratch("bad.csv");
-  {
-    std::ofstream f(bad);
-    f << "test_id,mix_id,section,diameter_mm,flow_m3h,tau0_Pa,mu_Pas,tau0_ll_Pa,mu_ll_Pas,measured_MPa_per_m\n"
-         "T1,B1,horizontal,100,15,28,-20.1,12.2,2.2,0.0419\n";
-  }
+  write_text(bad, kMeasurementHeader + "T1,B1,horizontal,100,15,28,-20.1,12.2,2.2,0.0419\n");
   const Run r = pumpsim("validate --data " + bad.string() + " --out " + out.string());
   CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Contains(bad.string() + ":2:"));
@@ -125,11 +143,7 @@ TEST_CASE("CLI validate: a bad data file exits 3 and leaves no output folder", "
   CHECK_FALSE(fs::exists(out));
 
   // A row the jgj model cannot predict (no slump) is also refused before anything is written.
-  {
-    std::ofstream f(bad);
-    f << "test_id,mix_id,section,diameter_mm,flow_m3h,tau0_Pa,mu_Pas,tau0_ll_Pa,mu_ll_Pas,measured_MPa_per_m\n"
-         "T1,B1,horizontal,100,15,28,20.1,12.2,2.2,0.0419\n";
-  }
+  write_text(bad, kMeasurementHeader + "T1,B1,horizontal,100,15,28,20.1,12.2,2.2,0.0419\n");
   const Run no_slump = pumpsim("validate --data " + bad.string() + " --models kaplan,jgj --out " + out.string());
   CHECK(no_slump.exit_code == 3);
   CHECK_THAT(no_slump.out, Contains(bad.string() + ":2: error: model 'jgj' cannot predict row 'T1'"));
@@ -147,7 +161,7 @@ TEST_CASE("CLI validate: an unknown model or an --out that is a file exits 2 and
   CHECK(r.exit_code == 2);
   CHECK_FALSE(fs::exists(out));
   const fs::path file = scratch("a-file");
-  { std::ofstream f(file); f << "x"; }
+  write_text(file, "x");
   r = pumpsim("validate --out " + file.string());
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.out, Contains("is not a folder"));
@@ -194,12 +208,10 @@ TEST_CASE("CLI sweep and predict: a failing point or a bad circuit file writes n
   CHECK_FALSE(fs::exists(out));
 
   const fs::path circuit = scratch("circuit.csv");
-  {
-    std::ofstream f(circuit);
-    f << "section_id,kind,length_m,bend_angle_deg,bend_radius_m,rise_m,diameter_mm,label,source\n"
-         "1,straight,10,,,0,100,run,test\n"
-         "2,bend,5,90,0.35,0,100,elbow,test\n";  // arc of 90 deg at 0.35 m is 0.5498 m, not 5 m
-  }
+  write_text(circuit,
+             "section_id,kind,length_m,bend_angle_deg,bend_radius_m,rise_m,diameter_mm,label,source\n"
+             "1,straight,10,,,0,100,run,test\n"
+             "2,bend,5,90,0.35,0,100,elbow,test\n");  // arc of 90 deg at 0.35 m is 0.5498 m, not 5 m
   const Run p = pumpsim("predict --mix B1 --flow-m3h 15 --circuit " + circuit.string());
   CHECK(p.exit_code == 3);
   CHECK_THAT(p.out, Contains(circuit.string() + ":3:"));
@@ -210,15 +222,10 @@ TEST_CASE("CLI sweep and predict: a failing point or a bad circuit file writes n
 TEST_CASE("CLI validate: a reference at another flow than its row is located and refused", "[cli]") {
   const fs::path refs = scratch("refs.csv");
   const fs::path out = scratch("refs-out");
-  {
-    std::ifstream in("data/reference_predictions.csv");
-    std::ofstream f(refs);
-    std::string line;
-    while (std::getline(in, line)) {
-      if (line.rfind("B1-20,B1,20,paper_dem", 0) == 0) line.replace(0, 21, "B1-20,B1,25,paper_dem");
-      f << line << "\n";
-    }
-  }
+  copy_lines("data/reference_predictions.csv", refs, [](std::string& line) {
+    if (line.rfind("B1-20,B1,20,paper_dem", 0) == 0) line.replace(0, 21, "B1-20,B1,25,paper_dem");
+    return true;
+  });
   const Run r = pumpsim("validate --references " + refs.string() + " --out " + out.string());
   CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Contains(refs.string() + ":26:10: error: reference 'paper_dem' for test_id 'B1-20' is at 25 m3/h"));
@@ -261,13 +268,7 @@ TEST_CASE("CLI predict: the lift of --mix B1 uses batch mass / absolute volume, 
   CHECK(j["sections"][3]["lift_Pa"].get<double>() == Approx(70632.0).epsilon(1e-6));
   // A material table without the slag B1 holds is refused, naming the file.
   const fs::path materials = scratch("materials.csv");
-  {
-    std::ifstream in("data/materials.csv");
-    std::ofstream f(materials);
-    std::string line;
-    while (std::getline(in, line))
-      if (line.rfind("slag,", 0) != 0) f << line << "\n";
-  }
+  copy_lines("data/materials.csv", materials, [](std::string& line) { return line.rfind("slag,", 0) != 0; });
   const Run bad = pumpsim("predict --mix B1 --materials " + materials.string() +
                           " --flow-m3h 15 --diameter-mm 100");
   CHECK(bad.exit_code == 3);
@@ -279,25 +280,19 @@ TEST_CASE("CLI predict: the lift of --mix B1 uses batch mass / absolute volume, 
 TEST_CASE("CLI validate: a vertical row without a density takes its mix's, with --mixes", "[cli]") {
   const fs::path data = scratch("vertical.csv");
   const fs::path out = scratch("vertical-out");
-  {
-    std::ofstream f(data);
-    f << "test_id,mix_id,section,diameter_mm,flow_m3h,tau0_Pa,mu_Pas,tau0_ll_Pa,mu_ll_Pas,measured_MPa_per_m\n"
-         "V1,B1,vertical,100,15,28,20.1,12.2,2.2,0.06\n";
-  }
+  write_text(data, kMeasurementHeader + "V1,B1,vertical,100,15,28,20.1,12.2,2.2,0.06\n");
   // One metre rising one metre: friction 11490.55 Pa + 2325.317 x 9.81 = 22811.2 Pa -> 0.034302 MPa/m
   Run r = pumpsim("validate --data " + data.string() + " --models kaplan --mixes data/mixes.csv --out " +
                   out.string(), false);
   REQUIRE(r.exit_code == 0);
-  std::ifstream report(out / "report.md");
-  const std::string md((std::istreambuf_iterator<char>(report)), std::istreambuf_iterator<char>());
+  const std::string md = read_text(out / "report.md");
   CHECK_THAT(md, Contains("1 vertical row(s) without density_kg_m3 (first: V1) take their mix's density"));
   CHECK_THAT(md, Contains("| V1 | B1 | vertical | 15 | 0.0600 | 0.0343 |"));
   fs::remove_all(out);
   // Without --mixes (other data than the bundled file): the assumed 2400 kg/m3, noted.
   r = pumpsim("validate --data " + data.string() + " --models kaplan --out " + out.string(), false);
   REQUIRE(r.exit_code == 0);
-  std::ifstream plain(out / "report.md");
-  const std::string md2((std::istreambuf_iterator<char>(plain)), std::istreambuf_iterator<char>());
+  const std::string md2 = read_text(out / "report.md");
   CHECK_THAT(md2, Contains("assumed 2400 kg/m3"));
   CHECK_THAT(md2, Contains("| V1 | B1 | vertical | 15 | 0.0600 | 0.0350 |"));  // 11490.55 + 23544 Pa
   fs::remove_all(out);
