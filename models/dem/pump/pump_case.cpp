@@ -1,0 +1,338 @@
+#include "models/dem/pump/pump_case.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <unordered_map>
+
+#include "models/dem/cases/calibration.hpp"
+#include "models/dem/engine/simulation.hpp"
+#include "models/dem/io/progress.hpp"
+#include "models/dem/io/vtk.hpp"
+#include "src/core/units.hpp"
+#include "src/io/output.hpp"
+#include "src/io/plot.hpp"
+
+namespace pumpsim::dem {
+
+const char* contact_pair_name(int pair) {
+  static const char* names[] = {"CAP-CAP", "CAP-pipe", "CAP-MP", "MP-pipe", "MP-MP"};
+  return names[pair];
+}
+
+PumpCaseSpec default_pump_case() {
+  PumpCaseSpec s;
+  // Reduced span: the front starts 0.4 m before the bend (the paper: 2.265 m), so the horizontal
+  // stage still has 0.55 s after the 0.2 s start-up.
+  s.setup.piston_start_m = 3.2 - 0.935 - 0.4;
+  return s;
+}
+
+namespace {
+
+constexpr int kWallHorizontal = 0, kWallBend = 1, kWallVertical = 2, kWallPiston = 3;
+
+ElasticMaterial with(ElasticMaterial m, double modulus_scale, double density) {
+  m.youngs_modulus_Pa *= modulus_scale;
+  m.density_kg_m3 = density;
+  return m;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+// Piston pose at travel s along the centreline.
+void place_piston(const PipePath& path, double s, double speed, Wall& w) {
+  w.origin = path.point(s);
+  w.axis = path.tangent(s);
+  w.velocity = w.axis * speed;
+  const bool in_bend = s > path.horizontal_length_m && s < path.horizontal_length_m + path.bend_length_m();
+  w.angular_velocity = in_bend ? Vec3{0, -speed / path.bend_radius_m, 0} : Vec3{};
+}
+
+// Samples the state: piston pressure, plug position, contacts by type, wall-force shares.
+class PumpObserver : public Observer {
+ public:
+  PumpObserver(const PumpCaseSpec& spec, const PipePath& path, std::int64_t interval)
+      : spec_(spec), path_(path), interval_(interval) {}
+  void on_step(const Simulation& sim) override {
+    if (sim.step_count() % interval_ == 0) sample(sim);
+  }
+  std::vector<PumpSample> samples;
+  StageMeans stages;
+
+  void sample(const Simulation& sim) {
+    const Particles& p = sim.particles();
+    const double area = units::pi * 0.25 * path_.diameter_m * path_.diameter_m;
+    const double speed = spec_.setup.piston_speed_m_s;
+    PumpSample s;
+    s.time_s = sim.time_s();
+    s.piston_travel_m = spec_.setup.piston_start_m + speed * sim.time_s();
+    const Wall& piston = sim.walls()[kWallPiston];
+    s.piston_pressure_Pa = -dot(piston.force, piston.axis) / area;
+    s.piston_axial_force_N = -piston.force.x;
+    s.pipe_axial_force_N = sim.walls()[kWallHorizontal].force.x;
+    std::vector<double> arc(p.size());
+    const double radius = 0.5 * path_.diameter_m;
+    for (size_t i = 0; i < p.size(); ++i) {
+      arc[i] = path_.arc_length_of(p.position[i]);
+      if (norm(p.position[i] - path_.point(arc[i])) > radius + 1e-3 && arc[i] > 0 && arc[i] < path_.total_length_m())
+        ++s.particles_outside;
+    }
+    s.tail_m = quantile(arc, 0.005);
+    s.front_m = quantile(arc, 0.995);
+    const double bend_end = path_.horizontal_length_m + path_.bend_length_m();
+    if (s.front_m < path_.horizontal_length_m) s.stage = sim.time_s() < spec_.startup_s ? -1 : 0;
+    else if (s.tail_m < bend_end) s.stage = 1;
+    else s.stage = 2;
+    count_contacts(sim, s);
+    samples.push_back(s);
+    if (s.stage < 0) return;
+    auto& st = stages;
+    const int k = s.stage;
+    st.pressure_Pa[k] += s.piston_pressure_Pa;
+    st.samples[k] += 1;
+    for (int c = 0; c < 5; ++c) st.contacts[k][c] += static_cast<double>(s.contacts[c]);
+    st.cap_wall_force_share[k] += s.cap_wall_force_share;
+    // Axial velocity across the pipe: particles in a straight part, by radial bin.
+    std::array<double, 5> sum{}, n{};
+    for (size_t i = 0; i < p.size(); ++i) {
+      const double a = arc[i];
+      const bool straight = a < path_.horizontal_length_m || a > bend_end;
+      if (!straight) continue;
+      const Vec3 t = path_.tangent(a);
+      const double r = norm(p.position[i] - path_.point(a)) / radius;
+      const int bin = std::min(4, static_cast<int>(r * 5));
+      sum[bin] += dot(p.velocity[i], t) / speed;
+      n[bin] += 1;
+    }
+    for (int b = 0; b < 5; ++b) st.velocity_profile[k][b] += n[b] > 0 ? sum[b] / n[b] : 0.0;
+  }
+
+ private:
+  void count_contacts(const Simulation& sim, PumpSample& s) {
+    const Particles& p = sim.particles();
+    double r_max = 0;
+    for (double r : p.radius) r_max = std::max(r_max, r);
+    const double cell = 2 * r_max;
+    std::unordered_map<long long, std::vector<int>> grid;
+    const auto key = [&](long long x, long long y, long long z) { return (x * 100003LL + y) * 100019LL + z; };
+    for (size_t i = 0; i < p.size(); ++i)
+      grid[key(static_cast<long long>(std::floor(p.position[i].x / cell)),
+               static_cast<long long>(std::floor(p.position[i].y / cell)),
+               static_cast<long long>(std::floor(p.position[i].z / cell)))]
+          .push_back(static_cast<int>(i));
+    for (size_t i = 0; i < p.size(); ++i) {
+      const long long cx = static_cast<long long>(std::floor(p.position[i].x / cell));
+      const long long cy = static_cast<long long>(std::floor(p.position[i].y / cell));
+      const long long cz = static_cast<long long>(std::floor(p.position[i].z / cell));
+      for (long long dx = -1; dx <= 1; ++dx)
+        for (long long dy = -1; dy <= 1; ++dy)
+          for (long long dz = -1; dz <= 1; ++dz) {
+            const auto it = grid.find(key(cx + dx, cy + dy, cz + dz));
+            if (it == grid.end()) continue;
+            for (int j : it->second) {
+              if (j <= static_cast<int>(i)) continue;
+              if (norm(p.position[i] - p.position[j]) >= p.radius[i] + p.radius[j]) continue;
+              const bool ci = p.phase[i] == kPhaseCap, cj = p.phase[j] == kPhaseCap;
+              ++s.contacts[ci && cj ? kCapCap : (ci || cj ? kCapMp : kMpMp)];
+            }
+          }
+    }
+    // Pipe contacts and the normal force they carry (JKR at the overlap, the engine's functions).
+    double cap_force = 0, all_force = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+      for (int w = kWallHorizontal; w <= kWallVertical; ++w) {
+        const auto g = wall_contact_geometry(sim.walls()[w], p.position[i], p.radius[i]);
+        if (!g.candidate || g.overlap <= 0) continue;
+        const bool cap = p.phase[i] == kPhaseCap;
+        ++s.contacts[cap ? kCapPipe : kMpPipe];
+        const PairParameters& pp = sim.wall_pair_parameters(p.phase[i], 0);
+        const double a = jkr_contact_radius(pp.effective_youngs_Pa, p.radius[i], pp.surface_energy_J_m2, g.overlap);
+        const double f = std::fabs(
+            jkr_force_from_contact_radius(pp.effective_youngs_Pa, p.radius[i], pp.surface_energy_J_m2, a));
+        all_force += f;
+        if (cap) cap_force += f;
+      }
+    }
+    s.cap_wall_force_share = all_force > 0 ? cap_force / all_force : 0.0;
+  }
+
+  const PumpCaseSpec& spec_;
+  const PipePath& path_;
+  std::int64_t interval_;
+};
+
+}  // namespace
+
+PumpResult run_pump_case(const PumpCaseSpec& spec) {
+  const PumpSetup setup = make_pump_setup(spec.setup);
+  const PipePath path = setup.path;
+  const double g_scale = spec.setup.reduction.shear_modulus_scale;
+  MaterialSet materials;
+  ElasticMaterial mp_glass{"fine glass", 2487, 2 * 1.93e9 * (1 + 0.26), 0.26};  // section 2.1.2
+  materials.phases = {with(paper_glass(), g_scale, setup.ept.cap_density_kg_m3),
+                      with(mp_glass, g_scale, setup.ept.mp_density_kg_m3)};
+  materials.walls = {with(paper_steel(), g_scale, paper_steel().density_kg_m3)};
+  const auto& c = setup.contacts;
+  materials.set_pair(kPhaseCap, kPhaseCap, c[PairType::CapCap]);
+  materials.set_pair(kPhaseCap, kPhaseMp, c[PairType::MpCap]);
+  materials.set_pair(kPhaseMp, kPhaseMp, c[PairType::MpMp]);
+  materials.set_wall_pair(kPhaseCap, 0, c[PairType::CapWall]);
+  materials.set_wall_pair(kPhaseMp, 0, c[PairType::MpWall]);
+  ContactModel model;
+  model.normal = NormalLaw::Jkr;  // Hertz-Mindlin with JKR cohesion (section 3.1)
+  model.rolling = RollingLaw::Cdt;
+  SimulationConfig config;
+  config.threads = spec.setup.reduction.threads;
+  Simulation sim(std::move(materials), model, config);
+  const double radius = 0.5 * path.diameter_m;
+  sim.add_wall(make_cylinder("horizontal pipe", 0, {0, 0, 0}, {1, 0, 0}, radius, path.horizontal_length_m));
+  sim.add_wall(make_torus("bend", 0, path.bend_centre(), {0, -1, 0}, {0, 0, -1}, path.bend_radius_m, radius,
+                          0.5 * units::pi));
+  sim.add_wall(make_cylinder("vertical pipe", 0, path.vertical_start(), {0, 0, 1}, radius, path.vertical_length_m));
+  const double s0 = spec.setup.piston_start_m, v = spec.setup.piston_speed_m_s;
+  Wall piston = make_disc("piston", 0, path.point(s0), path.tangent(s0), radius);
+  place_piston(path, s0, v, piston);
+  sim.add_wall(piston, [path, s0, v](double t, Wall& w) { place_piston(path, s0 + v * t, v, w); });
+  for (const auto& p : setup.plug.particles)
+    sim.add_particle(p.position, {}, p.radius_m, p.kind == ParticleKind::CAP ? kPhaseCap : kPhaseMp);
+  sim.initialize();
+
+  PumpResult r;
+  r.particles = setup.plug.particles.size();
+  r.front_at_bend_s = setup.front_at_bend_s;
+  r.tail_leaves_bend_s = setup.tail_leaves_bend_s;
+  r.reduction = spec.setup.reduction.describe();
+  r.time_step_s = sim.time_step_s();
+  const double end = spec.end_time_s.value_or(setup.tail_leaves_bend_s + spec.vertical_run_m / v);
+  r.steps = static_cast<std::int64_t>(std::ceil(end / r.time_step_s));
+  const std::int64_t interval = std::max<std::int64_t>(1, std::llround(spec.sample_interval_s / r.time_step_s));
+
+  PumpObserver observer(spec, path, interval);
+  ProgressObserver progress(fmt::format("dem pump {} {} m/s", spec.setup.mix_id, v), r.steps);
+  std::vector<Observer*> observers = {&observer, &progress};
+  std::unique_ptr<VtkSnapshotObserver> vtk;
+  if (!spec.out_dir.empty() && spec.vtk_snapshots > 0) {
+    ensure_directory(join_path(spec.out_dir, "vtk"));
+    vtk = std::make_unique<VtkSnapshotObserver>(join_path(spec.out_dir, "vtk"), "plug",
+                                                std::max<std::int64_t>(1, r.steps / spec.vtk_snapshots));
+    observers.push_back(vtk.get());
+  }
+  observer.sample(sim);
+  const auto t0 = std::chrono::steady_clock::now();
+  sim.run(r.steps, observers);
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.particle_steps_per_s = static_cast<double>(r.particles) * static_cast<double>(r.steps) / std::max(r.wall_time_s, 1e-9);
+  r.particles_final = sim.particles().size();
+  r.samples = std::move(observer.samples);
+  r.stages = observer.stages;
+  auto& st = r.stages;
+  for (int k = 0; k < 3; ++k) {
+    if (st.samples[k] <= 0) continue;
+    st.pressure_Pa[k] /= st.samples[k];
+    for (int c2 = 0; c2 < 5; ++c2) st.contacts[k][c2] /= st.samples[k];
+    for (int b = 0; b < 5; ++b) st.velocity_profile[k][b] /= st.samples[k];
+    st.cap_wall_force_share[k] /= st.samples[k];
+  }
+  r.horizontal_loss_Pa_per_m = st.pressure_Pa[0] / spec.setup.plug_length_m;
+  for (int c2 = 0; c2 < 5; ++c2)
+    r.bend_rise_percent[c2] =
+        st.contacts[0][c2] > 0 ? 100.0 * (st.contacts[1][c2] / st.contacts[0][c2] - 1.0) : 0.0;
+
+  if (!spec.out_dir.empty()) {
+    ensure_directory(spec.out_dir);
+    std::string csv =
+        "time_s,piston_travel_m,piston_pressure_Pa,piston_axial_force_N,horizontal_pipe_axial_force_N,front_m,tail_m,stage,"
+        "CAP_CAP,CAP_pipe,CAP_MP,MP_pipe,MP_MP,cap_wall_force_share,particles_outside\n";
+    for (const auto& s : r.samples)
+      csv += fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{},{},{},{:.4f},{}\n", s.time_s,
+                         s.piston_travel_m, s.piston_pressure_Pa, s.piston_axial_force_N, s.pipe_axial_force_N,
+                         s.front_m, s.tail_m, s.stage, s.contacts[0], s.contacts[1], s.contacts[2], s.contacts[3],
+                         s.contacts[4], s.cap_wall_force_share, s.particles_outside);
+    write_file_atomic(join_path(spec.out_dir, "pressure.csv"), csv);
+    PlotSpec plot;
+    plot.title = fmt::format("Pumping pressure, mix {}, piston {} m/s (reduced DEM; cf. Figure 18)", spec.setup.mix_id, v);
+    plot.x_label = "time (s)";
+    plot.y_label = "pressure on the piston (MPa)";
+    plot.key_position = "top left";
+    const char* names[] = {"horizontal", "bend", "vertical"};
+    PlotSeries startup{"start-up", {}, {}, "lines", 7};
+    std::array<PlotSeries, 3> by_stage;
+    for (int k = 0; k < 3; ++k) by_stage[k] = {names[k], {}, {}, "points", 7};
+    for (const auto& s : r.samples) {
+      PlotSeries& target = s.stage < 0 ? startup : by_stage[s.stage];
+      target.x.push_back(s.time_s);
+      target.y.push_back(units::pa_to_mpa(s.piston_pressure_Pa));
+    }
+    plot.series.push_back(startup);
+    for (auto& s : by_stage)
+      if (!s.x.empty()) plot.series.push_back(s);
+    render_plot(plot, join_path(spec.out_dir, "pressure"));
+    PlotSpec cp;
+    cp.title = fmt::format("Contact numbers by pair type, mix {} (cf. Figures 20-22)", spec.setup.mix_id);
+    cp.x_label = "time (s)";
+    cp.y_label = "contacts";
+    for (int c2 = 0; c2 < 5; ++c2) {
+      PlotSeries s{contact_pair_name(c2), {}, {}, "lines", 7};
+      for (const auto& sm : r.samples) {
+        s.x.push_back(sm.time_s);
+        s.y.push_back(static_cast<double>(sm.contacts[c2]));
+      }
+      cp.series.push_back(s);
+    }
+    cp.log_y = true;
+    render_plot(cp, join_path(spec.out_dir, "contacts"));
+    write_file_atomic(join_path(spec.out_dir, "summary.json"), pump_summary_json(spec, r));
+  }
+  return r;
+}
+
+std::string pump_summary_json(const PumpCaseSpec& spec, const PumpResult& r) {
+  using nlohmann::json;
+  const char* names[] = {"horizontal", "bend", "vertical"};
+  json stage_p, contacts, profile, share, samples;
+  for (int k = 0; k < 3; ++k) {
+    stage_p[names[k]] = r.stages.samples[k] > 0 ? json(units::pa_to_mpa(r.stages.pressure_Pa[k])) : json(nullptr);
+    json c;
+    for (int p = 0; p < 5; ++p) c[contact_pair_name(p)] = r.stages.contacts[k][p];
+    contacts[names[k]] = c;
+    profile[names[k]] = r.stages.velocity_profile[k];
+    share[names[k]] = r.stages.cap_wall_force_share[k];
+    samples[names[k]] = r.stages.samples[k];
+  }
+  json rise;
+  for (int p = 0; p < 5; ++p) rise[contact_pair_name(p)] = r.bend_rise_percent[p];
+  json j = {
+      {"mix", spec.setup.mix_id},
+      {"piston_speed_m_s", spec.setup.piston_speed_m_s},
+      {"reduction", r.reduction},
+      {"plug_length_m", spec.setup.plug_length_m},
+      {"piston_start_m", spec.setup.piston_start_m},
+      {"horizontal_loss_MPa_per_m", units::pa_to_mpa(r.horizontal_loss_Pa_per_m)},
+      {"stage_mean_pressure_MPa", stage_p},
+      {"stage_samples", samples},
+      {"contacts", contacts},
+      {"contact_rise_in_bend_percent", rise},
+      {"velocity_profile_axial_over_piston_speed",
+       {{"radial_bins_r_over_R", {0.1, 0.3, 0.5, 0.7, 0.9}}, {"by_stage", profile}}},
+      {"wall_normal_force_share_CAP", share},
+      {"particles", r.particles},
+      {"particles_final", r.particles_final},
+      {"steps", r.steps},
+      {"time_step_s", r.time_step_s},
+      {"wall_time_s", r.wall_time_s},
+      {"particle_steps_per_s", r.particle_steps_per_s},
+      {"front_at_bend_s", r.front_at_bend_s},
+      {"tail_leaves_bend_s", r.tail_leaves_bend_s},
+  };
+  return j.dump(2) + "\n";
+}
+
+}  // namespace pumpsim::dem

@@ -1,0 +1,77 @@
+// The reduced DEM pumping case (Hao et al. 2021, sections 3.4.2 and 4.2): a plug pushed by a
+// piston through the horizontal pipe, the 90 deg bend and the vertical pipe of
+// data/circuits/dem_pipe.csv, with Hertz-Mindlin + JKR contacts of data/contact_parameters.csv.
+//
+// Reduced on purpose (defaults in DemReduction and here, effects in README section dem-pump):
+// larger mortar particles, a softer material (shear modulus scale), and a shorter span (the
+// piston starts `piston_start_m` along the pipe, so the plug is close to the bend).
+//
+// Stages come from where the plug is (arc lengths of the particle centres along the
+// centreline, robust 0.5 % / 99.5 % quantiles as tail / front): horizontal while the front is
+// before the bend (after a start-up time), bend while any of the plug is in the bend, vertical
+// once the tail has left it.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "models/dem/pump/pump_setup.hpp"
+
+namespace pumpsim::dem {
+
+struct PumpCaseSpec {
+  PumpSetupSpec setup;         // mix, speed, reduction, plug
+  double startup_s = 0.2;      // excluded from the horizontal mean (the paper: stable after 0.2 s)
+  double vertical_run_m = 0.1; // piston travel after the tail has left the bend
+  std::optional<double> end_time_s;  // overrides the end (CI runs)
+  double sample_interval_s = 2e-3;
+  int vtk_snapshots = 8;       // over the run (0: none)
+  std::string out_dir;         // empty: nothing written
+};
+PumpCaseSpec default_pump_case();  // B1, 0.53 m/s, piston 1.865 m along (front 0.4 m before the bend)
+
+struct StageMeans {
+  std::array<double, 3> pressure_Pa{};  // horizontal, bend, vertical
+  std::array<double, 3> samples{};
+  std::array<std::array<double, 5>, 3> contacts{};  // by stage, by ContactPair (below)
+  std::array<std::array<double, 5>, 3> velocity_profile{};  // axial velocity / piston speed,
+                                                            // 5 radial bins r/R, by stage
+  std::array<double, 3> cap_wall_force_share{};  // of the wall normal force on CAP
+};
+
+// Contact numbers by pair type, in the paper's naming (Figures 20-22).
+enum ContactPair { kCapCap = 0, kCapPipe = 1, kCapMp = 2, kMpPipe = 3, kMpMp = 4 };
+const char* contact_pair_name(int pair);  // "CAP-CAP", "CAP-pipe", "CAP-MP", "MP-pipe", "MP-MP"
+
+struct PumpSample {
+  double time_s = 0, piston_travel_m = 0;
+  double piston_pressure_Pa = 0;        // force on the piston along its axis / pipe area
+  double piston_axial_force_N = 0;      // force the piston exerts on the particles, along x
+  double pipe_axial_force_N = 0;        // force the particles exert on the horizontal pipe, along x
+  double front_m = 0, tail_m = 0;       // arc lengths of the plug
+  int stage = 0;                        // 0 horizontal, 1 bend, 2 vertical (-1 start-up)
+  std::array<long, 5> contacts{};
+  long particles_outside = 0;           // centres beyond the pipe wall (should stay 0)
+  double cap_wall_force_share = 0;
+};
+
+struct PumpResult {
+  std::vector<PumpSample> samples;
+  StageMeans stages;
+  double horizontal_loss_Pa_per_m = 0;  // horizontal mean / plug length
+  std::array<double, 5> bend_rise_percent{};  // contacts: bend mean vs horizontal mean
+  std::size_t particles = 0, particles_final = 0;
+  std::int64_t steps = 0;
+  double time_step_s = 0, wall_time_s = 0, particle_steps_per_s = 0;
+  double front_at_bend_s = 0, tail_leaves_bend_s = 0;
+  std::string reduction;
+};
+
+// Runs the case (progress on stderr) and, with out_dir, writes pressure.csv, contacts.csv,
+// pressure.png/svg/gp, contacts.png, vtk/*.vtk and summary.json.
+PumpResult run_pump_case(const PumpCaseSpec& spec);
+
+// summary.json's text.
+std::string pump_summary_json(const PumpCaseSpec& spec, const PumpResult& r);
+
+}  // namespace pumpsim::dem

@@ -1,0 +1,61 @@
+// `pumpsim dem pump`: the reduced DEM pumping case (models/dem/pump/pump_case.hpp).
+#include <fmt/format.h>
+
+#include "models/dem/pump/pump_case.hpp"
+#include "src/cli/cli.hpp"
+#include "src/cli/dem_flags.hpp"
+#include "src/core/errors.hpp"
+#include "src/core/units.hpp"
+
+namespace pumpsim::cli {
+
+int cmd_dem_pump(const Args& args) {
+  const dem::PumpCaseSpec defaults = dem::default_pump_case();
+  po::options_description options("options");
+  options.add_options()
+      ("mix", po::value<std::string>()->default_value("B1"), "mix id of data/mixes.csv (A1..C3)")
+      ("speed-m-s", po::value<std::string>()->default_value("0.53"), "piston speed (the paper: 0.53 or 0.71)")
+      ("out", po::value<std::string>()->required(), "output folder")
+      ("plug-length-m", po::value<std::string>()->default_value(fmt::format("{:g}", defaults.setup.plug_length_m)),
+       "plug length (section 3.4.2: 0.935)")
+      ("piston-start-m", po::value<std::string>()->default_value(fmt::format("{:g}", defaults.setup.piston_start_m)),
+       "piston's start along the horizontal pipe (0 = the paper's inlet; default: front 0.4 m before the bend)")
+      ("solid-fraction", po::value<std::string>()->default_value(fmt::format("{:g}", defaults.setup.solid_fraction)),
+       "share of the plug's volume filled by the generated particles")
+      ("end-time-s", po::value<std::string>(), "stop at this time (default: tail out of the bend + 0.1 m)");
+  add_reduction_options(options);
+  po::variables_map vm;
+  if (!parse_args(args, options, vm, "pumpsim dem pump --mix ID --speed-m-s V --out DIR [options]",
+                  "The reduced DEM of pumping (Hao et al. 2021, sections 3.4.2, 4.2): a plug pushed by a piston\n"
+                  "through a horizontal pipe, a 90 deg bend of radius 0.35 m and a vertical pipe (100 mm).\n"
+                  "Writes pressure.csv and pressure.png (Figure 18), contacts.png (Figures 20-22), vtk/ and\n"
+                  "summary.json (stage means found from where the plug is, horizontal loss per metre,\n"
+                  "contacts by pair type, velocity profiles, CAP share of the wall force). Reductions:\n"
+                  "--mp-diameter-mm, --shear-modulus-scale, --piston-start-m (README section dem-pump).",
+                  "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --out out/dem-pump-B1\n"
+                  "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --out /tmp/p --plug-length-m 0.15 "
+                  "--piston-start-m 2.9 --end-time-s 0.2"))
+    return kExitOk;
+  dem::PumpCaseSpec spec = defaults;
+  spec.setup.mix_id = vm["mix"].as<std::string>();
+  spec.setup.piston_speed_m_s = quantity(vm, "speed-m-s", "m/s", 0.01, 10);
+  spec.setup.reduction = read_reduction(vm);
+  spec.setup.plug_length_m = quantity(vm, "plug-length-m", "m", 0.02, 3.2);
+  spec.setup.piston_start_m = quantity(vm, "piston-start-m", "m", 0, 3.2);
+  spec.setup.solid_fraction = quantity(vm, "solid-fraction", "", 0.05, 0.62);
+  spec.end_time_s = optional_quantity(vm, "end-time-s", "s", 1e-6, 100);
+  spec.out_dir = vm["out"].as<std::string>();
+  const auto r = dem::run_pump_case(spec);
+  const auto& st = r.stages;
+  fmt::print("mix {} at {} m/s ({}): {} particles, {} steps, {:.1f} s wall, {:.3g} particle-steps/s\n",
+             spec.setup.mix_id, spec.setup.piston_speed_m_s, r.reduction, r.particles, r.steps, r.wall_time_s,
+             r.particle_steps_per_s);
+  fmt::print("stage mean pressure (MPa): horizontal {:.4f}, bend {:.4f}, vertical {:.4f}\n",
+             units::pa_to_mpa(st.pressure_Pa[0]), units::pa_to_mpa(st.pressure_Pa[1]),
+             units::pa_to_mpa(st.pressure_Pa[2]));
+  fmt::print("horizontal loss {:.4f} MPa/m; written to {}\n", units::pa_to_mpa(r.horizontal_loss_Pa_per_m),
+             spec.out_dir);
+  return kExitOk;
+}
+
+}  // namespace pumpsim::cli
