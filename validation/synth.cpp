@@ -6,6 +6,7 @@
 
 #include "src/core/case.hpp"
 #include "src/core/errors.hpp"
+#include "src/core/mix_density.hpp"
 #include "src/core/units.hpp"
 #include "validation/effects/effect.hpp"
 
@@ -28,7 +29,7 @@ std::string synth_measurements_csv(const PressureModel& model, const SynthDesign
   std::string csv = fmt::format(
       "# Synthetic measurement table made by `pumpsim synth`: {}.\n"
       "# measured = predicted x (1 + {:g} N(0,1)), seed {}. Mix columns come from the mix table; density_kg_m3 is\n"
-      "# the mix's total mass per m3; random covariates are uniform per row.\n",
+      "# batch mass over absolute volume (no air assumed); random covariates are uniform per row.\n",
       options.description, options.noise_relative, options.seed);
   csv += "test_id,mix_id,section,diameter_mm,flow_m3h,tau0_Pa,mu_Pas,tau0_ll_Pa,mu_ll_Pas,measured_MPa_per_m,"
          "slump_mm,density_kg_m3";
@@ -54,7 +55,7 @@ std::string synth_measurements_csv(const PressureModel& model, const SynthDesign
     m.flow_m3_s = flow;
     m.rheology = mix.rheology;
     m.slump_m = mix.slump_m;
-    m.density_kg_m3 = mix.kg_per_m3.total();
+    m.density_kg_m3 = concrete_density_kg_m3(mix, design.materials, design.materials_file);
     const MixProportions& p = mix.kg_per_m3;
     const std::vector<double> mix_values = {p.coarse_aggregate, p.cement + p.fly_ash + p.slag + p.silica_fume,
                                             p.water, mix.sand_rate, mix.water_cement_ratio,

@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+#include <map>
+
+#include "src/core/materials.hpp"
 #include "src/core/mix.hpp"
 #include "src/core/pressure_model.hpp"
 
@@ -27,6 +30,9 @@ struct SynthDesign {
   int replicates = 1;      // rows per design point
   std::size_t rows = 0;    // when > 0: cycle over the design points until this many rows
   std::vector<RandomCovariate> random_covariates;
+  // For each mix's fresh density (src/core/mix_density.hpp): the material table and its file name.
+  std::map<std::string, Material> materials;
+  std::string materials_file;
 };
 
 struct SynthOptions {
@@ -37,7 +43,7 @@ struct SynthOptions {
 
 // Covariate columns written for every row from the mix table: coarse_aggregate_kg_m3,
 // binder_kg_m3 (cement + fly ash + slag + silica fume), water_kg_m3, sand_rate, w_c, and
-// surface_energy_J_m2 when every mix has one. density_kg_m3 is the mix's total mass per m3.
+// surface_energy_J_m2 when every mix has one. density_kg_m3 is concrete_density_kg_m3 (mix_density.hpp).
 const std::vector<std::string>& synth_mix_covariates();
 
 // The CSV text of the synthetic table. Throws UsageError on an empty design, InfeasibleError when

@@ -69,7 +69,7 @@ int cmd_synth(const Args& args) {
                   "Writes a synthetic measurement table (the schema of data/README.md, loadable by every command):\n"
                   "the model, plus the injected effect, predicts each design point's loss per metre of horizontal pipe,\n"
                   "then measured = predicted x (1 + sigma N(0,1)). Mix columns (coarse_aggregate_kg_m3, binder_kg_m3,\n"
-                  "water_kg_m3, sand_rate, w_c, surface_energy_J_m2, density_kg_m3) come from data/mixes.csv; random\n"
+                  "water_kg_m3, sand_rate, w_c, surface_energy_J_m2; density_kg_m3 from the mix's absolute volumes) come\nfrom data/mixes.csv and data/materials.csv; random\n"
                   "covariates are columns no model or effect knows unless you inject a term in them.",
                   "  pumpsim synth --effect yield_wall_stress --param c=10 --out /tmp/wall.csv\n"
                   "  pumpsim synth --effect covariate_linear --covariate fines_pct --param a=0 --param b=400 \\\n"
@@ -80,6 +80,8 @@ int cmd_synth(const Args& args) {
 
   SynthDesign design;
   const std::vector<Mix> mixes = load_mixes(data_path("mixes.csv"));
+  design.materials_file = data_path("materials.csv");
+  design.materials = load_materials(design.materials_file);
   const std::string mix_text = vm["mixes"].as<std::string>();
   if (mix_text == "all") design.mixes = mixes;
   else

@@ -22,6 +22,8 @@ namespace {
 SynthDesign small_design() {
   SynthDesign d;
   d.mixes = load_mixes(data_path("mixes.csv"));
+  d.materials_file = data_path("materials.csv");
+  d.materials = load_materials(d.materials_file);
   d.flows_m3_s = {units::m3h_to_m3s(10), units::m3h_to_m3s(20)};
   d.diameters_m = {0.1, 0.125};
   d.random_covariates = {{"fines_pct", 0.0, 10.0}};
