@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "src/core/errors.hpp"
+#include "src/core/mix_density.hpp"
 #include "src/core/units.hpp"
 
 namespace pumpsim::dem {
@@ -43,26 +44,21 @@ std::vector<double> radii_of(const Grading& grading) {
 
 MixVolumes mix_volumes(const Mix& mix, const std::map<std::string, Material>& materials,
                        const std::string& materials_file) {
-  const auto& m = mix.kg_per_m3;
-  const auto rho = [&](const char* name) { return density_of(materials, name, materials_file); };
-  const double coarse = m.coarse_aggregate / rho("coarse_glass");
-  const double fine = m.fine_aggregate / rho("fine_glass");
-  const double binder_water = m.water / rho("water") + m.cement / rho("cement") +
-                              m.fly_ash / rho("fly_ash") + m.slag / rho("slag") +
-                              m.silica_fume / rho("silica_fume");
-  const double paste = binder_water + m.admixture / rho("admixture");
+  // The absolute volumes and the density come from the one place pumpsim computes them.
+  const AbsoluteVolumes a = absolute_volumes(mix, materials, materials_file);
   MixVolumes v;
   v.mix_id = mix.id;
-  v.absolute_total_m3 = coarse + fine + paste;
+  v.absolute_total_m3 = a.total();
   // Labelled assumption: V_t = sum of absolute volumes (no air), so these are fractions.
-  v.coarse_aggregate = coarse / v.absolute_total_m3;
-  v.fine_aggregate = fine / v.absolute_total_m3;
-  v.cement_paste = paste / v.absolute_total_m3;
-  v.binder_and_water_only = binder_water / v.absolute_total_m3;
-  v.concrete_density_kg_m3 = m.total() / v.absolute_total_m3;
-  v.coarse_aggregate_density_kg_m3 = rho("coarse_glass");
-  v.fine_aggregate_density_kg_m3 = rho("fine_glass");
-  v.cement_paste_density_kg_m3 = (m.total() - m.coarse_aggregate - m.fine_aggregate) / paste;
+  v.coarse_aggregate = a.coarse_aggregate / v.absolute_total_m3;
+  v.fine_aggregate = a.fine_aggregate / v.absolute_total_m3;
+  v.cement_paste = a.cement_paste() / v.absolute_total_m3;
+  v.binder_and_water_only = a.binder_and_water() / v.absolute_total_m3;
+  v.concrete_density_kg_m3 = concrete_density_kg_m3(mix, materials, materials_file);
+  v.coarse_aggregate_density_kg_m3 = density_of(materials, "coarse_glass", materials_file);
+  v.fine_aggregate_density_kg_m3 = density_of(materials, "fine_glass", materials_file);
+  const auto& m = mix.kg_per_m3;
+  v.cement_paste_density_kg_m3 = (m.total() - m.coarse_aggregate - m.fine_aggregate) / a.cement_paste();
   return v;
 }
 
