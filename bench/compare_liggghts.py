@@ -17,6 +17,7 @@ import argparse
 import json
 import os
 import re
+import resource
 import shutil
 import subprocess
 import sys
@@ -26,9 +27,19 @@ SHARED = "/work/shared/bench/liggghts"
 N_PARTICLES = 10088
 
 
+LAST_CPU = [0.0]  # CPU seconds (user + system, all processes) of the last command
+
+
+def children_cpu():
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
 def run(cmd, cwd, log):
+    before = children_cpu()
     with open(log, "w") as f:
         p = subprocess.run(cmd, cwd=cwd, stdout=f, stderr=subprocess.STDOUT)
+    LAST_CPU[0] = children_cpu() - before
     if p.returncode != 0:
         sys.exit(f"failed ({p.returncode}): {' '.join(cmd)}; see {log}")
     return open(log).read()
@@ -36,8 +47,10 @@ def run(cmd, cwd, log):
 
 def run_json(cmd, cwd, log):
     """Runs a pumpsim --json command: stdout is the JSON, stderr (progress) goes to the log."""
+    before = children_cpu()
     with open(log, "w") as f:
         p = subprocess.run(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=f, text=True)
+    LAST_CPU[0] = children_cpu() - before
     if p.returncode != 0:
         sys.exit(f"failed ({p.returncode}): {' '.join(cmd)}; see {log}")
     return p.stdout
@@ -70,6 +83,7 @@ def main():
     ap.add_argument("--steps", type=int, default=20000)
     ap.add_argument("--repeat", type=int, default=2)
     ap.add_argument("--cases", default="cohesion,no-cohesion")
+    ap.add_argument("--parallel", default="1,2", help="thread / rank counts to run")
     ap.add_argument("--skip-liggghts", action="store_true")
     ap.add_argument("--keep", action="store_true", help="keep the temporary folder")
     ap.add_argument("--liggghts-restart", help="reuse a settled.restart from an earlier LIGGGHTS settle")
@@ -99,20 +113,23 @@ def main():
             shutil.copytree(base, folder)
             if case == "no-cohesion":
                 no_cohesion_variant(folder)
-            launches = [(1, ["liggghts"])]
+            counts = [int(c) for c in args.parallel.split(",")]
+            launches = [(1, ["liggghts"])] if 1 in counts else []
             if have_mpirun:
-                launches.append((2, ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2", "liggghts"]))
+                launches += [(c, ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(c), "liggghts"])
+                             for c in counts if c > 1]
             for ranks, launcher in launches:
                 figs = []
                 for k in range(args.repeat):
                     log = os.path.join(folder, f"bench_{ranks}_{k}.log")
                     figs.append(liggghts_figures(run(launcher + ["-in", "in.bench", "-var", "nsteps", str(args.steps)],
                                                      folder, log)))
+                    figs[-1]["cpu_rate"] = N_PARTICLES * args.steps / LAST_CPU[0]
                     print(f"  LIGGGHTS {case} {ranks} rank(s): {figs[-1]['rate']:.3e} particle-steps/s", flush=True)
                 results.append((case, "LIGGGHTS", ranks, [f["rate"] for f in figs], figs[-1]["contacts_per_particle"],
-                                figs[-1]["zc"]))
-        for threads in (1, 2):
-            rates = []
+                                figs[-1]["zc"], [f["cpu_rate"] for f in figs]))
+        for threads in [int(c) for c in args.parallel.split(",")]:
+            rates, cpu_rates = [], []
             for k in range(args.repeat):
                 cmd = [args.pumpsim, "dem", "bench", "--steps", str(args.steps), "--threads", str(threads),
                        "--state", state, "--json"]
@@ -121,20 +138,26 @@ def main():
                 log = os.path.join(tmp, f"pumpsim_{case}_{threads}_{k}.json")
                 out = json.loads(run_json(cmd, tmp, log))
                 rates.append(out["particle_steps_per_second"])
+                cpu_rates.append(N_PARTICLES * args.steps / LAST_CPU[0])
                 print(f"  pumpsim {case} {threads} thread(s): {rates[-1]:.3e} particle-steps/s", flush=True)
-            results.append((case, "pumpsim", threads, rates, out["contacts_per_particle"], out["centre_of_mass_z_m"]))
+            results.append((case, "pumpsim", threads, rates, out["contacts_per_particle"], out["centre_of_mass_z_m"],
+                            cpu_rates))
 
     print()
     print(f"DEM benchmark, {N_PARTICLES} spheres, {args.steps} steps of 1e-5 s, best of {args.repeat} (min..max)")
     print(f"{'case':<12} {'code':<9} {'thr/ranks':>9} {'particle-steps/s':>17} {'spread':>23} "
-          f"{'contacts/p':>10} {'zc_m':>8} {'ratio':>6}")
-    best = {(c, code, par): max(r) for c, code, par, r, _, _ in results}
-    for case, code, par, rates, cpp, zc in results:
+          f"{'contacts/p':>10} {'zc_m':>8} {'ratio':>6} {'per CPU-s':>10} {'ratio':>6}")
+    best = {(c, code, par): max(r) for c, code, par, r, _, _, _ in results}
+    best_cpu = {(c, code, par): max(r) for c, code, par, _, _, _, r in results}
+    for case, code, par, rates, cpp, zc, cpu in results:
         ref = best.get((case, "LIGGGHTS", par))
         ratio = f"{max(rates) / ref:.2f}" if ref else "-"
+        ref_cpu = best_cpu.get((case, "LIGGGHTS", par))
+        ratio_cpu = f"{max(cpu) / ref_cpu:.2f}" if ref_cpu else "-"
         print(f"{case:<12} {code:<9} {par:>9} {max(rates):>17.3e} {min(rates):>11.3e}..{max(rates):<11.3e} "
-              f"{cpp:>10.3f} {zc:>8.4f} {ratio:>6}")
-    print("ratio: pumpsim / LIGGGHTS at the same thread/rank count (goal >= 2)")
+              f"{cpp:>10.3f} {zc:>8.4f} {ratio:>6} {max(cpu):>10.3e} {ratio_cpu:>6}")
+    print("ratio: pumpsim / LIGGGHTS at the same thread/rank count (goal >= 2); 'per CPU-s': particle-steps")
+    print("per second of CPU time (user + system, all threads/ranks, setup included), less sensitive to load")
     if args.keep:
         print(f"files kept in {tmp}")
     else:

@@ -106,6 +106,7 @@ BenchResult run_bench(const BenchInput& in) {
   ProgressObserver progress("bench", in.steps);
   std::vector<Observer*> obs;
   if (in.progress) obs.push_back(&progress);
+  const auto builds_before = sim.neighbour_builds();
   const auto start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
   sim.run(in.steps, obs);
@@ -122,6 +123,7 @@ BenchResult run_bench(const BenchInput& in) {
   res.centre_of_mass_z_m = zm / m;
   res.bed_height_m = 2 * res.centre_of_mass_z_m;
   res.kinetic_energy_J = sim.kinetic_energy_J();
+  res.neighbour_builds = sim.neighbour_builds() - builds_before;
   return res;
 }
 

@@ -32,6 +32,7 @@ struct BenchResult {
   double centre_of_mass_z_m = 0;    // LIGGGHTS's xcm(all,z)
   double bed_height_m = 0;          // 2 x centre of mass height (a uniform bed)
   double kinetic_energy_J = 0;
+  std::int64_t neighbour_builds = 0;  // during the timed phase
 };
 
 BenchResult run_bench(const BenchInput& input);
