@@ -90,7 +90,9 @@ nlohmann::json summary_json(const SlumpResult& r, const SlumpSpec& spec, const s
   j["lift_speed_m_s"] = spec.lift_speed_m_s;
   j["stop_criterion"] = {{"rms_speed_m_s", spec.flow_stop.speed_m_s}, {"hold_s", spec.flow_stop.hold_s},
                          {"max_flow_time_s", spec.max_flow_time_s}};
-  j["fill"] = {{"solid_fraction", spec.fill_solid_fraction}, {"height_factor", spec.fill_height_factor}};
+  j["fill"] = {{"solid_fraction_asked", spec.fill_solid_fraction},
+               {"solid_fraction", r.fill_solid_fraction},
+               {"height_factor", spec.fill_height_factor}};
   for (const auto& row : rows) {
     nlohmann::json q = {{"measured_mm", mm(row.measured_m)},
                         {"pumpsim_dem_mm", mm(row.pumpsim_dem_m)},
@@ -187,7 +189,7 @@ void write_plots(const SlumpResult& r, const std::string& folder) {
       history.series.push_back(mark);
     }
   history.y_min = 0;
-  history.key_position = "bottom right";
+  history.key_position = "top left";
   render_plot(history, join_path(folder, "history"));
 
   PlotSpec energy;

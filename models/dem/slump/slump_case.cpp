@@ -96,9 +96,23 @@ SlumpResult run_slump(const SlumpSpec& spec) {
   PackingSpec packing_spec;
   packing_spec.region = frustum_region(cone.bottom_radius_m, fill_top_radius, fill_height);
   packing_spec.classes = classes;
-  packing_spec.counts = particle_counts(classes, packing_spec.region.volume_m3 * spec.fill_solid_fraction);
   packing_spec.seed = spec.reduction.seed;
-  const Packing packing = pack_region(packing_spec);
+  // A small cone (walls close to the largest CAP) may not pack at the fraction asked: retry 10 %
+  // lower, up to three times (the fill settles and is struck off anyway).
+  Packing packing;
+  r.fill_solid_fraction = spec.fill_solid_fraction;
+  for (int attempt = 0;; ++attempt) {
+    packing_spec.counts = particle_counts(classes, packing_spec.region.volume_m3 * r.fill_solid_fraction);
+    try {
+      packing = pack_region(packing_spec);
+      break;
+    } catch (const InfeasibleError& e) {
+      if (attempt == 3) throw;
+      r.notes.push_back(fmt::format("the filling did not pack at solid fraction {:.3f} ({}); retried at {:.3f}",
+                                    r.fill_solid_fraction, e.what(), 0.9 * r.fill_solid_fraction));
+      r.fill_solid_fraction *= 0.9;
+    }
+  }
 
   SimulationConfig config;
   config.threads = spec.reduction.threads;

@@ -40,7 +40,7 @@ struct SlumpSpec {
   // continued upwards by `fill_height_factor` (a collar on the rim), settled with the cone fixed,
   // then those with their centre above the rim struck off, as the standard strikes off the top.
   double fill_solid_fraction = 0.55;
-  double fill_height_factor = 1.12;
+  double fill_height_factor = 1.3;
   FlowStopCriterion settle_stop{0.01, 0.05};
   double settle_min_s = 0.1, settle_max_s = 1.0;
   // The flow has stopped (once the cone has cleared the concrete) when the rms speed stayed below
@@ -75,6 +75,7 @@ struct SlumpResult {
   DemReduction reduction;
   std::string contact_model;
   SlumpCone cone;
+  double fill_solid_fraction = 0;        // of the generated filling (lower than asked after a retry)
   long generated = 0, struck_off = 0, particles = 0, cap_particles = 0, mp_particles = 0;
   double particle_mass_kg = 0;           // after strike-off
   double concrete_density_kg_m3 = 0;     // mass / cone volume (the bulk density the fill reached)

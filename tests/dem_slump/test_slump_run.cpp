@@ -1,0 +1,127 @@
+// A small slump test in the DEM (a 0.35-scale cone, a few hundred particles): the cone lifts, the
+// concrete collapses, the spread grows monotonically and stops, no particle is lost or created.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <sys/stat.h>
+
+#include "../dem_pump/run_pumpsim.hpp"
+#include "models/dem/slump/comparison.hpp"
+#include "models/dem/slump/slump_case.hpp"
+#include "src/core/errors.hpp"
+
+using namespace pumpsim;
+using namespace pumpsim::dem;
+
+namespace {
+const SlumpResult& small_run() {
+  static const SlumpResult r = [] {
+    SlumpSpec s;
+    s.mix_id = "B1";
+    s.cone = SlumpCone{}.scaled(0.35);  // 35 / 70 / 105 mm
+    s.reduction.mp_diameter_m = 0.008;
+    s.reduction.shear_modulus_scale = 0.001;
+    s.lift_speed_m_s = 0.12;  // twice the standard's, to keep the test short
+    s.max_flow_time_s = 3;
+    s.progress = false;
+    return run_slump(s);
+  }();
+  return r;
+}
+bool exists(const std::string& path) {
+  struct stat st;
+  return stat(path.c_str(), &st) == 0;
+}
+}  // namespace
+
+TEST_CASE("Slump run: a small cone collapses and its flow stops before the time limit", "[dem_slump]") {
+  const SlumpResult& r = small_run();
+  WARN("small slump: " << r.particles << " particles, fill " << r.fill_height_m * 1e3 << " mm, slump "
+                       << r.slump_m * 1e3 << " mm, slump-flow " << r.flow.mean_m * 1e3 << " mm, "
+                       << r.wall_time_s << " s");
+  REQUIRE(r.particles >= 200);
+  CHECK(r.particles <= 1000);
+  CHECK(r.settled);
+  // The fill reaches the rim (within one largest diameter, 17.9 mm for B1's CAP).
+  CHECK(r.fill_height_m == Approx(0.105).margin(0.018));
+  // It collapses: the top falls by more than a third of the cone's height, and spreads beyond the
+  // cone's 70 mm base.
+  CHECK(r.slump_m > 0.035);
+  CHECK(r.flow.mean_m > 0.070 * 1.3);
+  CHECK(r.flow_stopped);
+  CHECK(r.history.back().rms_speed_m_s < 0.005);
+  CHECK(r.cone_cleared_s > r.lift_start_s);
+  CHECK(r.stages.found);
+  CHECK(r.stages.lift_start_s <= r.stages.rapid_start_s);
+  CHECK(r.stages.rapid_start_s <= r.stages.rapid_end_s);
+  CHECK(r.stages.rapid_end_s <= r.stages.end_s);
+}
+
+TEST_CASE("Slump run: the spread grows monotonically after the lift, within one MP diameter", "[dem_slump]") {
+  // Tolerance: the continuous-mass edge can step back by at most one particle when a sphere at
+  // the edge rolls away from the mass (8 mm, the MP diameter).
+  const SlumpResult& r = small_run();
+  double largest = 0;
+  int samples = 0;
+  for (const auto& s : r.history) {
+    if (s.stage == SlumpStage::Settle) continue;
+    CHECK(s.slump_flow_m >= largest - 0.008);
+    largest = std::max(largest, s.slump_flow_m);
+    ++samples;
+  }
+  CHECK(samples > 20);
+  CHECK(r.flow.mean_m >= largest - 0.008);
+  // And the top only falls (within one MP diameter).
+  double lowest = 1;
+  for (const auto& s : r.history) {
+    if (s.stage == SlumpStage::Settle) continue;
+    CHECK(s.top_height_m <= lowest + 0.008);
+    lowest = std::min(lowest, s.top_height_m);
+  }
+}
+
+TEST_CASE("Slump run: mass is kept, no particle below the plate, those off the plate counted", "[dem_slump]") {
+  const SlumpResult& r = small_run();
+  CHECK(r.generated == r.particles + r.struck_off);
+  CHECK(r.particles == r.cap_particles + r.mp_particles);
+  CHECK(r.particles_at_end == r.particles);
+  CHECK(r.mass_at_end_kg == Approx(r.particle_mass_kg).epsilon(1e-12));
+  CHECK(r.below_plate == 0);
+  CHECK(r.off_plate == 0);  // a 1.5 m plate is far beyond a 0.35-scale spread
+  CHECK(r.history.back().off_plate == r.off_plate);
+}
+
+TEST_CASE("Slump CLI: an unknown mix is refused with a usage error and nothing written", "[dem_slump]") {
+  const std::string out = "/tmp/pumpsim_test_slump_cli_bad";
+  const auto run = run_pumpsim("dem slump --mix Z9 --out " + out);
+  CHECK(run.exit_code == kExitUsage);
+  CHECK(run.output.find("Z9") != std::string::npos);
+  CHECK_FALSE(exists(out));
+  const auto bad_flag = run_pumpsim("dem slump --mix B1 --lift-speed-m-s -1 --out " + out);
+  CHECK(bad_flag.exit_code == kExitUsage);
+  CHECK_FALSE(exists(out));
+}
+
+TEST_CASE("Slump CLI: a tiny cone writes summary.json, history, profile plot, VTK and the table", "[dem_slump]") {
+  const std::string out = "/tmp/pumpsim_test_slump_cli";
+  std::system(("rm -rf " + out).c_str());
+  const auto run = run_pumpsim("dem slump --mix B1 --cone-scale 0.3 --shear-modulus-scale 0.001 --lift-speed-m-s 0.15 "
+                               "--max-flow-time-s 2 --quiet --out " + out);
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  for (const char* f : {"summary.json", "history.csv", "profile.csv", "profile.svg", "history.svg", "energy.svg",
+                        "slump_table.csv", "slump_table.md", "vtk/slump_final.vtk"})
+    CHECK(exists(out + "/" + f));
+  std::ifstream in(out + "/summary.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  for (const char* key : {"\"slump_mm\"", "\"slump_flow_mm\"", "\"particles\"", "\"wall_time_s\""})
+    CHECK(text.str().find(key) != std::string::npos);
+  const auto rows = load_slump_comparison(out + "/slump_table.csv");
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0].mix_id == "B1");
+  CHECK(rows[0].pumpsim_dem_m > 0);
+  std::system(("rm -rf " + out).c_str());
+}
