@@ -79,9 +79,9 @@ inline bool compose_contact(const PairParameters& p, const ContactGeometry& g, d
   const Vec3& n = g.normal;
   const double vn = dot(g.relative_velocity, n);  // > 0: separating
   const double s_n = normal_stiffness(p.effective_youngs_Pa, contact_radius);
-  double damping_n = 0, sqrt_sn_m = 0;
+  double damping_n = 0;
   if constexpr (kDamping == DampingLaw::Viscous) {
-    sqrt_sn_m = std::sqrt(s_n * g.m_star);
+    const double sqrt_sn_m = std::sqrt(s_n * g.m_star);
     damping_n = -2 * kSqrtFiveSixths * p.damping_beta * sqrt_sn_m;  // damping.hpp
   }
   const double normal_contact = elastic - damping_n * vn;  // damping kept when it pulls (EDEM)

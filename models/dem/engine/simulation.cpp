@@ -284,7 +284,7 @@ void Simulation::initialize() {
       im.wall_params[a * im.n_wall_materials + w] =
           mix_pair(mats.phases[a], mats.walls[w], mats.wall_pair_table[a * im.n_wall_materials + w]);
   }
-  auto& p = particles_;
+  const auto& p = particles_;
   im.max_radius = 0;
   rayleigh_dt_ = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
