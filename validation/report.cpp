@@ -470,6 +470,9 @@ std::vector<std::string> write_validation_report(const ValidationReport& report,
   parity.y_label = "predicted loss (MPa/m)";
   parity.parity_line = true;
   parity.x_min = parity.y_min = 0.0;
+  // Outside: inside, the opaque key hid the paper's largest calculated values (0.19 MPa/m).
+  parity.key_position = "outside right top";
+  parity.width_px = 1150;
   size_t k = 0;
   for (const auto* c : all_columns(report)) {
     PlotSeries s;

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <fmt/format.h>
 #include <iostream>
@@ -113,7 +114,13 @@ bool parse_args(const Args& args, const po::options_description& options, po::va
   all.add_options()("help,h", "show this help");
   auto parser = po::command_line_parser(args).options(all);
   if (positional) parser.positional(*positional);
-  po::store(parser.run(), vm);
+  const po::parsed_options parsed = parser.run();
+  // Without a positional description Boost drops a stray word ("--flow-m3h 15 m3/h"): refuse it.
+  for (const auto& o : parsed.options)
+    if (!positional && o.position_key >= 0)
+      throw UsageError(fmt::format("unexpected word '{}': every value follows its --flag",
+                                   o.value.empty() ? std::string() : o.value.front()));
+  po::store(parsed, vm);
   if (vm.count("help")) {
     std::ostringstream text;
     text << "usage: " << usage << "\n\n" << description << "\n\n" << all << "\n";
@@ -139,12 +146,14 @@ double quantity(const po::variables_map& vm, const std::string& flag, std::strin
 }
 
 std::vector<std::string> model_list(const std::string& text) {
-  if (text == "all" || text.empty()) return ModelRegistry::global().names();
+  if (trim(text) == "all") return ModelRegistry::global().names();
   std::vector<std::string> out;
   std::stringstream in(text);
   std::string item;
-  while (std::getline(in, item, ','))
-    if (!trim(item).empty()) out.emplace_back(trim(item));
+  while (std::getline(in, item, ','))  // a name given twice counts once
+    if (const std::string name(trim(item)); !name.empty() && std::find(out.begin(), out.end(), name) == out.end())
+      out.push_back(name);
+  if (out.empty()) throw UsageError(fmt::format("no model named in '{}': give names (kaplan,jgj) or 'all'", text));
   for (const auto& name : out) ModelRegistry::global().make(name);  // unknown names fail here
   return out;
 }

@@ -53,27 +53,31 @@ const NumericFlag& numeric_flag(const std::string& name) {
   throw UsageError(fmt::format("unknown input '{}'; one of: {}", name, names));
 }
 
-void add_case_flags(po::options_description& options, bool with_circuit) {
-  options.add_options()("mix", po::value<std::string>(),
-                        "mix id from the mix table (A1 ... C3): its rheology, slump and density")(
+void add_case_flags(po::options_description& options, CaseFlagSet set) {
+  const bool pipeline = set == CaseFlagSet::Pipeline;
+  options.add_options()("mix", po::value<std::string>()->value_name("ID"),
+                        pipeline ? "mix id from the mix table (A1 ... C3): its rheology, slump and density"
+                                 : "mix id from the mix table (A1 ... C3): its rheology and slump")(
       "mixes", po::value<std::string>()->value_name("FILE"),
-      "mix table (default: the bundled data/mixes.csv)")(
-      "materials", po::value<std::string>()->value_name("FILE"),
-      "material table for the mix's density (default: the bundled data/materials.csv)");
+      "mix table (default: the bundled data/mixes.csv)");
+  if (pipeline)
+    options.add_options()("materials", po::value<std::string>()->value_name("FILE"),
+                          "material table for the mix's density (default: the bundled data/materials.csv)");
   for (const auto& f : numeric_flags()) {
+    if (!pipeline && !f.sweepable) continue;
     const std::string help =
         f.unit.empty() ? f.meaning : fmt::format("{}, {}", f.meaning, f.unit);
     options.add_options()(f.name.c_str(), po::value<std::string>()->value_name("NUM"), help.c_str());
   }
-  if (with_circuit)
+  if (pipeline)
     options.add_options()("circuit", po::value<std::string>()->value_name("FILE"),
                           "circuit table (one row per section), instead of --diameter-mm/--length-m")(
-        "bends", po::value<std::string>()->default_value("table"),
+        "bends", po::value<std::string>()->default_value("table")->value_name("METHOD"),
         "bend term: 'table' (JGJ/T 10, 0.1 MPa per 90 deg) or 'equivalent-length' "
         "(12 m per 90 deg at R 0.5 m, 9 m at R 1 m)");
 }
 
-CaseInputs case_inputs_from(const po::variables_map& vm) {
+CaseInputs case_inputs_from(const po::variables_map& vm, CaseFlagSet set) {
   CaseInputs in;
   if (vm.count("mix")) {
     const std::string file =
@@ -89,7 +93,7 @@ CaseInputs case_inputs_from(const po::variables_map& vm) {
     in.slump_m = mix.slump_m;
     // Fresh density: batch mass over absolute volume (src/core/mix_density.hpp); a
     // --density-kg-m3 flag replaces it, so the material table is read only when it is needed.
-    if (mix.kg_per_m3.total() > 0 && !vm.count("density-kg-m3")) {
+    if (set == CaseFlagSet::Pipeline && mix.kg_per_m3.total() > 0 && !vm.count("density-kg-m3")) {
       const std::string materials_file =
           vm.count("materials") ? vm["materials"].as<std::string>() : data_path("materials.csv");
       in.density_kg_m3 = concrete_density_kg_m3(mix, load_materials(materials_file), materials_file);
@@ -100,7 +104,7 @@ CaseInputs case_inputs_from(const po::variables_map& vm) {
                                  vm.count("mixes") ? "mixes" : "materials"));
   }
   for (const auto& f : numeric_flags())
-    if (auto v = optional_quantity(vm, f.name, f.unit, f.min, f.max)) f.set(in, *v);
+    if (vm.count(f.name)) f.set(in, quantity(vm, f.name, f.unit, f.min, f.max));
   if (vm.count("circuit")) {
     if (vm.count("diameter-mm") || vm.count("length-m"))
       throw UsageError("give either --circuit or --diameter-mm/--length-m, not both");

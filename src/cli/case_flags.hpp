@@ -38,10 +38,14 @@ struct NumericFlag {
 const std::vector<NumericFlag>& numeric_flags();
 const NumericFlag& numeric_flag(const std::string& name);  // UsageError listing the names
 
-// Adds --mix, --mixes, --materials, every numeric flag, --circuit and --bends.
-void add_case_flags(po::options_description& options, bool with_circuit);
-// Reads them (the mix table is loaded when --mix is given). Flags override the mix's values.
-CaseInputs case_inputs_from(const po::variables_map& vm);
+// Which flags a command takes: a whole pipeline (predict: --mix, --mixes, --materials, every
+// numeric flag, --circuit, --bends), or the loss per metre of one straight horizontal pipe
+// (sweep: --mix, --mixes and the sweepable numeric flags; no length, density or circuit).
+enum class CaseFlagSet { Pipeline, LossPerMetre };
+void add_case_flags(po::options_description& options, CaseFlagSet set);
+// Reads them (the mix table is loaded when --mix is given). Flags override the mix's values. With
+// CaseFlagSet::Pipeline the mix's density is computed (mix_density.hpp) unless --density-kg-m3.
+CaseInputs case_inputs_from(const po::variables_map& vm, CaseFlagSet set);
 // The request: checks that the rheology is complete and loads the circuit file. Throws UsageError.
 Case make_case(const CaseInputs& inputs);
 // Model options implied by the flags (--bends equivalent-length).

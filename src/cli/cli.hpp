@@ -42,7 +42,8 @@ double quantity(const po::variables_map& vm, const std::string& flag, std::strin
 std::optional<double> optional_quantity(const po::variables_map& vm, const std::string& flag,
                                         std::string_view unit, double min, double max);
 
-// Splits "a,b,c"; "all" expands to every registered model.
+// Splits "a,b,c" (a name given twice counts once); "all" expands to every registered model.
+// UsageError for an unknown model or when no name is given.
 std::vector<std::string> model_list(const std::string& text);
 
 }  // namespace pumpsim::cli

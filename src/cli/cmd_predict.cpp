@@ -94,8 +94,8 @@ void print_table(const PressureModel& model, const PressureBreakdown& b, const C
 
 int cmd_predict(const Args& args) {
   po::options_description options("options");
-  add_case_flags(options, true);
-  options.add_options()("model", po::value<std::string>()->default_value("kaplan"),
+  add_case_flags(options, CaseFlagSet::Pipeline);
+  options.add_options()("model", po::value<std::string>()->default_value("kaplan")->value_name("NAME"),
                         "model name (see `pumpsim models`), or 'all'")(
       "pump-max-mpa", po::value<std::string>()->value_name("NUM"),
       "maximum pump pressure, MPa: says whether it is enough and the longest horizontal pipe")(
@@ -116,7 +116,7 @@ int cmd_predict(const Args& args) {
           "  pumpsim predict --tau0-pa 28 --mu-pas 20.1 --tau0-ll-pa 12.2 --mu-ll-pas 2.2 "
           "--flow-m3h 20 --diameter-mm 125 --e-mm 1 --json"))
     return kExitOk;
-  const CaseInputs inputs = case_inputs_from(vm);
+  const CaseInputs inputs = case_inputs_from(vm, CaseFlagSet::Pipeline);
   const Case c = make_case(inputs);
   const auto pump_max_Pa = optional_quantity(vm, "pump-max-mpa", "MPa", 0.01, 1000);
   const ModelOptions model_options = model_options_from(vm);

@@ -1,4 +1,5 @@
 // pumpsim sweep: every model's loss per metre of straight pipe over a range of one input.
+#include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
 
@@ -14,14 +15,16 @@ namespace pumpsim::cli {
 
 int cmd_sweep(const Args& args) {
   po::options_description options("options");
-  add_case_flags(options, false);
+  add_case_flags(options, CaseFlagSet::LossPerMetre);
   options.add_options()("vary", po::value<std::string>()->value_name("INPUT"),
                         "the input to vary: flow-m3h, diameter-mm, e-mm, k, tau0-pa, tau0-ll-pa, "
                         "mu-pas, mu-ll-pas, slump-mm")(
       "from", po::value<std::string>()->value_name("NUM"), "first value, in the input's unit")(
       "to", po::value<std::string>()->value_name("NUM"), "last value, in the input's unit")(
-      "steps", po::value<int>()->default_value(8), "number of values, evenly spaced (2 to 1000)")(
-      "models", po::value<std::string>()->default_value("all"), "models, comma-separated, or 'all'")(
+      "steps", po::value<std::string>()->default_value("8")->value_name("N"),
+      "number of values, evenly spaced (2 to 1000)")(
+      "models", po::value<std::string>()->default_value("all")->value_name("LIST"),
+      "models, comma-separated, or 'all'")(
       "out", po::value<std::string>()->value_name("DIR"), "also write DIR/sweep.csv and DIR/sweep.svg/.png");
   po::variables_map vm;
   if (!parse_args(args, options, vm, "pumpsim sweep --vary INPUT --from A --to B [options]",
@@ -39,15 +42,20 @@ int cmd_sweep(const Args& args) {
   if (!flag.sweepable) throw UsageError(fmt::format("--vary: '{}' cannot be swept", flag.name));
   const double from = parse_flag_value("from", vm["from"].as<std::string>(), flag.unit, flag.min, flag.max);
   const double to = parse_flag_value("to", vm["to"].as<std::string>(), flag.unit, flag.min, flag.max);
-  const int steps = vm["steps"].as<int>();
-  if (steps < 2 || steps > 1000) throw UsageError(fmt::format("--steps: expected 2 to 1000, got {}", steps));
+  const double steps_value = parse_flag_value("steps", vm["steps"].as<std::string>(), "", 2, 1000);
+  if (steps_value != std::floor(steps_value))
+    throw UsageError(fmt::format("--steps: expected a whole number of values, got {}", steps_value));
+  const int steps = static_cast<int>(steps_value);
+  if (from == to) throw UsageError(fmt::format("--from and --to are both {}: nothing to sweep", from));
+  if (vm.count(flag.name))
+    throw UsageError(fmt::format("--{} is the input being swept (--from/--to); leave the flag out", flag.name));
   std::string out;
   if (vm.count("out")) {
     out = vm["out"].as<std::string>();
     check_output_folder(out);
   }
 
-  CaseInputs base = case_inputs_from(vm);
+  CaseInputs base = case_inputs_from(vm, CaseFlagSet::LossPerMetre);
   if (!base.diameter_m) base.diameter_m = units::mm_to_m(100.0);
   if (!(base.flow_m3_s > 0)) base.flow_m3_s = units::m3h_to_m3s(15.0);
   const auto names = model_list(vm["models"].as<std::string>());
@@ -106,8 +114,11 @@ int cmd_sweep(const Args& args) {
     ensure_directory(out);
     write_file_atomic(join_path(out, "sweep.csv"), csv);
     PlotSpec spec;
-    spec.title = fmt::format("Loss per metre of straight pipe against {} ({})", flag.name,
-                             base.mix_id.empty() ? std::string("rheology from flags") : "mix " + base.mix_id);
+    // The fixed inputs in the title: the concrete, and the pipe and flow unless they are swept.
+    std::string fixed = base.mix_id.empty() ? std::string("rheology from flags") : "mix " + base.mix_id;
+    if (flag.name != "diameter-mm") fixed += fmt::format(", {:g} mm pipe", units::m_to_mm(*base.diameter_m));
+    if (flag.name != "flow-m3h") fixed += fmt::format(", {:g} m3/h", units::m3s_to_m3h(base.flow_m3_s));
+    spec.title = fmt::format("Loss per metre of straight pipe against {} ({})", flag.name, fixed);
     spec.x_label = flag.name;  // the flag's name carries its unit
     spec.key_position = "outside right top";
     spec.y_label = "loss per metre (MPa/m)";

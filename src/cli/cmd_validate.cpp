@@ -26,7 +26,7 @@ int cmd_validate(const Args& args) {
       "data/mixes.csv with the bundled data file, none with other data)")(
       "materials", po::value<std::string>()->value_name("FILE"),
       "material table for those densities (default: the bundled data/materials.csv)")(
-      "models", po::value<std::string>()->default_value("all"),
+      "models", po::value<std::string>()->default_value("all")->value_name("LIST"),
       "models, comma-separated, or 'all' (every registered model)")(
       "out", po::value<std::string>()->value_name("DIR"), "output folder (required)");
   po::variables_map vm;
@@ -55,10 +55,7 @@ int cmd_validate(const Args& args) {
     references_file = vm["references"].as<std::string>() == "none" ? std::string()
                                                                       : vm["references"].as<std::string>();
 
-  std::vector<std::string> names;
-  for (const auto& name : model_list(vm["models"].as<std::string>()))
-    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
-  if (names.empty()) throw UsageError("--models: no model named");
+  const std::vector<std::string> names = model_list(vm["models"].as<std::string>());
   std::vector<std::unique_ptr<PressureModel>> models;
   std::vector<const PressureModel*> pointers;
   for (const auto& name : names) {

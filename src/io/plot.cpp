@@ -32,6 +32,9 @@ static std::string script_body(const PlotSpec& spec) {
   s += fmt::format("set xlabel {} noenhanced\nset ylabel {} noenhanced\n", quote(spec.x_label),
                    quote(spec.y_label));
   s += fmt::format("set key {} box opaque noenhanced\nset grid\n", spec.key_position);
+  // gnuplot's fifth default colour, yellow #f0e442, is unreadable on white: Okabe-Ito's
+  // reddish purple instead (the rest of the default sequence is Okabe-Ito already).
+  s += "set linetype 5 lc rgb '#cc79a7'\n";
   if (spec.log_x) s += "set logscale x\n";
   if (spec.log_y) s += "set logscale y\n";
   const auto bound = [](const std::optional<double>& v) {

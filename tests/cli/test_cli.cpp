@@ -302,3 +302,25 @@ TEST_CASE("CLI validate: a vertical row without a density takes its mix's, with 
   CHECK_FALSE(fs::exists(out));
   fs::remove(data);
 }
+
+TEST_CASE("CLI: a stray word, an empty sweep or an empty model list exits 2 with the reason", "[cli]") {
+  Run r = pumpsim("predict --mix B1 --flow-m3h 15 m3/h --diameter-mm 100");  // the unit as a word
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.out, Contains("unexpected word 'm3/h'"));
+  r = pumpsim("sweep --mix B1 --vary flow-m3h --from 5 --to 5");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.out, Contains("nothing to sweep"));
+  r = pumpsim("sweep --mix B1 --vary flow-m3h --from 5 --to 40 --flow-m3h 10");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.out, Contains("--flow-m3h is the input being swept"));
+  r = pumpsim("sweep --mix B1 --vary flow-m3h --from 5 --to 40 --steps 2.5");
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.out, Contains("whole number"));
+  r = pumpsim("sweep --mix B1 --vary flow-m3h --from 5 --to 40 --length-m 5");  // no length in a sweep
+  CHECK(r.exit_code == 2);
+  const fs::path out = scratch("no-models");
+  r = pumpsim("validate --models , --out " + out.string());
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.out, Contains("no model named"));
+  CHECK_FALSE(fs::exists(out));
+}
