@@ -52,7 +52,7 @@ TEST_CASE("Mix density: B1 is its batch mass over its absolute volume, 2325.3 kg
   // 2704.5 kg / 1.163067 m3 = 2325.32 kg/m3, not the 2704.5 of the summed masses
   CHECK(concrete_density_kg_m3(b1(), table_densities(), "materials.csv") == Approx(2325.317).epsilon(1e-6));
   // The bundled tables give the same.
-  const Mix& bundled = find_mix(load_mixes(data_path("mixes.csv")), "B1");
+  const Mix bundled = find_mix(load_mixes(data_path("mixes.csv")), "B1");  // a copy: the table is a temporary
   CHECK(concrete_density_kg_m3(bundled, load_materials(data_path("materials.csv")),
                                data_path("materials.csv")) == Approx(2325.317).epsilon(1e-6));
 }
