@@ -268,7 +268,7 @@ TEST_CASE("CLI predict: the lift of --mix B1 uses batch mass / absolute volume, 
   CHECK(j["sections"][3]["lift_Pa"].get<double>() == Approx(70632.0).epsilon(1e-6));
   // A material table without the slag B1 holds is refused, naming the file.
   const fs::path materials = scratch("materials.csv");
-  copy_lines("data/materials.csv", materials, [](std::string& line) { return line.rfind("slag,", 0) != 0; });
+  copy_lines("data/materials.csv", materials, [](const std::string& line) { return line.rfind("slag,", 0) != 0; });
   const Run bad = pumpsim("predict --mix B1 --materials " + materials.string() +
                           " --flow-m3h 15 --diameter-mm 100");
   CHECK(bad.exit_code == 3);

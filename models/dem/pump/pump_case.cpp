@@ -267,9 +267,9 @@ PumpResult run_pump_case(const PumpCaseSpec& spec) {
     std::array<PlotSeries, 3> by_stage;
     for (int k = 0; k < 3; ++k) by_stage[k] = {names[k], {}, {}, "points", 7};
     for (const auto& s : r.samples) {
-      PlotSeries& target = s.stage < 0 ? startup : by_stage[s.stage];
-      target.x.push_back(s.time_s);
-      target.y.push_back(units::pa_to_mpa(s.piston_pressure_Pa));
+      PlotSeries* target = s.stage < 0 ? &startup : &by_stage[s.stage];
+      target->x.push_back(s.time_s);
+      target->y.push_back(units::pa_to_mpa(s.piston_pressure_Pa));
     }
     plot.series.push_back(startup);
     for (auto& s : by_stage)
