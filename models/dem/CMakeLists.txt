@@ -1,3 +1,6 @@
 file(GLOB_RECURSE SOURCES CONFIGURE_DEPENDS *.cpp)
 add_library(pumpsim_dem STATIC ${SOURCES})
 target_link_libraries(pumpsim_dem PUBLIC pumpsim_core pumpsim_analytical OpenMP::OpenMP_CXX PRIVATE pumpsim_warnings)
+# sqrt() without the errno branch: the hot loops call it several times a contact; the results
+# are the same bits (IEEE sqrt), only the library call for a negative argument goes away.
+target_compile_options(pumpsim_dem PRIVATE -fno-math-errno)

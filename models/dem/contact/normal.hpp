@@ -41,19 +41,32 @@ inline double jkr_max_pull(double r_star, double gamma) { return 3 * units::pi *
 inline double jkr_edem_pull_off(double r_star, double gamma) { return 1.5 * units::pi * gamma * r_star; }
 
 // The contact radius on the stable (large-a) branch for a given overlap: the root of
-// s^4 - R* c s - R* delta = 0 with s = sqrt(a), c = sqrt(4 pi gamma / E*). f is convex in s,
-// so Newton from a start on the right of the root converges monotonically (8 steps: 1e-15).
+// f(s) = s^4 - R* c s - R* delta = 0 with s = sqrt(a), c = sqrt(4 pi gamma / E*). In units of
+// v = (R* c)^(1/3), sigma = s / v solves sigma^4 - sigma - t = 0 with t = R* delta / (R* c)^(4/3)
+// (t = 0: zero load, sigma = 1; the stable branch ends at t = -0.4725, sigma = 4^(-1/3)). f is
+// convex, and Halley's method (cubic convergence) starts from the right of the root, at the
+// smaller of two upper bounds:
+//   1 + t / 3 (the tangent at t = 0: f(1 + t/3) = t^2 (2/3 + 4t/27 + t^2/81) >= 0), and for t > 0
+//   t^(1/4) + t^(-1/2) / 4 (first order in 1/t; f = e (1/2 + 4 t^(1/4) e^2 + e^3) > 0, e = t^(-1/2) / 4):
+// 2-4 steps to round-off for t >= -0.4, up to 7 at the end of the branch.
 inline double jkr_contact_radius(double e_star, double r_star, double gamma, double delta) {
   const double c = std::sqrt(4 * units::pi * gamma / e_star);
   const double rc = r_star * c, rd = r_star * delta;
-  double s = std::fmax(std::sqrt(std::sqrt(2 * std::fabs(rd))), std::cbrt(2 * rc));
-  for (int it = 0; it < 30; ++it) {
-    const double s3 = s * s * s;
-    const double f = s3 * s - rc * s - rd;
-    const double step = f / (4 * s3 - rc);
-    s -= step;
-    if (std::fabs(step) <= 1e-14 * s) break;
+  const double v = std::cbrt(rc);
+  const double t = rd / (rc * v);
+  double sigma = 1 + t / 3;
+  if (t > 0) {
+    const double root_t = std::sqrt(t);
+    sigma = std::fmin(sigma, std::sqrt(root_t) + 0.25 / root_t);
   }
+  for (int it = 0; it < 30; ++it) {
+    const double s2 = sigma * sigma, s3 = s2 * sigma;
+    const double f = s3 * sigma - sigma - t, df = 4 * s3 - 1, d2f = 12 * s2;
+    const double step = 2 * f * df / (2 * df * df - f * d2f);
+    sigma -= step;
+    if (std::fabs(step) <= 1e-13 * sigma) break;
+  }
+  const double s = sigma * v;
   return s * s;
 }
 

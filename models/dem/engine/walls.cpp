@@ -45,7 +45,9 @@ WallContactGeometry wall_contact_geometry(const Wall& w, const Vec3& c, double r
       const double rho = norm(in_plane);
       if (rho <= 0) return g;
       const Vec3 side = cross(w.axis, w.reference);
-      double phi = std::atan2(dot(in_plane, side), dot(in_plane, w.reference));
+      const double across = dot(in_plane, side);
+      if (across < 0 && w.sweep_rad <= units::pi) return g;  // before the start: no atan2
+      double phi = std::atan2(across, dot(in_plane, w.reference));
       if (phi < 0) phi += 2 * units::pi;
       if (phi > w.sweep_rad) return g;
       const Vec3 tube_centre = w.origin + in_plane * (w.radius / rho);

@@ -1,6 +1,8 @@
 // Walls as analytic surfaces, each with its own material and motion. A wall touches a sphere at
 // the closest point of its surface; the force and torque on each wall are recorded every step.
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <string>
 
@@ -68,6 +70,12 @@ inline bool wall_may_touch(const Wall& w, const Vec3& c, double r, double range)
       }
       const double reach = w.radius + r + range;
       return rho2 < reach * reach;
+    }
+    case WallShape::Torus: {  // spheres well inside the tube (all along the ring) cannot touch
+      const double z = dot(rel, w.axis);
+      const double rho = std::sqrt(std::max(0.0, norm2(rel) - z * z));
+      const double free = w.tube_radius - r - range;
+      return free <= 0 || (rho - w.radius) * (rho - w.radius) + z * z > free * free;
     }
     default:
       return true;
