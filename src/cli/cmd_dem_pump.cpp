@@ -35,7 +35,7 @@ int cmd_dem_pump(const Args& args) {
       ("max-overlap-fraction",
        po::value<std::string>()->default_value(fmt::format("{:g}", defaults.max_overlap_fraction)),
        "stop the run when an overlap passes this fraction of a radius (the engine's guard)");
-  add_reduction_options(options);
+  add_reduction_options(options, defaults.setup.reduction);  // the pump's G x 0.03
   po::variables_map vm;
   if (!parse_args(args, options, vm, "pumpsim dem pump --mix ID --speed-m-s V --out DIR [options]",
                   fmt::format(
@@ -44,10 +44,10 @@ int cmd_dem_pump(const Args& args) {
                   "Writes pressure.csv and pressure.png (Figure 18), contacts.png (Figures 20-22), vtk/ and\n"
                   "summary.json (stage means found from where the plug is, horizontal loss per metre,\n"
                   "contacts by pair type, velocity profiles, CAP share of the wall force). Reductions:\n"
-                  "--mp-diameter-mm, --shear-modulus-scale (the pump's default: {scale:g}, not the shared {shared:g}\n"
-                  "shown below), --piston-start-m, --rayleigh-safety (README section\n"
-                  "dem-pump). A run the engine stops (an overlap past --max-overlap-fraction) exits 1 and leaves\n"
-                  "vtk/plug_failed.vtk and pressure.partial.csv.",
+                  "--mp-diameter-mm, --shear-modulus-scale (the pump's default {scale:g}; the slump's {shared:g}),\n"
+                  "--piston-start-m, --rayleigh-safety (README section dem-pump). A run the engine stops\n"
+                  "(an overlap past --max-overlap-fraction) exits 1 and leaves vtk/plug_failed.vtk and\n"
+                  "pressure.partial.csv.",
                   fmt::arg("scale", defaults.setup.reduction.shear_modulus_scale),
                   fmt::arg("shared", dem::DemReduction{}.shear_modulus_scale)),
                   "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --out out/dem-pump-B1\n"
@@ -58,10 +58,6 @@ int cmd_dem_pump(const Args& args) {
   spec.setup.mix_id = vm["mix"].as<std::string>();
   spec.setup.piston_speed_m_s = quantity(vm, "speed-m-s", "m/s", 0.01, 10);
   spec.setup.reduction = read_reduction(vm);
-  // The pump's own default modulus scale (dem::kPumpShearModulusScale; the shared flag shows the
-  // slump case's default).
-  if (vm["shear-modulus-scale"].defaulted())
-    spec.setup.reduction.shear_modulus_scale = defaults.setup.reduction.shear_modulus_scale;
   spec.setup.plug_length_m = quantity(vm, "plug-length-m", "m", 0.02, 3.2);
   spec.setup.piston_start_m = quantity(vm, "piston-start-m", "m", 0, 3.2);
   spec.setup.solid_fraction = quantity(vm, "solid-fraction", "", 0.05, 0.62);

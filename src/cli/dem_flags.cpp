@@ -7,8 +7,7 @@
 
 namespace pumpsim::cli {
 
-void add_reduction_options(po::options_description& options) {
-  const dem::DemReduction d;
+void add_reduction_options(po::options_description& options, const dem::DemReduction& d) {
   const dem::CheckpointOptions c;
   options.add_options()
       ("mp-diameter-mm", po::value<std::string>()->default_value(fmt::format("{:g}", d.mp_diameter_m * 1e3)),

@@ -9,9 +9,9 @@
 namespace pumpsim::cli {
 
 // Adds --mp-diameter-mm, --shear-modulus-scale, --seed, --threads, --time-step-s with the
-// defaults of DemReduction, and the run-control flags --checkpoint-minutes, --stop-at-step and
-// --resume.
-void add_reduction_options(po::options_description& options);
+// given defaults (the case's own; DemReduction's shared ones when omitted), and the run-control
+// flags --checkpoint-minutes, --stop-at-step and --resume.
+void add_reduction_options(po::options_description& options, const dem::DemReduction& defaults = {});
 // Reads and checks them (mp diameter 1..50 mm, modulus scale 1e-6..1, threads 1..256, time step
 // 1e-9..1e-2 s when given).
 dem::DemReduction read_reduction(const po::variables_map& vm);
