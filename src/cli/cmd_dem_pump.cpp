@@ -21,6 +21,9 @@ int cmd_dem_pump(const Args& args) {
        "plug length (section 3.4.2: 0.935)")
       ("piston-start-m", po::value<std::string>()->default_value(fmt::format("{:g}", defaults.setup.piston_start_m)),
        "piston's start along the horizontal pipe (0 = the paper's inlet; default: front 0.4 m before the bend)")
+      ("wall-surface-energy-scale", po::value<std::string>()->default_value("1"),
+       "factor on the MP-wall and CAP-wall surface energies of data/contact_parameters.csv (0: no "
+       "adhesion at the wall)")
       ("solid-fraction", po::value<std::string>()->default_value(fmt::format("{:g}", defaults.setup.solid_fraction)),
        "share of the plug's volume filled by the generated particles")
       ("end-time-s", po::value<std::string>(), "stop at this time (default: tail out of the bend + --vertical-run-m)")
@@ -61,6 +64,7 @@ int cmd_dem_pump(const Args& args) {
   spec.setup.plug_length_m = quantity(vm, "plug-length-m", "m", 0.02, 3.2);
   spec.setup.piston_start_m = quantity(vm, "piston-start-m", "m", 0, 3.2);
   spec.setup.solid_fraction = quantity(vm, "solid-fraction", "", 0.05, 0.62);
+  spec.setup.wall_surface_energy_scale = quantity(vm, "wall-surface-energy-scale", "", 0, 10);
   spec.end_time_s = optional_quantity(vm, "end-time-s", "s", 1e-6, 100);
   spec.vertical_run_m = quantity(vm, "vertical-run-m", "m", 0, 1.2);
   spec.piston_ramp_s = quantity(vm, "piston-ramp-s", "s", 0, 10);

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "models/dem/mix/contact_parameters.hpp"
+#include "models/dem/pump/pump_setup.hpp"
 #include "src/core/errors.hpp"
 #include "src/io/tables.hpp"
 
@@ -87,4 +88,19 @@ TEST_CASE("Contact parameters: a missing pair and a bad value are reported with 
     CHECK(e.diagnostics().front().column == 10);
   }
   std::remove(path.c_str());
+}
+
+TEST_CASE("Pump setup: --wall-surface-energy-scale scales only the two wall pairs' surface energy", "[dem_pump]") {
+  PumpSetupSpec spec;
+  spec.plug_length_m = 0.1;  // the CI case's plug: the set-up only
+  const PumpSetup table = make_pump_setup(spec);
+  spec.wall_surface_energy_scale = 0.5;
+  const PumpSetup half = make_pump_setup(spec);
+  for (PairType t : kPairTypes) {
+    const bool wall = t == PairType::MpWall || t == PairType::CapWall;
+    CHECK(half.contacts[t].surface_energy_J_m2 == (wall ? 0.5 * 0.374 : 0.374));
+    CHECK(half.contacts[t].static_friction == table.contacts[t].static_friction);
+  }
+  spec.wall_surface_energy_scale = 0;
+  CHECK(make_pump_setup(spec).contacts[PairType::CapWall].surface_energy_J_m2 == 0);
 }

@@ -145,6 +145,7 @@ DemCacheKey dem_cache_key(const PumpCaseSpec& spec) {
       {"plug_length_m", s.plug_length_m},
       {"piston_start_m", s.piston_start_m},
       {"solid_fraction", s.solid_fraction},
+      {"wall_surface_energy_scale", s.wall_surface_energy_scale},
       {"zeta", s.zeta ? json(*s.zeta) : json(nullptr)},
       {"startup_s", spec.startup_s},
       {"end_time_s", spec.end_time_s ? json(*spec.end_time_s) : json(nullptr)},

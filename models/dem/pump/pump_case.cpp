@@ -387,6 +387,7 @@ PumpResult run_pump_case(const PumpCaseSpec& spec, RunControl& control) {
     observer.load(saved);
     saved.expect_end();
     if (vtk) vtk->continue_from(sim);
+    progress.count_from(sim.step_count());  // its percentage and time left: of the whole run
   } else {
     observer.sample(sim);
   }
@@ -486,6 +487,7 @@ std::string pump_summary_json(const PumpCaseSpec& spec, const PumpResult& r) {
       {"reduction", r.reduction},
       {"plug_length_m", spec.setup.plug_length_m},
       {"piston_start_m", spec.setup.piston_start_m},
+      {"wall_surface_energy_scale", spec.setup.wall_surface_energy_scale},
       {"horizontal_loss_MPa_per_m", units::pa_to_mpa(r.horizontal_loss_Pa_per_m)},
       {"stage_mean_pressure_MPa", stage_p},
       {"stage_samples", samples},

@@ -46,6 +46,8 @@ PumpSetup make_pump_setup(const PumpSetupSpec& spec) {
   s.plug = generate_plug(plug);
   for (auto& p : s.plug.particles) p.position.x += spec.piston_start_m;
   s.contacts = load_contact_parameters(data_path("contact_parameters.csv"), spec.mix_id);
+  for (PairType wall_pair : {PairType::MpWall, PairType::CapWall})
+    s.contacts[wall_pair].surface_energy_J_m2 *= spec.wall_surface_energy_scale;
   const double front = spec.piston_start_m + spec.plug_length_m;
   s.front_at_bend_s = (s.path.horizontal_length_m - front) / spec.piston_speed_m_s;
   s.tail_leaves_bend_s =

@@ -23,6 +23,9 @@ struct PumpSetupSpec {
   double piston_start_m = 0.0;            // piston face's arc length at t = 0 (0: the pipe inlet)
   double solid_fraction = kDefaultPlugSolidFraction;
   std::optional<double> zeta;             // default: Desmond-Weeks of the Table 2 grading
+  // Factor on the MP-wall and CAP-wall surface energies of data/contact_parameters.csv (1: the
+  // table's; 0: no adhesion at the wall), for the sensitivity to wall adhesion (README dem-pump).
+  double wall_surface_energy_scale = 1.0;
 };
 
 struct PumpSetup {
