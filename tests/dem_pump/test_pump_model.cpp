@@ -417,3 +417,27 @@ TEST_CASE("DEM evidence: pumpsim diagnose --dem-summary adds What the DEM sees; 
   CHECK_FALSE(fs::exists(out));
   fs::remove(summary);
 }
+
+TEST_CASE("DEM evidence: a stage with the whole plug in the bend has no velocity profile, said as such", "[dem_pump][dem_model]") {
+  // A short plug can sit wholly in the bend: no particle in a straight part, so the stage's
+  // profile is null in summary.json (not zeros that would read as a stopped plug).
+  PumpCaseSpec spec = default_pump_case();
+  PumpResult r;
+  r.stages.samples = {10, 5, 0};
+  r.stages.pressure_Pa = {1000, 5000, 0};
+  r.stages.velocity_profile[0] = {1.0, 1.0, 0.99, 0.98, 0.97};
+  const double nan = std::nan("");
+  r.stages.velocity_profile[1] = {nan, nan, nan, nan, nan};
+  r.stages.contacts[0] = r.stages.contacts[1] = {100, 20, 300, 80, 900};
+  const nlohmann::json j = nlohmann::json::parse(pump_summary_json(spec, r));
+  CHECK(j["velocity_profile_axial_over_piston_speed"]["by_stage"]["bend"][2].is_null());
+  const fs::path path = scratch("bend_only_summary.json");
+  std::ofstream(path) << j.dump();
+  const DemEvidence e = load_dem_evidence(path.string());
+  REQUIRE(e.stages.size() == 2);
+  CHECK(e.stages[0].profile_sampled);
+  CHECK_FALSE(e.stages[1].profile_sampled);
+  CHECK_THAT(dem_evidence_markdown(e, {"yield_wall_stress"}),
+             Contains("| bend | 5 | not sampled (no particle in a straight part)") && Contains("plug flow"));
+  fs::remove(path);
+}

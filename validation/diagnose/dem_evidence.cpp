@@ -69,6 +69,10 @@ DemEvidence load_dem_evidence(const std::string& path) {
     if (!bins.is_array() || bins.size() != 5)
       throw InputError(path, 0, 0, fmt::format("the {} velocity profile must hold 5 radial bins", stage));
     for (int b = 0; b < 5; ++b) {
+      if (bins[b].is_null()) {  // no particle in a straight part of the pipe in this stage
+        v.profile_sampled = false;
+        continue;
+      }
       if (!bins[b].is_number()) throw InputError(path, 0, 0, fmt::format("the {} velocity profile holds a non-number", stage));
       v.velocity_over_piston[b] = bins[b].get<double>();
     }
@@ -118,6 +122,11 @@ std::string dem_evidence_markdown(const DemEvidence& e, const std::vector<std::s
   s += "| stage | samples | u/U at r/R = 0.1, 0.3, 0.5, 0.7, 0.9 | shear index | reading | CAP share of wall force | "
        "CAP share of wall contacts |\n|---|---|---|---|---|---|---|\n";
   for (const auto& v : e.stages) {
+    if (!v.profile_sampled) {
+      s += fmt::format("| {} | {:g} | not sampled (no particle in a straight part) | | | {:.2f} | {:.2f} |\n", v.stage,
+                       v.samples, v.cap_wall_force_share, v.cap_wall_contact_share);
+      continue;
+    }
     const double index = velocity_profile_shear_index(v.velocity_over_piston);
     const auto& u = v.velocity_over_piston;
     s += fmt::format("| {} | {:g} | {:.2f}, {:.2f}, {:.2f}, {:.2f}, {:.2f} | {:.2f} | {} | {:.2f} | {:.2f} |\n", v.stage,

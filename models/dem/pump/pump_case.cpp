@@ -219,7 +219,10 @@ class PumpObserver : public Observer {
       sum[bin] += dot(p.velocity[i], t) / speed;
       n[bin] += 1;
     }
-    for (int b = 0; b < 5; ++b) st.velocity_profile[k][b] += n[b] > 0 ? sum[b] / n[b] : 0.0;
+    for (int b = 0; b < 5; ++b) {  // particle-weighted: a sample with the plug all in the bend adds nothing
+      st.velocity_profile[k][b] += sum[b];
+      st.velocity_profile_particles[k][b] += n[b];
+    }
   }
 
  private:
@@ -409,10 +412,13 @@ PumpResult run_pump_case(const PumpCaseSpec& spec, RunControl& control) {
   r.stages = observer.stages;
   auto& st = r.stages;
   for (int k = 0; k < 3; ++k) {
+    for (int b = 0; b < 5; ++b) {
+      const double n = st.velocity_profile_particles[k][b];
+      st.velocity_profile[k][b] = n > 0 ? st.velocity_profile[k][b] / n : std::nan("");
+    }
     if (st.samples[k] <= 0) continue;
     st.pressure_Pa[k] /= st.samples[k];
     for (int c2 = 0; c2 < 5; ++c2) st.contacts[k][c2] /= st.samples[k];
-    for (int b = 0; b < 5; ++b) st.velocity_profile[k][b] /= st.samples[k];
     st.cap_wall_force_share[k] /= st.samples[k];
   }
   r.horizontal_loss_Pa_per_m = st.pressure_Pa[0] / spec.setup.plug_length_m;
@@ -474,7 +480,9 @@ std::string pump_summary_json(const PumpCaseSpec& spec, const PumpResult& r) {
     json c;
     for (int p = 0; p < 5; ++p) c[contact_pair_name(p)] = r.stages.contacts[k][p];
     contacts[names[k]] = c;
-    profile[names[k]] = r.stages.velocity_profile[k];
+    json bins = json::array();
+    for (double u : r.stages.velocity_profile[k]) bins.push_back(std::isfinite(u) ? json(u) : json(nullptr));
+    profile[names[k]] = bins;
     share[names[k]] = r.stages.cap_wall_force_share[k];
     samples[names[k]] = r.stages.samples[k];
   }

@@ -60,7 +60,10 @@ struct StageMeans {
   std::array<double, 3> samples{};
   std::array<std::array<double, 5>, 3> contacts{};  // by stage, by ContactPair (below)
   std::array<std::array<double, 5>, 3> velocity_profile{};  // axial velocity / piston speed,
-                                                            // 5 radial bins r/R, by stage
+                                                            // 5 radial bins r/R, by stage: the
+                                                            // mean over the particles in a straight
+                                                            // part (NaN: none in the stage)
+  std::array<std::array<double, 5>, 3> velocity_profile_particles{};  // particle samples behind it
   std::array<double, 3> cap_wall_force_share{};  // of the wall normal force on CAP
 };
 
