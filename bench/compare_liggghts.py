@@ -79,7 +79,7 @@ def no_cohesion_variant(folder):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--pumpsim", default=os.path.join(os.path.dirname(__file__), "..", "build-dem", "pumpsim"))
+    ap.add_argument("--pumpsim", default=os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "build", "pumpsim")))
     ap.add_argument("--steps", type=int, default=20000)
     ap.add_argument("--repeat", type=int, default=2)
     ap.add_argument("--cases", default="cohesion,no-cohesion")
