@@ -1,12 +1,16 @@
 // A progress line for long runs, on stderr, at most once a second:
 //   dem: 42% t=0.0840 s  3.1e+06 particle-steps/s  12 s left
-// Printed only when the run has lasted more than `quiet_seconds`. On a terminal with one run going,
-// the line is rewritten in place (\r) once a second; when stderr is not a terminal or several runs
-// go at once (rows of `pumpsim validate --models dem` in parallel), each update is a line of its
-// own, every 10 s, prefixed with the label, so that concurrent runs stay readable.
+// Printed only when the run has lasted more than `quiet_seconds` (the first line then, the next ones
+// at the intervals below). On a terminal with one run going, the line is rewritten in place (\r)
+// once a second; when stderr is not a terminal or several runs go at once (rows of
+// `pumpsim validate --models dem` in parallel), each update is a line of its own, every 10 s,
+// prefixed with the label, so that concurrent runs stay readable.
+// A resumed run (`pumpsim dem resume`) calls count_from(): its percentage and time left are of the
+// whole run, its rate is measured on this session's steps only.
 #pragma once
 #include <chrono>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 
 #include "models/dem/engine/simulation.hpp"
@@ -15,20 +19,36 @@ namespace pumpsim::dem {
 
 class ProgressObserver : public Observer {
  public:
-  ProgressObserver(std::string label, std::int64_t total_steps, double quiet_seconds = 2.0);
+  // `sink` is where the lines go (stderr; a temporary file in tests).
+  ProgressObserver(std::string label, std::int64_t total_steps, double quiet_seconds = 2.0,
+                   std::FILE* sink = stderr);
   ~ProgressObserver() override;
   ProgressObserver(const ProgressObserver&) = delete;
   ProgressObserver& operator=(const ProgressObserver&) = delete;
+  // A resumed run: `steps_done_before` of the total steps were done by the sessions before this one.
+  void count_from(std::int64_t steps_done_before) { before_ = steps_done_before; }
   void on_step(const Simulation& sim) override;
   void on_finish(const Simulation& sim) override;
 
  private:
   std::string label_;
-  std::int64_t total_, done_ = 0;
+  std::int64_t total_, before_ = 0, done_ = 0;
   double quiet_;
-  bool printed_ = false;
+  std::FILE* sink_;
+  bool printed_ = false, printed_once_ = false;
   std::chrono::steady_clock::time_point start_, last_;
 };
+
+// What a progress line says. The fraction is of the whole run (the steps of earlier sessions
+// count as done); the rate and the time left come from this session's steps and wall time only
+// (the earlier sessions may have run on another machine or thread count).
+struct ProgressFigures {
+  double fraction = 0;              // (steps_before + steps_this_session) / total_steps, at most 1
+  double particle_steps_per_s = 0;  // steps_this_session * particles / session_seconds
+  double seconds_left = 0;          // (total_steps - steps done) at this session's step rate
+};
+ProgressFigures progress_figures(std::int64_t steps_before, std::int64_t steps_this_session,
+                                 std::int64_t total_steps, std::size_t particles, double session_seconds);
 
 // "42% t=0.0840 s  3.1e+06 particle-steps/s  12 s left" (pure, for tests).
 std::string progress_text(double fraction, double sim_time_s, double particle_steps_per_s,
