@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "src/io/output.hpp"
@@ -70,5 +71,30 @@ TEST_CASE("Outputs: write_file_atomic replaces a file whole and leaves no tempor
     CHECK(read_file(path) == std::string(1 << 20, 'x'));
   }
   std::filesystem::permissions(dir, std::filesystem::perms::owner_all);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("Outputs: write_file_atomic for a power loss (fsync) writes the same bytes, mode and no temporary",
+          "[checkpoint][outputs]") {
+  const std::string dir = scratch_name("durable-write");
+  std::filesystem::remove_all(dir);
+  ensure_directory(dir);
+  const std::string durable = join_path(dir, "checkpoint.json"), plain = join_path(dir, "summary.json");
+  const std::string content = std::string(300000, 'c') + "\n";  // more than one write(2) may take
+  write_file_atomic(durable, content, Durability::power_loss);
+  write_file_atomic(plain, content);
+  CHECK(read_file(durable) == content);
+  CHECK(names_in(dir) == std::vector<std::string>{"checkpoint.json", "summary.json"});
+  // The mode a std::ofstream would give: 0666 less the umask.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  const auto mode = std::filesystem::status(durable).permissions();
+  CHECK(static_cast<unsigned>(mode) == (0666u & ~static_cast<unsigned>(mask)));
+  CHECK(std::filesystem::status(plain).permissions() == mode);
+  // A file written earlier, flushed afterwards (Simulation::save's files in a checkpoint).
+  CHECK_NOTHROW(sync_to_disk(plain));
+  CHECK_THROWS_WITH(sync_to_disk(join_path(dir, "missing.bin")), Catch::Contains("missing.bin"));
+  CHECK_THROWS_WITH(write_file_atomic(join_path(dir, "no-folder/x.csv"), "x", Durability::power_loss),
+                    Catch::Contains("no-folder/x.csv"));
   std::filesystem::remove_all(dir);
 }

@@ -174,12 +174,15 @@ void RunControl::write_checkpoint(const Simulation& sim, const std::function<voi
   if (options_.out_dir.empty()) throw std::logic_error("RunControl: a checkpoint needs an output folder");
   const std::string folder = checkpoint_folder(options_.out_dir);
   ensure_directory(folder);
+  sync_to_disk(folder);  // its entry in the output folder, should the folder be new
   const std::string simulation_file = fmt::format("simulation-{:012d}.bin", sim.step_count());
   const std::string case_file = fmt::format("case-{:012d}.bin", sim.step_count());
+  // Durable before the commit names them: a power loss then keeps either this checkpoint or the last.
   sim.save(join_path(folder, simulation_file));
+  sync_to_disk(join_path(folder, simulation_file));
   StateWriter writer;
   if (save_case) save_case(writer);
-  write_file_atomic(join_path(folder, case_file), writer.bytes());
+  write_file_atomic(join_path(folder, case_file), writer.bytes(), Durability::power_loss);
   std::error_code ec;
   const std::string cwd = std::filesystem::current_path(ec).string();
   const nlohmann::json manifest = {
@@ -197,7 +200,7 @@ void RunControl::write_checkpoint(const Simulation& sim, const std::function<voi
       {"case_file", case_file},
       {"resume", "pumpsim dem resume " + shell_word(options_.out_dir)},
   };
-  write_file_atomic(join_path(folder, kManifest), manifest.dump(2) + "\n");  // the commit
+  write_file_atomic(join_path(folder, kManifest), manifest.dump(2) + "\n", Durability::power_loss);  // the commit
   // Now the older checkpoint (and temporaries of an interrupted write) can go.
   for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
     const std::string name = entry.path().filename().string();

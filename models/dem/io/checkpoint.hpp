@@ -13,9 +13,10 @@
 //                          and the observers), its working directory, step, time, wall time, reason
 //   simulation-<step>.bin  Simulation::save (particles, walls, contact histories, time, step)
 //   case-<step>.bin        the case's own state (observers' samples and sums, stage, monitors)
-// Each file is written atomically (temporary name + rename) and checkpoint.json last, naming the
-// two others: it is the commit. Files of older checkpoints are removed only after it, so a kill
-// during a write leaves the previous checkpoint whole. A finished run removes the folder.
+// Each file is written atomically (temporary name + rename) and flushed to the disk (fsync of the
+// file and of the folder), checkpoint.json last, naming the two others: it is the commit. Files of
+// older checkpoints are removed only after it, so a kill or a power loss during a write leaves the
+// previous checkpoint whole. A finished run removes the folder.
 #pragma once
 #include <csignal>
 #include <signal.h>  // struct sigaction
