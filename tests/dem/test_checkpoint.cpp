@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <csignal>
+#include <cstdio>
 #include <pthread.h>
 #include <cstring>
 #include <filesystem>
@@ -13,6 +14,7 @@
 
 #include "models/dem/engine/simulation.hpp"
 #include "models/dem/io/checkpoint.hpp"
+#include "models/dem/io/progress.hpp"
 #include "src/core/errors.hpp"
 #include "src/io/output.hpp"
 
@@ -312,4 +314,47 @@ TEST_CASE("Checkpoint: with an interval, a checkpoint is written between steps o
   run_steps(other, 5, {}, none, nullptr);
   CHECK_FALSE(std::filesystem::exists(checkpoint_folder(dir)));
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("Progress after a resume: the percentage and time left are of the whole run, the rate of this session",
+          "[dem][checkpoint][progress]") {
+  // 600 of 1000 steps done before the resume, 100 in this session's 2 s with 120 particles:
+  // 70 % done, 100 x 120 / 2 = 6000 particle-steps/s, 300 steps left at 50 steps/s = 6 s.
+  const ProgressFigures resumed = progress_figures(600, 100, 1000, 120, 2.0);
+  CHECK(resumed.fraction == Approx(0.7).epsilon(1e-12));
+  CHECK(resumed.particle_steps_per_s == Approx(6000).epsilon(1e-12));
+  CHECK(resumed.seconds_left == Approx(6).epsilon(1e-12));
+  // A fresh run: 100 of 1000 steps, 900 left at 50 steps/s = 18 s.
+  const ProgressFigures fresh = progress_figures(0, 100, 1000, 120, 2.0);
+  CHECK(fresh.fraction == Approx(0.1).epsilon(1e-12));
+  CHECK(fresh.seconds_left == Approx(18).epsilon(1e-12));
+  // Nothing measured yet (no step, no time): no rate and no time left rather than a division by zero.
+  const ProgressFigures none = progress_figures(600, 0, 1000, 120, 0.0);
+  CHECK(none.fraction == Approx(0.6).epsilon(1e-12));
+  CHECK(none.particle_steps_per_s == 0);
+  CHECK(none.seconds_left == 0);
+}
+
+TEST_CASE("Progress after a resume: the observer's line counts the steps of the sessions before",
+          "[dem][checkpoint][progress]") {
+  // The line comes after every 64th step once the quiet time (0 here) has passed: after 64 steps of
+  // a 1000-step run, a fresh observer says 6 % (64 / 1000), one resumed at step 600 says 66 %.
+  const auto line_after_64_steps = [](std::int64_t steps_before) {
+    std::FILE* sink = std::tmpfile();
+    REQUIRE(sink);
+    Simulation sim = small_bed(1);
+    {
+      ProgressObserver progress("bed", 1000, 0.0, sink);
+      if (steps_before > 0) progress.count_from(steps_before);
+      sim.run(64, {&progress});
+    }
+    std::rewind(sink);
+    char text[256] = {};
+    const bool got_line = std::fgets(text, sizeof text, sink) != nullptr;
+    std::fclose(sink);
+    REQUIRE(got_line);
+    return std::string(text);
+  };
+  CHECK_THAT(line_after_64_steps(0), Catch::StartsWith("bed: 6% t="));
+  CHECK_THAT(line_after_64_steps(600), Catch::StartsWith("bed: 66% t="));
 }
