@@ -1,0 +1,103 @@
+// A batch of slump runs (`pumpsim dem slump --mix B1,A2`) stopped in its second mix and continued by
+// `pumpsim dem resume`: the finished first mix is read back from slump_table.csv, not run again,
+// the second continues from its checkpoint, and the batch's outputs (the rows of slump_table.csv,
+// each mix's folder) are the uninterrupted batch's bit for bit, but for one figure: a row read back
+// from the table writes its pumpsim_error_percent again from pumpsim_dem_mm as the table rounds it
+// (0.1 mm; models/dem/slump/comparison.cpp), so the first mix's error may differ in its last
+// digit (B1's slump-flow: -83.33 % resumed, -83.32 % straight). The smallest cone the slump tests use.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "models/dem/io/checkpoint.hpp"
+#include "src/core/errors.hpp"
+#include "tests/dem/test_checkpoint_compare.hpp"
+
+using namespace output_compare;
+
+namespace {
+
+// The settings of the checkpoint and determinism tests (a 0.3-scale cone, a soft material, a short
+// flow), for two mixes: A2 settles longer than B1, so it runs more steps.
+const std::string kBatch =
+    "dem slump --mix B1,A2 --cone-scale 0.3 --shear-modulus-scale 0.001 --max-flow-time-s 0.2 "
+    "--lift-speed-m-s 0.12 --snapshot-interval-s 0.1 --quiet --threads 1";
+
+std::int64_t steps_of(const std::string& mix_dir) {
+  return nlohmann::json::parse(read_file(mix_dir + "/summary.json")).at("steps").get<std::int64_t>();
+}
+
+// The rows of a slump table (comment and header lines left out), the output folder's name replaced.
+std::vector<std::string> table_rows(const std::string& dir) {
+  std::vector<std::string> rows;
+  std::istringstream in(read_file(dir + "/slump_table.csv"));
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#' || line.rfind("mix_id,", 0) == 0) continue;
+    for (auto at = line.find(dir); at != std::string::npos; at = line.find(dir)) line.replace(at, dir.size(), "OUT");
+    rows.push_back(line);
+  }
+  return rows;
+}
+
+// A row without its pumpsim_error_percent cell (the 6th), and that cell as a number.
+std::string without_error(const std::string& row) {
+  std::size_t at = 0;
+  for (int comma = 0; comma < 5; ++comma) at = row.find(',', at) + 1;
+  return row.substr(0, at) + row.substr(row.find(',', at));
+}
+double error_of(const std::string& row) {
+  std::size_t at = 0;
+  for (int comma = 0; comma < 5; ++comma) at = row.find(',', at) + 1;
+  return std::stod(row.substr(at, row.find(',', at) - at));
+}
+
+}  // namespace
+
+TEST_CASE("Slump batch resume: stopped in the second mix and resumed, the batch writes the uninterrupted outputs",
+          "[dem_slump][checkpoint]") {
+  const std::string straight = fresh("batch-straight"), stopped = fresh("batch-stopped");
+  REQUIRE(run_pumpsim(kBatch + " --out " + straight).exit_code == 0);
+  const auto straight_rows = table_rows(straight);
+  REQUIRE(straight_rows.size() == 4);  // slump and slump-flow of each mix
+  // A step the first mix never reaches (its run ends before it) and the second does.
+  const std::int64_t first_steps = steps_of(straight + "/B1"), second_steps = steps_of(straight + "/A2");
+  REQUIRE(second_steps > first_steps + 100);
+  const std::int64_t stop = (first_steps + second_steps) / 2;
+
+  const auto first_session = run_pumpsim(kBatch + " --out " + stopped + " --stop-at-step " + std::to_string(stop));
+  REQUIRE(first_session.exit_code == pumpsim::kExitInterrupted);
+  CHECK_THAT(first_session.output, Catch::Contains("B1: slump"));
+  // The first mix is in the table (written after every mix), the second is not finished.
+  const auto rows_after_stop = table_rows(stopped);
+  REQUIRE(rows_after_stop.size() == 2);
+  CHECK(rows_after_stop[0] == straight_rows[0]);
+  CHECK(rows_after_stop[1] == straight_rows[1]);
+  CHECK_FALSE(std::filesystem::exists(stopped + "/A2/summary.json"));
+  const auto manifest = pumpsim::dem::read_checkpoint_manifest(pumpsim::dem::checkpoint_folder(stopped));
+  CHECK(manifest.label == "A2");
+  CHECK(manifest.step == stop);
+
+  const auto resumed = run_pumpsim("dem resume " + stopped);
+  REQUIRE(resumed.exit_code == 0);
+  CHECK_THAT(resumed.output, Catch::Contains("resuming from step " + std::to_string(stop)));
+  CHECK_THAT(resumed.output, Catch::Contains("A2: slump"));
+  CHECK_THAT(resumed.output, !Catch::Contains("B1: slump"));  // read back, not run again
+  CHECK_FALSE(std::filesystem::exists(pumpsim::dem::checkpoint_folder(stopped)));
+  // The table: the rows of the mix run in the resumed session as written by the uninterrupted batch;
+  // those read back, every cell but the error, which is within what the 0.1 mm rounding of
+  // pumpsim_dem_mm moves it: 100 x 0.05 / measured (B1 slump, 219 mm: 0.023 %) plus its own 0.005.
+  const auto rows = table_rows(stopped);
+  REQUIRE(rows.size() == 4);
+  CHECK(rows[2] == straight_rows[2]);
+  CHECK(rows[3] == straight_rows[3]);
+  for (int k = 0; k < 2; ++k) {
+    CHECK(without_error(rows[k]) == without_error(straight_rows[k]));
+    CHECK(std::fabs(error_of(rows[k]) - error_of(straight_rows[k])) <= 100 * 0.05 / 219.0 + 0.005 + 1e-9);
+  }
+  // Each mix's outputs (summary, history, profile, VTK, plot data): the uninterrupted batch's bytes.
+  CHECK(difference(straight + "/B1", stopped + "/B1") == "");
+  CHECK(difference(straight + "/A2", stopped + "/A2") == "");
+  std::filesystem::remove_all(straight);
+  std::filesystem::remove_all(stopped);
+}
