@@ -64,7 +64,9 @@ std::string run_straight(const std::string& command, const std::string& name) {
   return straight;
 }
 
-// straight: uninterrupted; a: stopped at `late`; b: stopped at `early`, resumed to `late`.
+// straight: uninterrupted; a: stopped at `late`; b: stopped at `early`, resumed and stopped again at
+// `late` (the same state as a's), then resumed to the end: the straight run's outputs. b's last
+// session starts at `late` as a's would, so a is not run to the end (it would repeat b's last part).
 void check_resume(const std::string& command, const std::string& name, const std::string& straight,
                   std::int64_t early, std::int64_t late) {
   const std::string a = fresh(name + "-a"), b = fresh(name + "-b");
@@ -82,10 +84,8 @@ void check_resume(const std::string& command, const std::string& name, const std
   // in the outputs below).
   CHECK(same_checkpoint_state(a, b));
 
-  REQUIRE(run_pumpsim("dem resume " + a).exit_code == 0);
   REQUIRE(run_pumpsim("dem resume " + b).exit_code == 0);
   CHECK_FALSE(std::filesystem::exists(b + "/checkpoint"));
-  CHECK(difference(straight, a) == "");
   CHECK(difference(straight, b) == "");
   CHECK(steps_of(b) == steps_of(straight));
   for (const auto& d : {straight, a, b}) std::filesystem::remove_all(d);

@@ -30,8 +30,18 @@ void check_twice(const std::string& command, const std::string& name, int thread
 
 }  // namespace
 
-TEST_CASE("Determinism: dem pump twice, same seed, 1 thread: the same outputs bit for bit", "[dem][determinism]") {
-  check_twice(kPump, "det-pump", 1);
+TEST_CASE("Determinism: dem pump twice, same seed, 1 thread: the same outputs bit for bit; another seed differs",
+          "[dem][determinism]") {
+  const std::string one = fresh("det-pump-1"), two = fresh("det-pump-2"), other = fresh("det-pump-seed-2");
+  const std::string command = kPump + " --threads 1 --seed 1";
+  REQUIRE(run_pumpsim(command + " --out " + one).exit_code == 0);
+  REQUIRE(run_pumpsim(command + " --out " + two).exit_code == 0);
+  CHECK(difference(one, two) == "");
+  CHECK(compared_files(one).size() >= 5);
+  // Another seed gives another plug: the comparison can fail.
+  REQUIRE(run_pumpsim(kPump + " --threads 1 --seed 2 --out " + other).exit_code == 0);
+  CHECK(difference(one, other) != "");
+  for (const auto& d : {one, two, other}) std::filesystem::remove_all(d);
 }
 
 TEST_CASE("Determinism: dem pump twice, same seed, 2 threads: the same outputs bit for bit", "[dem][determinism]") {
@@ -42,13 +52,4 @@ TEST_CASE("Determinism: dem slump twice, same seed, 2 threads: the same outputs 
   // Two threads (the parallel reduction is where an order could slip); one thread is what the
   // checkpoint tests run (test_checkpoint_runs.cpp compares such runs bit for bit).
   check_twice(kSlump, "det-slump2", 2);
-}
-
-TEST_CASE("Determinism: a different seed gives a different plug (the comparison can fail)", "[dem][determinism]") {
-  const std::string one = fresh("det-seed-1"), two = fresh("det-seed-2");
-  REQUIRE(run_pumpsim(kPump + " --seed 1 --out " + one).exit_code == 0);
-  REQUIRE(run_pumpsim(kPump + " --seed 2 --out " + two).exit_code == 0);
-  CHECK(difference(one, two) != "");
-  std::filesystem::remove_all(one);
-  std::filesystem::remove_all(two);
 }
