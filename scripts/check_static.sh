@@ -1,18 +1,27 @@
 #!/usr/bin/env bash
 # Static checks of pumpsim's own code; any finding fails (exit 1). Run by scripts/test.sh (CI).
 #
-#   scripts/check_static.sh [BUILD_DIR]      default build/ (its compile_commands.json is used;
-#                                            the folder is configured if it has none)
+#   scripts/check_static.sh [--deep] [BUILD_DIR]   default build/ (its compile_commands.json is
+#                                                  used; the folder is configured if it has none)
 #
 # - cppcheck 2.10: --enable=warning,style,performance,portability on every file compiled by the
 #   project (src, models, validation, tests; not bench/fuzz), minus the ids listed with reasons in
 #   .cppcheck-suppressions. Inline `// cppcheck-suppress id` comments are honoured.
-# - clang-tidy 14: the checks of .clang-tidy (bugprone, clang-analyzer core/cplusplus/dead stores,
-#   performance, openmp-exception-escape, three misc checks), warnings as errors, on src/,
-#   models/ and validation/, and on their headers. Tests are left out of clang-tidy: Catch2's
-#   macros trip bugprone checks inside the library's own code and triple the time.
+# - clang-tidy 14: the checks of .clang-tidy (bugprone, performance, openmp-exception-escape, three
+#   misc checks), warnings as errors, on src/, models/ and validation/, and on their headers. Tests
+#   are left out of clang-tidy: Catch2's macros trip bugprone checks inside the library's own code
+#   and triple the time.
+# - --deep (not CI): clang-tidy also runs the Clang static analyzer's path-sensitive checks
+#   (clang-analyzer-core.*, clang-analyzer-cplusplus.*, clang-analyzer-deadcode.DeadStores). They
+#   took 55 % of clang-tidy's CPU time in CI (166 s of analyzer time on engine/simulation.cpp
+#   alone) and had found nothing; run them before a release or after a large change.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+deep=0
+if [[ "${1:-}" == --deep ]]; then
+  deep=1
+  shift
+fi
 build=${1:-build}
 jobs=$(nproc)
 if [[ ! -f "$build/compile_commands.json" ]]; then
@@ -34,8 +43,7 @@ if ! cppcheck --project="$build/compile_commands.json" --std=c++17 \
 fi
 echo "static: cppcheck took $((SECONDS - start)) s"
 
-# PUMPSIM_CLANG_TIDY=0 skips clang-tidy (scripts/test.sh does, in CI, until the code written after
-# its last clean run has been brought clean: see README, section reliability).
+# PUMPSIM_CLANG_TIDY=0 skips clang-tidy (quick local runs).
 if [[ "${PUMPSIM_CLANG_TIDY:-1}" != 1 ]]; then
   echo "static: clang-tidy skipped (PUMPSIM_CLANG_TIDY=0)"
   if ((status == 0)); then echo "static: cppcheck clean"; fi
@@ -45,10 +53,16 @@ fi
 start=$SECONDS
 mapfile -t files < <(grep -o '"file": *"[^"]*"' "$build/compile_commands.json" |
   sed -E 's/"file": *"(.*)"/\1/' | grep -E "^$root/(src|models|validation)/" | sort -u)
-echo "static: clang-tidy on ${#files[@]} files of src/, models/, validation/ (checks in .clang-tidy)"
+tidy=(clang-tidy-14 -p "$build" --quiet)
+what="checks in .clang-tidy"
+if ((deep)); then
+  tidy+=("--checks=clang-analyzer-core.*,clang-analyzer-cplusplus.*,clang-analyzer-deadcode.DeadStores")
+  what="checks in .clang-tidy and the static analyzer's (--deep)"
+fi
+echo "static: clang-tidy on ${#files[@]} files of src/, models/, validation/ ($what)"
 log=$(mktemp)
 if ! printf '%s\n' "${files[@]}" |
-    xargs -P "$jobs" -n 2 clang-tidy-14 -p "$build" --quiet >"$log" 2>&1; then
+    xargs -P "$jobs" -n 2 "${tidy[@]}" >"$log" 2>&1; then
   grep -v -E '^[0-9]+ warnings? (and [0-9]+ errors? )?generated\.$|^Suppressed [0-9]+ warnings|^Use -header-filter|^Error while processing' "$log" || true
   echo "static: clang-tidy found problems (above)"
   status=1

@@ -4,7 +4,7 @@
 #   2. static checks: scripts/check_static.sh (cppcheck and clang-tidy; PUMPSIM_CLANG_TIDY=0 skips clang-tidy),
 #   3. builds it again with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/, gcc, -O1,
 #      assertions on) and runs the whole test suite under them: any report fails;
-#   4. runs the whole test suite on the Release build. Its closing line is the last line printed.
+#   4. runs the whole test suite on the Release build.
 # Any failing step stops the script with a non-zero exit. README, section reliability.
 #
 # PUMPSIM_SKIP_SANITIZE=1 skips step 3 and PUMPSIM_SKIP_STATIC=1 step 2 (for quick local runs;
@@ -14,22 +14,35 @@ cd "$(dirname "$0")/.."
 jobs=$(nproc)
 start=$SECONDS
 stamp() { echo "test.sh: $1 ($((SECONDS - start)) s)"; }
+# Each build and test step says its wall and CPU time (user + sys of its processes).
+TIMEFORMAT="test.sh: the step above took %R s wall, %U s user + %S s sys CPU"
+# Ninja, when installed, for a new build folder (a configured folder keeps its generator): with
+# Make, a target's objects wait until the libraries it links are built, so a long file holds one
+# core idle at each library boundary; with Ninja only the links wait.
+generator() { if [[ ! -f "$1/CMakeCache.txt" ]] && command -v ninja >/dev/null; then echo "-GNinja"; fi; }
+# ctest runs two tests at once on the two cores, so a test with two OpenMP threads shares a core:
+# libgomp's default spinning at barriers then burns the CPU the other thread needs (README,
+# section dem-engine: 51 s of CPU instead of 6 s). Threads that wait sleep instead; the results
+# are the same bits.
+export OMP_WAIT_POLICY=passive
 
 ./scripts/setup.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j"$jobs"
+# shellcheck disable=SC2046  # no generator flag at all is an empty word list
+cmake -S . -B build $(generator build) -DCMAKE_BUILD_TYPE=Release >/dev/null
+time cmake --build build -j"$jobs"
 stamp "release build done"
 
 if [[ "${PUMPSIM_SKIP_STATIC:-0}" != 1 ]]; then
-  ./scripts/check_static.sh build
+  time ./scripts/check_static.sh build
   stamp "static checks done"
 fi
 
 if [[ "${PUMPSIM_SKIP_SANITIZE:-0}" != 1 ]]; then
   # -O1 with line tables: the speed ASan recommends, readable stacks, and assert() left on.
-  cmake -S . -B build-asan -DPUMPSIM_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug \
+  # shellcheck disable=SC2046
+  cmake -S . -B build-asan $(generator build-asan) -DPUMPSIM_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug \
     -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" >/dev/null
-  cmake --build build-asan -j"$jobs"
+  time cmake --build build-asan -j"$jobs"
   stamp "sanitized build done"
   # Any report aborts the test (a failure). LeakSanitizer needs ptrace-like thread suspension,
   # which some CI sandboxes forbid: probe it and say so if leaks cannot be checked here.
@@ -41,8 +54,9 @@ if [[ "${PUMPSIM_SKIP_SANITIZE:-0}" != 1 ]]; then
     echo "$probe" | head -3
     ASAN_OPTIONS=${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}
   fi
-  ctest --test-dir build-asan --output-on-failure -j"$jobs"
+  time ctest --test-dir build-asan --output-on-failure -j"$jobs"
   stamp "sanitized test suite passed"
 fi
 
-ctest --test-dir build --output-on-failure -j"$jobs"
+time ctest --test-dir build --output-on-failure -j"$jobs"
+stamp "release test suite passed"
