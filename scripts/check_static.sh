@@ -13,8 +13,8 @@
 #   and triple the time.
 # - --deep (not CI): clang-tidy also runs the Clang static analyzer's path-sensitive checks
 #   (clang-analyzer-core.*, clang-analyzer-cplusplus.*, clang-analyzer-deadcode.DeadStores). They
-#   took 55 % of clang-tidy's CPU time in CI (166 s of analyzer time on engine/simulation.cpp
-#   alone) and had found nothing; run them before a release or after a large change.
+#   are about 40 % of clang-tidy's CPU time (engine/simulation.cpp: 166 s with them, 8.5 s
+#   without) and had found nothing; run them before a release or after a large change.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 deep=0
