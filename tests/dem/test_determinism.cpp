@@ -30,7 +30,7 @@ void check_twice(const std::string& command, const std::string& name, int thread
 
 }  // namespace
 
-TEST_CASE("Determinism: dem pump twice, same seed, 1 thread: the same outputs bit for bit; another seed differs",
+TEST_CASE("Determinism: dem pump twice, same seed, 1 thread: the same outputs bit for bit, another seed differs",
           "[dem][determinism]") {
   const std::string one = fresh("det-pump-1"), two = fresh("det-pump-2"), other = fresh("det-pump-seed-2");
   const std::string command = kPump + " --threads 1 --seed 1";
