@@ -57,7 +57,7 @@ struct JkrRig {
 };
 }  // namespace
 
-TEST_CASE("JKR (EDEM form): the curve F(a), delta(a); F(a_c) = -1.5 pi gamma R*; largest pull 3 pi gamma R*; stable-branch solver", "[dem][jkr]") {
+TEST_CASE("JKR (EDEM form): the curve F(a), delta(a), F(a_c) = -1.5 pi gamma R*, largest pull 3 pi gamma R*, stable-branch solver", "[dem][jkr]") {
   const double e = 3e9, r = 5e-3, g = 0.374;
   const double a_c = jkr_critical_contact_radius(e, r, g);
   CHECK(a_c == Approx(std::cbrt(9 * pi * g * r * r / (2 * e) * (0.75 - 1 / std::sqrt(2.0)))).epsilon(1e-12));

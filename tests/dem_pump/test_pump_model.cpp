@@ -394,7 +394,7 @@ TEST_CASE("DEM evidence: a plug profile supports yield_wall_stress, a sheared bu
   fs::remove(bad);
 }
 
-TEST_CASE("DEM evidence: pumpsim diagnose --dem-summary adds What the DEM sees; a bad file writes nothing", "[dem_pump][dem_model]") {
+TEST_CASE("DEM evidence: pumpsim diagnose --dem-summary adds What the DEM sees, a bad file writes nothing", "[dem_pump][dem_model]") {
   PumpCaseSpec spec = default_pump_case();
   spec.setup.piston_speed_m_s = 0.5305;
   const fs::path summary = scratch("summary.json");

@@ -149,7 +149,7 @@ TEST_CASE("Slump residuals: a residual linear in the coarse aggregate is found i
   CHECK_THAT(md, Contains("| coarse_aggregate_kg_m3 | r = +1.000 |"));
 }
 
-TEST_CASE("Slump CLI: validate and diagnose read a slump table; a bad one stops both with nothing written",
+TEST_CASE("Slump CLI: validate and diagnose read a slump table, a bad one stops both with nothing written",
           "[dem_slump]") {
   const std::string table = "/tmp/pumpsim_test_slump_cli_table.csv";
   const std::string out = "/tmp/pumpsim_test_slump_cli_report", diag = "/tmp/pumpsim_test_slump_cli_diag";
