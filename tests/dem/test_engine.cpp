@@ -102,6 +102,29 @@ TEST_CASE("Walls: closest points of plane, disc, cylinder, torus segment and con
   CHECK(dot(g.normal, inward) == Approx(1));
 }
 
+TEST_CASE("Walls: the torus's quick test never skips a sphere the bend can reach", "[dem][walls]") {
+  // wall_may_touch's torus test (distance from the ring) must be true wherever the full geometry
+  // puts the sphere within reach (overlap > -range); checked on random spheres in and around the
+  // bend of the pump case, up to 20 mm beyond the tube and 0.3 m past both ends of the sweep.
+  auto bend = make_torus("t", 0, {3.2, 0, 0.35}, {0, -1, 0}, {0, 0, -1}, 0.35, 0.05, pi / 2);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  int reachable = 0, skipped = 0, missed = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const double r = 0.003 + 0.006 * u(rng), range = 0.002 * u(rng);
+    const Vec3 c{2.9 + 0.95 * u(rng), -0.07 + 0.14 * u(rng), -0.07 + 0.77 * u(rng)};
+    const WallContactGeometry g = wall_contact_geometry(bend, c, r);
+    const bool reach = g.candidate && g.overlap > -range;
+    const bool may = wall_may_touch(bend, c, r, range);
+    if (reach) ++reachable;
+    if (reach && !may) ++missed;
+    if (!may) ++skipped;
+  }
+  CHECK(missed == 0);
+  CHECK(reachable > 1000);   // the check had spheres to look at
+  CHECK(skipped > 10000);    // and the quick test does skip spheres far from the wall
+}
+
 TEST_CASE("Contact registry: unknown keywords and jkr with sjkr are refused, naming the laws", "[dem]") {
   CHECK_NOTHROW(make_contact_model("hertz", "viscous", "mindlin", "cdt", "sjkr"));
   CHECK_NOTHROW(make_contact_model("jkr", "viscous", "mindlin", "epsd", "none"));
