@@ -40,18 +40,6 @@ std::vector<std::string> table_rows(const std::string& dir) {
   return rows;
 }
 
-// A row without its pumpsim_error_percent cell (the 6th), and that cell as a number.
-std::string without_error(const std::string& row) {
-  std::size_t at = 0;
-  for (int comma = 0; comma < 5; ++comma) at = row.find(',', at) + 1;
-  return row.substr(0, at) + row.substr(row.find(',', at));
-}
-double error_of(const std::string& row) {
-  std::size_t at = 0;
-  for (int comma = 0; comma < 5; ++comma) at = row.find(',', at) + 1;
-  return std::stod(row.substr(at, row.find(',', at) - at));
-}
-
 }  // namespace
 
 TEST_CASE("Slump batch resume: stopped in the second mix and resumed, the batch writes the uninterrupted outputs",
@@ -84,17 +72,12 @@ TEST_CASE("Slump batch resume: stopped in the second mix and resumed, the batch 
   CHECK_THAT(resumed.output, Catch::Contains("A2: slump"));
   CHECK_THAT(resumed.output, !Catch::Contains("B1: slump"));  // read back, not run again
   CHECK_FALSE(std::filesystem::exists(pumpsim::dem::checkpoint_folder(stopped)));
-  // The table: the rows of the mix run in the resumed session as written by the uninterrupted batch;
-  // those read back, every cell but the error, which is within what the 0.1 mm rounding of
-  // pumpsim_dem_mm moves it: 100 x 0.05 / measured (B1 slump, 219 mm: 0.023 %) plus its own 0.005.
+  // The table: every row as the uninterrupted batch wrote it, those of the first mix read back
+  // from the table and written again (their errors kept as read, not recomputed from the 0.1 mm
+  // rounded values, which moved the last digit before).
   const auto rows = table_rows(stopped);
   REQUIRE(rows.size() == 4);
-  CHECK(rows[2] == straight_rows[2]);
-  CHECK(rows[3] == straight_rows[3]);
-  for (int k = 0; k < 2; ++k) {
-    CHECK(without_error(rows[k]) == without_error(straight_rows[k]));
-    CHECK(std::fabs(error_of(rows[k]) - error_of(straight_rows[k])) <= 100 * 0.05 / 219.0 + 0.005 + 1e-9);
-  }
+  for (int k = 0; k < 4; ++k) CHECK(rows[k] == straight_rows[k]);
   // Each mix's outputs (summary, history, profile, VTK, plot data): the uninterrupted batch's bytes.
   CHECK(difference(straight + "/B1", stopped + "/B1") == "");
   CHECK(difference(straight + "/A2", stopped + "/A2") == "");

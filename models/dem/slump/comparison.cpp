@@ -11,8 +11,14 @@
 
 namespace pumpsim::dem {
 
+double SlumpComparisonRow::pumpsim_error_percent() const {
+  if (stored_pumpsim_error_percent) return *stored_pumpsim_error_percent;
+  return 100 * (pumpsim_dem_m - measured_m) / measured_m;
+}
+
 std::optional<double> SlumpComparisonRow::paper_dem_error_percent() const {
   if (!paper_dem_m) return std::nullopt;
+  if (stored_paper_dem_error_percent) return stored_paper_dem_error_percent;
   return 100 * (*paper_dem_m - measured_m) / measured_m;
 }
 
@@ -160,6 +166,8 @@ std::vector<SlumpComparisonRow> load_slump_comparison(const std::string& path) {
     r.w_c = t.required_number(row, "w_c");
     r.surface_energy_J_m2 = t.number(row, "surface_energy_J_m2");
     r.source = t.text(row, "source");
+    r.stored_pumpsim_error_percent = t.number(row, "pumpsim_error_percent");
+    if (paper_mm) r.stored_paper_dem_error_percent = t.number(row, "paper_dem_error_percent");
     rows.push_back(r);
   }
   return rows;

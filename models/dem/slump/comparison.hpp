@@ -37,8 +37,11 @@ struct SlumpComparisonRow {
   double coarse_aggregate_kg_m3 = 0, binder_kg_m3 = 0, water_kg_m3 = 0, w_c = 0;
   std::optional<double> surface_energy_J_m2;
   std::string source;
+  // The errors as a table stored them (set by load_slump_comparison): a row read back and written
+  // again keeps its digits, not an error recomputed from the 0.1 mm rounded values.
+  std::optional<double> stored_pumpsim_error_percent, stored_paper_dem_error_percent;
 
-  double pumpsim_error_percent() const { return 100 * (pumpsim_dem_m - measured_m) / measured_m; }
+  double pumpsim_error_percent() const;
   std::optional<double> paper_dem_error_percent() const;
   bool is_standard_cone() const { return cone_scale == 1; }
 };
