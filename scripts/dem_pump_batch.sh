@@ -20,6 +20,8 @@
 #   PUMPSIM_BUILD=build-model scripts/dem_pump_batch.sh     # another build folder (default: build)
 #   OUT=out/report-dem2 scripts/dem_pump_batch.sh           # another report folder
 #   OMP_NUM_THREADS=1 scripts/dem_pump_batch.sh             # one row at a time
+#   OUT=out/report-dem-seed2 scripts/dem_pump_batch.sh --model-option dem.seed=2   # another reduction
+#     (keys, SI: mp_diameter_m, shear_modulus_scale, seed, threads, end_time_s, startup_s, plug_length_m)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${PUMPSIM_BUILD:-build}"

@@ -1,5 +1,6 @@
 #include "src/cli/case_flags.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -7,6 +8,7 @@
 #include "src/core/errors.hpp"
 #include "src/core/mix_density.hpp"
 #include "src/core/units.hpp"
+#include "src/io/number.hpp"
 #include "src/io/tables.hpp"
 
 #include <unistd.h>
@@ -151,6 +153,34 @@ ModelOptions model_options_from(const po::variables_map& vm) {
   else if (bends != "table")
     throw UsageError(fmt::format("--bends: expected 'table' or 'equivalent-length', got '{}'", bends));
   return options;
+}
+
+void add_model_option_flag(po::options_description& options) {
+  options.add_options()("model-option", po::value<std::vector<std::string>>()->composing()->value_name("MODEL.KEY=VALUE"),
+                        "an option of one model, repeatable, keys and values in SI (e.g. dem.shear_modulus_scale=0.1, "
+                        "dem.seed=2, dem.threads=2; a key the model does not take is refused with the list of those it takes)");
+}
+
+std::map<std::string, ModelOptions> model_options_by_model(const po::variables_map& vm,
+                                                           const std::vector<std::string>& models) {
+  std::map<std::string, ModelOptions> by_model;
+  if (!vm.count("model-option")) return by_model;
+  for (const auto& word : vm["model-option"].as<std::vector<std::string>>()) {
+    const auto dot = word.find('.'), equals = word.find('=');
+    if (dot == std::string::npos || equals == std::string::npos || dot == 0 || equals < dot + 2)
+      throw UsageError(fmt::format("--model-option '{}': expected MODEL.KEY=VALUE, e.g. dem.seed=2", word));
+    const std::string model = word.substr(0, dot), key = word.substr(dot + 1, equals - dot - 1);
+    if (std::find(models.begin(), models.end(), model) == models.end())
+      throw UsageError(fmt::format("--model-option '{}': model '{}' is not among the models run ({})", word, model,
+                                   fmt::format("{}", fmt::join(models, ", "))));
+    const auto value = parse_number(word.substr(equals + 1));
+    if (!value)
+      throw UsageError(fmt::format("--model-option '{}': expected a finite number after '=', got '{}'", word,
+                                   word.substr(equals + 1)));
+    if (!by_model[model].emplace(key, *value).second)
+      throw UsageError(fmt::format("--model-option: {}.{} given twice", model, key));
+  }
+  return by_model;
 }
 
 std::string describe(const CaseInputs& in, const Case& c) {

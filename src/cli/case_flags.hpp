@@ -3,6 +3,7 @@
 // section), the flow, and the per-case overrides e and k. One table of numeric flags, so that a
 // sweep can vary any of them with the same units and ranges.
 #pragma once
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,6 +51,13 @@ CaseInputs case_inputs_from(const po::variables_map& vm, CaseFlagSet set);
 Case make_case(const CaseInputs& inputs);
 // Model options implied by the flags (--bends equivalent-length).
 ModelOptions model_options_from(const po::variables_map& vm);
+// The repeatable --model-option MODEL.KEY=VALUE (e.g. dem.shear_modulus_scale=0.1; keys and values
+// in SI, as each model documents them), by model. UsageError for a malformed word, a value that is
+// not a finite number, a key given twice, or a model not among `models`; each model then refuses
+// keys it does not know.
+void add_model_option_flag(po::options_description& options);
+std::map<std::string, ModelOptions> model_options_by_model(const po::variables_map& vm,
+                                                           const std::vector<std::string>& models);
 // One line saying what is being predicted.
 std::string describe(const CaseInputs& inputs, const Case& c);
 

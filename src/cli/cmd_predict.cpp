@@ -100,6 +100,7 @@ int cmd_predict(const Args& args) {
       "pump-max-mpa", po::value<std::string>()->value_name("NUM"),
       "maximum pump pressure, MPa: says whether it is enough and the longest horizontal pipe")(
       "json", "print one JSON object instead of the table (for --model all: {\"models\": [...]})");
+  add_model_option_flag(options);
   po::variables_map vm;
   if (!parse_args(
           args, options, vm, "pumpsim predict [options]",
@@ -123,6 +124,7 @@ int cmd_predict(const Args& args) {
   const std::string model_flag = vm["model"].as<std::string>();
   const std::vector<std::string> names =
       model_flag == "all" ? ModelRegistry::global().names_in_all() : std::vector<std::string>{model_flag};
+  auto options_by_model = model_options_by_model(vm, names);
 
   // Predict everything before printing anything.
   struct Result {
@@ -133,7 +135,9 @@ int cmd_predict(const Args& args) {
   std::vector<Result> results;
   for (const auto& name : names) {
     Result r;
-    r.model = ModelRegistry::global().make(name, model_options);
+    ModelOptions combined = model_options;
+    combined.insert(options_by_model[name].begin(), options_by_model[name].end());
+    r.model = ModelRegistry::global().make(name, combined);
     r.breakdown = r.model->predict(c);
     if (pump_max_Pa) r.pump = check_pump(*r.model, c, r.breakdown, units::mpa_to_pa(*pump_max_Pa));
     results.push_back(std::move(r));

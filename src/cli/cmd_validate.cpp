@@ -32,6 +32,7 @@ int cmd_validate(const Args& args) {
       "slump comparison table of `pumpsim dem slump` shown in a section \"Slump test (DEM)\" (default: the "
       "bundled data/dem/slump_table.csv with the bundled data file, none with other data; 'none' to leave it out)")(
       "out", po::value<std::string>()->value_name("DIR"), "output folder (required)");
+  add_model_option_flag(options);
   po::variables_map vm;
   if (!parse_args(args, options, vm, "pumpsim validate --out DIR [options]",
                   "Runs every model on every measured row and writes DIR/report.md (per-row table, per-model MAPE,\n"
@@ -44,7 +45,8 @@ int cmd_validate(const Args& args) {
                   "file (nothing written).",
                   "  pumpsim validate --out out/report\n"
                   "  pumpsim validate --data mydata.csv --models kaplan --out out/mine\n"
-                  "  pumpsim validate --models kaplan,jgj --references none --out out/models-only"))
+                  "  pumpsim validate --models kaplan,jgj --references none --out out/models-only\n"
+                  "  pumpsim validate --models kaplan,jgj,dem --model-option dem.seed=2 --out out/report-dem-seed2"))
     return kExitOk;
   if (!vm.count("out")) throw UsageError("--out DIR is required (the folder the report goes to)");
   const std::string out = vm["out"].as<std::string>();
@@ -60,10 +62,11 @@ int cmd_validate(const Args& args) {
                                                                       : vm["references"].as<std::string>();
 
   const std::vector<std::string> names = model_list(vm["models"].as<std::string>());
+  auto options_by_model = model_options_by_model(vm, names);
   std::vector<std::unique_ptr<PressureModel>> models;
   std::vector<const PressureModel*> pointers;
   for (const auto& name : names) {
-    models.push_back(ModelRegistry::global().make(name));
+    models.push_back(ModelRegistry::global().make(name, options_by_model[name]));
     pointers.push_back(models.back().get());
   }
   auto rows = load_measurements(data_file);

@@ -331,6 +331,25 @@ TEST_CASE("DEM model: a tiny run end to end, then the same row hits the cache", 
   CHECK(again->predict(two).total_pressure_Pa == Approx(2 * loss).epsilon(1e-12));
   CHECK(again->cache().list().size() == 1);
 
+  // The same options given on the command line (--model-option) reach the model: predict finds
+  // the file (a run would take seconds and write a second file); malformed options exit 2.
+  ::setenv("PUMPSIM_CACHE_DIR", dir.string().c_str(), 1);
+  const std::string predict = "predict --mix B1 --flow-m3h 15 --diameter-mm 100 --length-m 2 --model dem --json";
+  const PumpsimRun cli = run_pumpsim(predict + " --model-option dem.plug_length_m=0.04 --model-option dem.startup_s=0.1"
+                                               " --model-option dem.end_time_s=0.16");
+  CHECK(cli.exit_code == 0);
+  CHECK_THAT(cli.output, Contains("cached"));
+  CHECK(nlohmann::json::parse(cli.output.substr(cli.output.find('{')))["total_pressure_Pa"].get<double>() ==
+        Approx(2 * loss).epsilon(1e-12));
+  CHECK(again->cache().list().size() == 1);
+  for (const std::string bad : {"dem.no_such_key=1", "kaplan.seed=1", "dem.seed=two", "dem.seed", "seed=1"}) {
+    const PumpsimRun refused = run_pumpsim(predict + " --model-option " + bad);
+    INFO(bad << ": " << refused.output);
+    CHECK(refused.exit_code == 2);
+    CHECK_THAT(refused.output, Contains("--model-option") || Contains("has no option 'no_such_key'; it takes:"));
+  }
+  ::unsetenv("PUMPSIM_CACHE_DIR");
+
   // The cache file is a pump summary the diagnose report can quote.
   DemEvidence e = load_dem_evidence(entries[0].path);
   CHECK(e.mix_id == "B1");
