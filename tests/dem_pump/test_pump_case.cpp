@@ -51,66 +51,77 @@ Window mean_over(const PumpResult& r, double t0, double t1) {
 }
 }  // namespace
 
-TEST_CASE("Pump case: the pressure on the piston is positive and settles in the horizontal pipe", "[dem_pump]") {
-  const PumpResult& r = short_run();
-  const Window first = mean_over(r, 0.05, 0.12), second = mean_over(r, 0.12, 0.185);
-  REQUIRE(first.n > 10);
-  REQUIRE(second.n > 10);
-  CHECK(first.pressure > 0);
-  CHECK(second.pressure > 0);
-  CHECK(second.pressure == Approx(first.pressure).epsilon(0.35));
-  CHECK(r.stages.pressure_Pa[0] > 0);
-  CHECK(r.horizontal_loss_Pa_per_m == Approx(r.stages.pressure_Pa[0] / 0.1).epsilon(1e-12));
-}
-
-TEST_CASE("Pump case: mass is conserved and no particle leaves the pipe", "[dem_pump]") {
-  const PumpResult& r = short_run();
-  CHECK(r.particles > 1000);
-  CHECK(r.particles_final == r.particles);
-  long outside = 0;
-  for (const auto& s : r.samples) outside = std::max(outside, s.particles_outside);
-  CHECK(outside == 0);
-}
-
-TEST_CASE("Pump case: the piston's push equals the pipe wall's reaction over a window", "[dem_pump]") {
-  // At constant piston speed the plug's momentum does not change on average, so the axial force
-  // the piston puts in equals what the (horizontal) pipe takes out.
-  const Window w = mean_over(short_run(), 0.05, 0.185);
-  INFO("piston " << w.piston << " N, pipe " << w.pipe << " N");
-  CHECK(w.piston > 0);
-  CHECK(w.pipe == Approx(w.piston).epsilon(0.25));
-}
-
-TEST_CASE("Pump case: the stages follow the plug, not the clock", "[dem_pump]") {
-  const PumpResult& r = short_run();
-  for (const auto& s : r.samples) {
-    if (s.stage == 0) CHECK(s.front_m < 3.2);
-    if (s.stage == 1) CHECK(s.front_m >= 3.2);
-    // the tail rides on the piston (the free front slumps forward along the pipe's floor, so the
-    // front runs ahead of piston + plug length: not checked)
-    if (s.time_s > 0.05) {
-      CHECK(s.tail_m >= s.piston_travel_m);
-      CHECK(s.tail_m - s.piston_travel_m < 0.02);
-    }
+// One short run, checked six ways: each check a SECTION of one test case, so ctest runs the
+// 0.25 s case once (in a process of its own, the static result above is computed once).
+TEST_CASE("Pump case: one short horizontal run, checked end to end", "[dem_pump]") {
+  SECTION("the pressure on the piston is positive and settles in the horizontal pipe") {
+    const PumpResult& r = short_run();
+    const Window first = mean_over(r, 0.05, 0.12), second = mean_over(r, 0.12, 0.185);
+    REQUIRE(first.n > 10);
+    REQUIRE(second.n > 10);
+    CHECK(first.pressure > 0);
+    CHECK(second.pressure > 0);
+    CHECK(second.pressure == Approx(first.pressure).epsilon(0.35));
+    CHECK(r.stages.pressure_Pa[0] > 0);
+    CHECK(r.horizontal_loss_Pa_per_m == Approx(r.stages.pressure_Pa[0] / 0.1).epsilon(1e-12));
   }
-  CHECK(r.stages.samples[0] > 10);
-  CHECK(r.stages.samples[1] > 5);
-  // the geometry's 0.1 m / 0.53 m/s plus the ramp's lag T/2
-  CHECK(r.front_at_bend_s == Approx(0.1 / 0.53 + 0.5 * kShortRampS).epsilon(1e-12));
-}
-
-TEST_CASE("Pump case: summary.json has the fields the issue asks for", "[dem_pump]") {
-  PumpCaseSpec spec = default_pump_case();
-  spec.setup.plug_length_m = 0.1;
-  spec.setup.piston_start_m = 3.0;
-  const auto j = nlohmann::json::parse(pump_summary_json(spec, short_run()));
-  for (const char* key : {"horizontal_loss_MPa_per_m", "stage_mean_pressure_MPa", "contacts", "particles", "steps",
-                          "wall_time_s", "cpu_time_s", "velocity_profile_axial_over_piston_speed",
-                          "wall_normal_force_share_CAP"})
-    CHECK(j.contains(key));
-  for (const char* stage : {"horizontal", "bend", "vertical"}) CHECK(j["stage_mean_pressure_MPa"].contains(stage));
-  CHECK(j["contacts"]["horizontal"].contains("CAP-CAP"));
-  CHECK(j["contacts"]["horizontal"]["CAP-pipe"].get<double>() > 0);
+  SECTION("mass is conserved and no particle leaves the pipe") {
+    const PumpResult& r = short_run();
+    CHECK(r.particles > 1000);
+    CHECK(r.particles_final == r.particles);
+    long outside = 0;
+    for (const auto& s : r.samples) outside = std::max(outside, s.particles_outside);
+    CHECK(outside == 0);
+  }
+  SECTION("the piston's push equals the pipe wall's reaction over a window") {
+    // At constant piston speed the plug's momentum does not change on average, so the axial force
+    // the piston puts in equals what the (horizontal) pipe takes out.
+    const Window w = mean_over(short_run(), 0.05, 0.185);
+    INFO("piston " << w.piston << " N, pipe " << w.pipe << " N");
+    CHECK(w.piston > 0);
+    CHECK(w.pipe == Approx(w.piston).epsilon(0.25));
+  }
+  SECTION("the stages follow the plug, not the clock") {
+    const PumpResult& r = short_run();
+    for (const auto& s : r.samples) {
+      if (s.stage == 0) CHECK(s.front_m < 3.2);
+      if (s.stage == 1) CHECK(s.front_m >= 3.2);
+      // the tail rides on the piston (the free front slumps forward along the pipe's floor, so the
+      // front runs ahead of piston + plug length: not checked)
+      if (s.time_s > 0.05) {
+        CHECK(s.tail_m >= s.piston_travel_m);
+        CHECK(s.tail_m - s.piston_travel_m < 0.02);
+      }
+    }
+    CHECK(r.stages.samples[0] > 10);
+    CHECK(r.stages.samples[1] > 5);
+    // the geometry's 0.1 m / 0.53 m/s plus the ramp's lag T/2
+    CHECK(r.front_at_bend_s == Approx(0.1 / 0.53 + 0.5 * kShortRampS).epsilon(1e-12));
+  }
+  SECTION("summary.json has the fields the issue asks for") {
+    PumpCaseSpec spec = default_pump_case();
+    spec.setup.plug_length_m = 0.1;
+    spec.setup.piston_start_m = 3.0;
+    const auto j = nlohmann::json::parse(pump_summary_json(spec, short_run()));
+    for (const char* key : {"horizontal_loss_MPa_per_m", "stage_mean_pressure_MPa", "contacts", "particles", "steps",
+                            "wall_time_s", "cpu_time_s", "velocity_profile_axial_over_piston_speed",
+                            "wall_normal_force_share_CAP"})
+      CHECK(j.contains(key));
+    for (const char* stage : {"horizontal", "bend", "vertical"}) CHECK(j["stage_mean_pressure_MPa"].contains(stage));
+    CHECK(j["contacts"]["horizontal"].contains("CAP-CAP"));
+    CHECK(j["contacts"]["horizontal"]["CAP-pipe"].get<double>() > 0);
+  }
+  SECTION("the piston in the simulation follows its start-up ramp") {
+    const PumpResult& r = short_run();
+    int in_ramp = 0;
+    for (const auto& s : r.samples) {
+      const double expected = s.time_s < kShortRampS ? 3.0 + 0.53 * s.time_s * s.time_s / (2 * kShortRampS)
+                                                     : 3.0 + 0.53 * (s.time_s - 0.5 * kShortRampS);
+      CHECK(s.piston_travel_m == Approx(expected).margin(1e-9));
+      if (s.time_s > 0 && s.time_s < kShortRampS) ++in_ramp;
+    }
+    CHECK(in_ramp >= 5);  // samples every 2 ms inside the 20 ms ramp
+  }
 }
 
 TEST_CASE("Pump case: the ramped piston travel is the integral of the ramped speed", "[dem_pump]") {
@@ -130,18 +141,6 @@ TEST_CASE("Pump case: the ramped piston travel is the integral of the ramped spe
     travel += 0.5 * dt * (ramped_piston_speed_m_s(i * dt, v, ramp) + ramped_piston_speed_m_s((i + 1) * dt, v, ramp));
   CHECK(travel == Approx(ramped_piston_travel_m(0.3, v, ramp)).epsilon(1e-9));
   for (double d : {0.001, 0.0265, 0.2}) CHECK(ramped_piston_travel_m(time_to_travel_s(d, v, ramp), v, ramp) == Approx(d));
-}
-
-TEST_CASE("Pump case: the piston in the simulation follows its start-up ramp", "[dem_pump]") {
-  const PumpResult& r = short_run();
-  int in_ramp = 0;
-  for (const auto& s : r.samples) {
-    const double expected = s.time_s < kShortRampS ? 3.0 + 0.53 * s.time_s * s.time_s / (2 * kShortRampS)
-                                                   : 3.0 + 0.53 * (s.time_s - 0.5 * kShortRampS);
-    CHECK(s.piston_travel_m == Approx(expected).margin(1e-9));
-    if (s.time_s > 0 && s.time_s < kShortRampS) ++in_ramp;
-  }
-  CHECK(in_ramp >= 5);  // samples every 2 ms inside the 20 ms ramp
 }
 
 TEST_CASE("Pump case: a start-up ramp longer than the start-up is refused", "[dem_pump]") {
