@@ -16,7 +16,9 @@
 # Rows run OMP_NUM_THREADS at a time (default 2, on a 2-core machine: at most 2 rows at once, each
 # on one engine thread), under `nice -n 5`.
 #
-# Usage: scripts/dem_pump_batch.sh [extra `pumpsim validate` flags]
+# Usage: scripts/dem_pump_batch.sh [--bundle] [extra `pumpsim validate` flags]
+#   --bundle: when all 18 rows have a result, copy them to data/dem/pump_results (`pumpsim dem cache
+#             --bundle`), the results the main job (scripts/run.sh) reads; only with the defaults.
 #   PUMPSIM_BUILD=build-model scripts/dem_pump_batch.sh     # another build folder (default: build)
 #   OUT=out/report-dem2 scripts/dem_pump_batch.sh           # another report folder
 #   OMP_NUM_THREADS=1 scripts/dem_pump_batch.sh             # one row at a time
@@ -34,7 +36,17 @@ fi
 export PUMPSIM_CACHE_DIR="${PUMPSIM_CACHE_DIR:-out/cache/dem}"
 export OMP_NUM_THREADS="${OMP_NUM_THREADS:-2}"
 echo "dem_pump_batch: cache $PUMPSIM_CACHE_DIR, $OMP_NUM_THREADS row(s) at a time, report -> $out" >&2
+bundle=0
+if [[ "${1:-}" == "--bundle" ]]; then
+  bundle=1
+  shift
+fi
+if [[ $bundle == 1 && $# -gt 0 ]]; then
+  echo "dem_pump_batch: --bundle takes the dem model's defaults only (got: $*)" >&2
+  exit 2
+fi
 status=0
 nice -n 5 "$pumpsim" validate --models kaplan,jgj,dem --out "$out" "$@" || status=$?
 "$pumpsim" dem cache --list
+if [[ $status == 0 && $bundle == 1 ]]; then "$pumpsim" dem cache --bundle || status=$?; fi
 exit "$status"

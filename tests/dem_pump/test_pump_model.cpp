@@ -95,7 +95,8 @@ TEST_CASE("DEM model: the piston speed of a flow is Q / (pi D^2 / 4)", "[dem_pum
   // 20 m3/h: 0.0055556 / 0.0078540 = 0.70736 m/s (the paper: 0.71).
   CHECK(piston_speed_for_flow(units::m3h_to_m3s(20), 0.1) == Approx(0.70736).epsilon(1e-4));
   // The model runs the pump case at that speed: the spec it builds for row B1-15.
-  const auto model = DemPressureModel::make_with_cache({}, std::make_shared<DemResultCache>(scratch("speed").string()));
+  const auto model =
+      DemPressureModel::make_with_cache({}, std::make_shared<DemResultCache>(scratch("speed").string(), ""));
   const PumpCaseSpec spec = model->case_spec("B1", piston_speed_for_flow(row("B1-15").flow_m3_s, 0.1));
   CHECK(spec.setup.piston_speed_m_s == Approx(0.53052).epsilon(1e-4));
   CHECK(spec.setup.mix_id == "B1");
@@ -113,7 +114,8 @@ TEST_CASE("DEM model: the piston speed of a flow is Q / (pi D^2 / 4)", "[dem_pum
 }
 
 TEST_CASE("DEM model: a bend, a rising section, a 125 mm pipe and a case without a mix are refused", "[dem_pump][dem_model]") {
-  const auto model = DemPressureModel::make_with_cache({}, std::make_shared<DemResultCache>(scratch("refuse").string()));
+  const auto model =
+      DemPressureModel::make_with_cache({}, std::make_shared<DemResultCache>(scratch("refuse").string(), ""));
   MeasuredCase bend = row("B1-15");
   bend.section = MeasuredSection::Bend;
   bend.bend_radius_m = 0.35;
@@ -144,7 +146,8 @@ TEST_CASE("DEM model: a mix without contact parameters is refused, saying so", "
   in.close();
   std::ofstream(data / "contact_parameters.csv") << kept;
   const ScopedEnv env("PUMPSIM_DATA_DIR", data.string());
-  const auto model = DemPressureModel::make_with_cache({}, std::make_shared<DemResultCache>(scratch("nocontact").string()));
+  const auto model =
+      DemPressureModel::make_with_cache({}, std::make_shared<DemResultCache>(scratch("nocontact").string(), ""));
   Case c = row("B1-15").to_case();
   c.concrete.mix_id = "C3";
   CHECK_THROWS_AS(model->predict(c), InfeasibleError);
@@ -157,7 +160,9 @@ TEST_CASE("DEM model: unknown options and options out of range are refused", "[d
   CHECK_THROWS_WITH(DemPressureModel::make({{"seed", 1.5}}), Contains("whole number"));
   CHECK_THROWS_WITH(DemPressureModel::make({{"shear_modulus_scale", 2}}), Contains("shear_modulus_scale"));
   // An end before the start-up is over leaves no horizontal sample: refused before running.
-  const auto model = DemPressureModel::make_with_cache({{"end_time_s", 0.1}}, std::make_shared<DemResultCache>(scratch("opt").string()));
+  const auto model =
+      DemPressureModel::make_with_cache({{"end_time_s", 0.1}},
+                                        std::make_shared<DemResultCache>(scratch("opt").string(), ""));
   CHECK_THROWS_AS(model->predict(row("B1-15").to_case()), InfeasibleError);
 }
 
@@ -206,7 +211,7 @@ TEST_CASE("DEM cache: the key changes with the seed, the speed, the plug and the
 
 TEST_CASE("DEM cache: the same key hits, a changed key misses, a corrupt file is reported and recomputed", "[dem_pump][dem_model]") {
   const fs::path dir = scratch("cache");
-  const DemResultCache cache(dir.string());
+  const DemResultCache cache(dir.string(), "");  // no bundled results
   PumpCaseSpec spec = default_pump_case();
   spec.end_time_s = 0.6;
   const DemCacheKey key = dem_cache_key(spec);
@@ -264,7 +269,7 @@ TEST_CASE("DEM cache: the same key hits, a changed key misses, a corrupt file is
 
 TEST_CASE("DEM cache: two threads computing the same key run it once and leave one whole file", "[dem_pump][dem_model]") {
   const fs::path dir = scratch("threads");
-  const DemResultCache cache(dir.string());
+  const DemResultCache cache(dir.string(), "");  // no bundled results
   PumpCaseSpec spec = default_pump_case();
   spec.end_time_s = 0.3;
   const DemCacheKey key = dem_cache_key(spec);
@@ -298,6 +303,49 @@ TEST_CASE("DEM model: the registry lists dem, by name only (not in 'all')", "[de
   const PumpsimRun models = run_pumpsim("models");
   CHECK(models.exit_code == 0);
   CHECK_THAT(models.output, Contains("dem "));
+}
+
+TEST_CASE("DEM cache: a bundled result is read when the cache folder has none, never cleared, and cached_only refuses "
+          "a case with neither",
+          "[dem_pump][dem_model]") {
+  const fs::path dir = scratch("bundle-cache"), bundled = scratch("bundle-bundled");
+  ModelOptions options = tiny_options();
+  options["cached_only"] = 1;
+  const auto cache = std::make_shared<DemResultCache>(dir.string(), bundled.string());
+  const auto model = DemPressureModel::make_with_cache(options, cache);
+  const Case c = row("B1-15").to_case();
+  // Neither folder holds it: refused at once, nothing run, nothing written.
+  const auto started = std::chrono::steady_clock::now();
+  CHECK_THROWS_AS(model->predict(c), InfeasibleError);
+  CHECK_THROWS_WITH(model->predict(c), Contains("no cached or bundled DEM result for mix B1") &&
+                                           Contains("scripts/dem_pump_batch.sh"));
+  CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() < 1.0);
+  CHECK_FALSE(fs::exists(dir));
+  // A result in the bundled folder (as `dem cache --bundle` puts it there) is found and used.
+  const DemCacheKey key = model->cache_key(c);
+  const DemResultCache maker(bundled.string(), "");
+  maker.store(key, fake_summary(model->spec_for_case(c), 41900.0));
+  const PressureBreakdown b = model->predict(c);
+  CHECK(b.sections[0].pressure_loss_Pa_per_m == Approx(41900.0).epsilon(1e-12));
+  CHECK_THAT(b.sections[0].notes.front(), Contains("cached") && Contains(bundled.string()));
+  CHECK_FALSE(fs::exists(dir));  // read, not copied
+  CHECK(cache->list().empty());
+  CHECK(cache->list_bundled().size() == 1);
+  REQUIRE(newest_cached(*cache, "B1", 0.5305));
+  CHECK(newest_cached(*cache, "B1", 0.5305)->path == maker.path_of(key));
+  // A file of the cache folder that is not trusted is reported; the bundled one is used.
+  fs::create_directories(dir);
+  { std::ofstream(cache->path_of(key)) << "{ truncated"; }
+  const auto found = cache->find(key);
+  REQUIRE(found.hit);
+  CHECK(found.hit->path == maker.path_of(key));
+  CHECK_THAT(found.problem, Contains("is not valid JSON") && !Contains("recomputing"));
+  // --clear empties the cache folder only.
+  CHECK(cache->clear() == 1);
+  CHECK(fs::exists(maker.path_of(key)));
+  CHECK(model->predict(c).sections[0].pressure_loss_Pa_per_m == Approx(41900.0).epsilon(1e-12));
+  fs::remove_all(dir);
+  fs::remove_all(bundled);
 }
 
 TEST_CASE("DEM model: a tiny run end to end, then the same row hits the cache", "[dem_pump][dem_model]") {

@@ -164,28 +164,44 @@ std::string default_dem_cache_dir() {
   return "out/cache/dem";
 }
 
-DemResultCache::DemResultCache(std::string dir) : dir_(std::move(dir)) {}
+std::string default_bundled_dem_dir() { return data_path("dem/pump_results"); }
+
+DemResultCache::DemResultCache(std::string dir, std::string bundled_dir)
+    : dir_(std::move(dir)), bundled_dir_(std::move(bundled_dir)) {}
 
 std::string DemResultCache::path_of(const DemCacheKey& key) const { return join_path(dir_, key.hash + ".json"); }
 
-CacheLookup DemResultCache::find(const DemCacheKey& key) const {
+namespace {
+CacheLookup find_in(const std::string& path, const DemCacheKey& key, const char* what) {
   CacheLookup out;
-  const std::string path = path_of(key);
   std::error_code ec;
   if (!fs::exists(path, ec)) return out;
   json j;
   try {
     j = json::parse(read_text(path));
   } catch (const std::exception& e) {
-    out.problem = fmt::format("cache file {} is not valid JSON ({}); recomputing", path, e.what());
+    out.problem = fmt::format("{} {} is not valid JSON ({})", what, path, e.what());
     return out;
   }
   if (const std::string problem = check_entry(j, &key, key.hash); !problem.empty()) {
-    out.problem = fmt::format("cache file {} is not trusted: {}; recomputing", path, problem);
+    out.problem = fmt::format("{} {} is not trusted: {}", what, path, problem);
     return out;
   }
   out.hit = to_result(path, std::move(j));
   return out;
+}
+}  // namespace
+
+CacheLookup DemResultCache::find(const DemCacheKey& key) const {
+  CacheLookup out = find_in(path_of(key), key, "cache file");
+  if (out.hit || bundled_dir_.empty()) {
+    if (!out.problem.empty()) out.problem += "; recomputing";
+    return out;
+  }
+  CacheLookup bundled = find_in(join_path(bundled_dir_, key.hash + ".json"), key, "bundled result");
+  if (!out.problem.empty()) bundled.problem = out.problem + (bundled.problem.empty() ? "" : "; " + bundled.problem);
+  if (!bundled.hit && !bundled.problem.empty()) bundled.problem += "; recomputing";
+  return bundled;
 }
 
 CachedDemResult DemResultCache::store(const DemCacheKey& key, const std::string& summary_json) const {
@@ -246,11 +262,12 @@ DemResultCache::Outcome DemResultCache::get_or_compute(const DemCacheKey& key,
   return future.get();
 }
 
-std::vector<CacheEntry> DemResultCache::list() const {
+namespace {
+std::vector<CacheEntry> list_folder(const std::string& dir) {
   std::vector<CacheEntry> out;
   std::error_code ec;
-  if (!fs::is_directory(dir_, ec)) return out;
-  for (const auto& f : fs::directory_iterator(dir_, ec)) {
+  if (dir.empty() || !fs::is_directory(dir, ec)) return out;
+  for (const auto& f : fs::directory_iterator(dir, ec)) {
     const std::string name = f.path().filename().string();
     if (!f.is_regular_file() || f.path().extension() != ".json") continue;
     CacheEntry e;
@@ -286,6 +303,10 @@ std::vector<CacheEntry> DemResultCache::list() const {
   std::sort(out.begin(), out.end(), [](const CacheEntry& a, const CacheEntry& b) { return a.path < b.path; });
   return out;
 }
+}  // namespace
+
+std::vector<CacheEntry> DemResultCache::list() const { return list_folder(dir_); }
+std::vector<CacheEntry> DemResultCache::list_bundled() const { return list_folder(bundled_dir_); }
 
 std::size_t DemResultCache::clear() const {
   std::size_t removed = 0;
@@ -304,13 +325,16 @@ std::size_t DemResultCache::clear() const {
 }
 
 std::optional<CacheEntry> newest_cached(const DemResultCache& cache, const std::string& mix_id, double speed_m_s) {
-  std::optional<CacheEntry> best;
-  for (auto& e : cache.list()) {
-    if (!e.problem.empty() || e.mix_id != mix_id) continue;
-    if (std::fabs(e.piston_speed_m_s - speed_m_s) > 0.01 * speed_m_s) continue;
-    if (!best || e.created_utc > best->created_utc) best = std::move(e);
+  for (auto entries : {cache.list(), cache.list_bundled()}) {
+    std::optional<CacheEntry> best;
+    for (auto& e : entries) {
+      if (!e.problem.empty() || e.mix_id != mix_id) continue;
+      if (std::fabs(e.piston_speed_m_s - speed_m_s) > 0.01 * speed_m_s) continue;
+      if (!best || e.created_utc > best->created_utc) best = std::move(e);
+    }
+    if (best) return best;
   }
-  return best;
+  return std::nullopt;
 }
 
 }  // namespace pumpsim::dem

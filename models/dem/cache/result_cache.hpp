@@ -50,6 +50,9 @@ DemCacheKey dem_cache_key(const PumpCaseSpec& spec);
 
 // $PUMPSIM_CACHE_DIR when set and not empty, else "out/cache/dem".
 std::string default_dem_cache_dir();
+// The results that come with pumpsim (read-only, consulted after the cache folder):
+// data/dem/pump_results/, written by `scripts/dem_pump_batch.sh --bundle`.
+std::string default_bundled_dem_dir();
 
 // One cached result as read back.
 struct CachedDemResult {  // NOLINT(bugprone-exception-escape): json member, note above
@@ -76,8 +79,11 @@ struct CacheEntry {  // NOLINT(bugprone-exception-escape): json member, note abo
 
 class DemResultCache {
  public:
-  explicit DemResultCache(std::string dir = default_dem_cache_dir());
+  // `bundled_dir` ("" for none) is read when `dir` has no trusted file for a key; never written.
+  explicit DemResultCache(std::string dir = default_dem_cache_dir(),
+                          std::string bundled_dir = default_bundled_dem_dir());
   const std::string& dir() const { return dir_; }
+  const std::string& bundled_dir() const { return bundled_dir_; }
   std::string path_of(const DemCacheKey& key) const;  // <dir>/<hash>.json
 
   CacheLookup find(const DemCacheKey& key) const;
@@ -96,14 +102,16 @@ class DemResultCache {
 
   // Every *.json in the folder (sorted by name); none when the folder does not exist.
   std::vector<CacheEntry> list() const;
+  std::vector<CacheEntry> list_bundled() const;  // the same for the bundled folder
   // Removes the folder's cache files (*.json and left-over temporaries); returns how many.
   std::size_t clear() const;
 
  private:
-  std::string dir_;
+  std::string dir_, bundled_dir_;
 };
 
-// The newest readable entry of `mix_id` at a piston speed within 1 % of `speed_m_s`, if any.
+// The newest readable entry of `mix_id` at a piston speed within 1 % of `speed_m_s`, if any (the
+// cache folder's first, then the bundled results).
 std::optional<CacheEntry> newest_cached(const DemResultCache& cache, const std::string& mix_id, double speed_m_s);
 
 }  // namespace pumpsim::dem

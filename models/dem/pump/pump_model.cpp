@@ -41,7 +41,7 @@ std::unique_ptr<DemPressureModel> DemPressureModel::make_with_cache(const ModelO
                                                          std::shared_ptr<const DemResultCache> cache) {
   require_known_options(kModel, options,
                         {"mp_diameter_m", "shear_modulus_scale", "seed", "threads", "end_time_s", "startup_s",
-                         "plug_length_m"});
+                         "plug_length_m", "cached_only"});
   PumpCaseSpec base = default_pump_case();
   DemReduction& r = base.setup.reduction;
   r.mp_diameter_m = checked(options, "mp_diameter_m", r.mp_diameter_m, 1e-3, 0.05);
@@ -58,7 +58,9 @@ std::unique_ptr<DemPressureModel> DemPressureModel::make_with_cache(const ModelO
   if (options.count("end_time_s")) end = checked(options, "end_time_s", 0, 1e-6, 100);
   base.vtk_snapshots = 0;
   base.out_dir.clear();
-  return std::make_unique<DemPressureModel>(base, end, std::move(cache));
+  auto model = std::make_unique<DemPressureModel>(base, end, std::move(cache));
+  model->cached_only_ = checked(options, "cached_only", 0, 0, 1, true) > 0;
+  return model;
 }
 
 DemPressureModel::DemPressureModel(PumpCaseSpec base, std::optional<double> end_time_s,
@@ -88,7 +90,7 @@ PumpCaseSpec DemPressureModel::case_spec(const std::string& mix_id, double pisto
   return spec;
 }
 
-PressureBreakdown DemPressureModel::predict(const Case& c) const {
+PumpCaseSpec DemPressureModel::spec_for_case(const Case& c) const {
   const std::string where = fmt::format("model 'dem', case '{}'", c.id);
   if (!(c.operating.flow_m3_s > 0))
     throw UsageError(fmt::format("{}: the flow must be positive, got {} m3/s", where, c.operating.flow_m3_s));
@@ -125,7 +127,23 @@ PressureBreakdown DemPressureModel::predict(const Case& c) const {
   const double speed = piston_speed_for_flow(c.operating.flow_m3_s, path.diameter_m);
   PumpCaseSpec spec = case_spec(mix, speed);
   spec.progress_label = fmt::format("dem {} ({} {:.3f} m/s)", c.id, mix, speed);
+  return spec;
+}
+
+DemCacheKey DemPressureModel::cache_key(const Case& c) const { return dem_cache_key(spec_for_case(c)); }
+
+PressureBreakdown DemPressureModel::predict(const Case& c) const {
+  const std::string where = fmt::format("model 'dem', case '{}'", c.id);
+  const PumpCaseSpec spec = spec_for_case(c);
+  const std::string& mix = spec.setup.mix_id;
+  const double speed = spec.setup.piston_speed_m_s;
   const DemCacheKey key = dem_cache_key(spec);
+  if (cached_only_ && !cache_->find(key).hit)
+    throw InfeasibleError(fmt::format(
+        "{}: no cached or bundled DEM result for mix {} at {:.4f} m/s with this reduction (cached_only=1: not "
+        "run; {} and {} hold none for it, so the data or the reduction changed since they were made): run "
+        "scripts/dem_pump_batch.sh (minutes per row), or leave dem out (--models kaplan,jgj)",
+        where, mix, speed, cache_->dir(), cache_->bundled_dir().empty() ? "no bundled folder" : cache_->bundled_dir()));
   const DemResultCache::Outcome got = cache_->get_or_compute(key, [&spec] {
     const PumpResult r = run_pump_case(spec);
     if (!(r.stages.samples[0] > 0))

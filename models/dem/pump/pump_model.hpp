@@ -14,7 +14,9 @@
 // ModelOptions (numbers, SI): mp_diameter_m, shear_modulus_scale, seed, threads (the reduction;
 // defaults those of default_pump_case(), i.e. DemReduction unless the pump case sets its own),
 // end_time_s, startup_s, plug_length_m (a shorter plug keeps its front where the default plug's
-// is). predict() is const and thread-safe (the cache serialises runs of the same key).
+// is), cached_only (1: a case without a result in the cache or the bundled results is refused,
+// not run: what the main job uses). predict() is const and thread-safe (the cache serialises runs
+// of the same key).
 #pragma once
 #include <memory>
 #include <optional>
@@ -49,12 +51,16 @@ class DemPressureModel : public PressureModel {
 
   // The pump case this model runs for a mix at a piston speed (after the refusals above).
   PumpCaseSpec case_spec(const std::string& mix_id, double piston_speed_m_s) const;
+  // The pump case for a whole Case (its refusals as predict's), and its cache key.
+  PumpCaseSpec spec_for_case(const Case& c) const;
+  DemCacheKey cache_key(const Case& c) const;
   const DemResultCache& cache() const { return *cache_; }
 
  private:
   PumpCaseSpec base_;
   std::optional<double> end_time_s_;
   std::shared_ptr<const DemResultCache> cache_;
+  bool cached_only_ = false;  // option cached_only=1: a missing result is refused, not run
 };
 
 }  // namespace pumpsim::dem
