@@ -48,5 +48,13 @@ fi
 status=0
 nice -n 5 "$pumpsim" validate --models kaplan,jgj,dem --out "$out" "$@" || status=$?
 "$pumpsim" dem cache --list
-if [[ $status == 0 && $bundle == 1 ]]; then "$pumpsim" dem cache --bundle || status=$?; fi
+if [[ $status == 0 && $bundle == 1 ]]; then
+  "$pumpsim" dem cache --bundle || status=$?
+  if [[ $status == 0 ]]; then
+    commit="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
+    if ! git diff --quiet HEAD -- models src 2>/dev/null; then commit="$commit with uncommitted changes in models/ or src/"; fi
+    printf 'Computed by pumpsim (not paper data): scripts/dem_pump_batch.sh --bundle, %s UTC, build of commit %s.\nOne file per row of data/pumping_test.csv: the pump summary of the dem model at its defaults and the cache key in clear (README section dem-model).\n' \
+      "$(date -u '+%Y-%m-%d %H:%M')" "$commit" > data/dem/pump_results/PROVENANCE.txt
+  fi
+fi
 exit "$status"
