@@ -405,38 +405,68 @@ void Simulation::rebuild_neighbours() {
     std::vector<std::int32_t> fill(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t i = 0; i < n; ++i) order[fill[cell_of[i]]++] = static_cast<std::int32_t>(i);
   }
-  std::vector<std::int32_t> row;
-  for (std::size_t i = 0; i < n; ++i) {
-    const long c = cell_of[i];
-    const long cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
-    row.clear();
-    for (long z = std::max(0L, cz - 1); z <= std::min(nz - 1, cz + 1); ++z)
-      for (long y = std::max(0L, cy - 1); y <= std::min(ny - 1, cy + 1); ++y)
-        for (long x = std::max(0L, cx - 1); x <= std::min(nx - 1, cx + 1); ++x) {
-          const long cc = (z * ny + y) * nx + x;
-          for (auto k = cell_start[cc]; k < cell_start[cc + 1]; ++k) {
-            const auto j = order[k];
-            if (static_cast<std::size_t>(j) <= i) continue;
-            if (p.clump[i] >= 0 && p.clump[i] == p.clump[j]) continue;  // rigid: no inner contact
-            const double cut = p.radius[i] + p.radius[j] + reach;
-            if (norm2(p.position[i] - p.position[j]) < cut * cut) row.push_back(j);
+  // The rows in parallel, each thread a contiguous block of spheres: a row (the j > i within
+  // reach, sorted) does not depend on any other, so the list is the serial one for any thread count.
+  const int threads = std::max(1, config_.threads);
+  std::vector<std::vector<std::int32_t>> block_neighbours(static_cast<std::size_t>(threads));
+  std::vector<std::int32_t> row_length(n);
+  auto block_of = [n](int t, int nt) {
+    return std::pair<std::size_t, std::size_t>{n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt),
+                                               n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt)};
+  };
+  int used_threads = 1;
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+#pragma omp single
+    used_threads = nt;
+    const auto [begin, end] = block_of(t, nt);
+    std::vector<std::int32_t>& out = block_neighbours[static_cast<std::size_t>(t)];
+    std::vector<std::int32_t> row;
+    for (std::size_t i = begin; i < end; ++i) {
+      const long c = cell_of[i];
+      const long cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
+      row.clear();
+      for (long z = std::max(0L, cz - 1); z <= std::min(nz - 1, cz + 1); ++z)
+        for (long y = std::max(0L, cy - 1); y <= std::min(ny - 1, cy + 1); ++y)
+          for (long x = std::max(0L, cx - 1); x <= std::min(nx - 1, cx + 1); ++x) {
+            const long cc = (z * ny + y) * nx + x;
+            for (auto k = cell_start[cc]; k < cell_start[cc + 1]; ++k) {
+              const auto j = order[k];
+              if (static_cast<std::size_t>(j) <= i) continue;
+              if (p.clump[i] >= 0 && p.clump[i] == p.clump[j]) continue;  // rigid: no inner contact
+              const double cut = p.radius[i] + p.radius[j] + reach;
+              if (norm2(p.position[i] - p.position[j]) < cut * cut) row.push_back(j);
+            }
           }
+      std::sort(row.begin(), row.end());
+      out.insert(out.end(), row.begin(), row.end());
+      row_length[i] = static_cast<std::int32_t>(row.size());
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) im.row_start[i + 1] = im.row_start[i] + row_length[i];
+  const auto total = static_cast<std::size_t>(im.row_start[n]);
+  im.neighbours.resize(total);
+  im.shear.assign(total, Vec3{});
+  im.rolling.assign(total, Vec3{});
+  // Each block into place, carrying the histories over from the previous list (rows sorted by j).
+#pragma omp parallel num_threads(used_threads)
+  for (int t = omp_get_thread_num(); t < used_threads; t += omp_get_num_threads()) {
+    const auto [begin, end] = block_of(t, used_threads);
+    const auto& block = block_neighbours[static_cast<std::size_t>(t)];
+    std::copy(block.begin(), block.end(), im.neighbours.begin() + im.row_start[begin]);
+    for (std::size_t i = begin; i < end && had_list && i < old_n; ++i) {
+      auto ko = static_cast<std::size_t>(old_rows[i]);
+      const auto ko_end = static_cast<std::size_t>(old_rows[i + 1]);
+      for (auto k = im.row_start[i]; k < im.row_start[i + 1]; ++k) {
+        const std::int32_t j = im.neighbours[k];
+        while (ko < ko_end && old_nb[ko] < j) ++ko;
+        if (ko < ko_end && old_nb[ko] == j) {
+          im.shear[k] = old_shear[ko];
+          im.rolling[k] = old_roll[ko];
         }
-    std::sort(row.begin(), row.end());
-    // Carry the histories over from the previous list (both rows are sorted by j).
-    std::size_t ko = 0, ko_end = 0;
-    if (had_list && i < old_n) {
-      ko = static_cast<std::size_t>(old_rows[i]);
-      ko_end = static_cast<std::size_t>(old_rows[i + 1]);
+      }
     }
-    for (auto j : row) {
-      while (ko < ko_end && old_nb[ko] < j) ++ko;
-      const bool found = ko < ko_end && old_nb[ko] == j;
-      im.neighbours.push_back(j);
-      im.shear.push_back(found ? old_shear[ko] : Vec3{});
-      im.rolling.push_back(found ? old_roll[ko] : Vec3{});
-    }
-    im.row_start[i + 1] = static_cast<std::int32_t>(im.neighbours.size());
   }
   im.list_valid = true;
 }
