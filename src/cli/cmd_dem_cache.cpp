@@ -31,7 +31,8 @@ int bundle_results(const dem::DemResultCache& cache) {
     throw InfeasibleError(fmt::format("{} of {} rows have no result in {} ({}): run scripts/dem_pump_batch.sh first; "
                                       "nothing written", missing.size(), missing.size() + files.size(), cache.dir(),
                                       fmt::format("{}", fmt::join(missing, ", "))));
-  const std::string target = cache.bundled_dir(), staging = target + ".tmp";
+  const std::string& target = cache.bundled_dir();
+  const std::string staging = target + ".tmp";
   std::filesystem::remove_all(staging);
   ensure_directory(staging);
   for (const auto& f : files)

@@ -348,6 +348,31 @@ TEST_CASE("DEM cache: a bundled result is read when the cache folder has none, n
   fs::remove_all(bundled);
 }
 
+TEST_CASE("DEM model: a run the overlap guard stops is retried once at G x 0.1, and the result says so",
+          "[dem_pump][dem_model]") {
+  const fs::path dir = scratch("retry");
+  ModelOptions options = tiny_options();
+  options["shear_modulus_scale"] = 1e-5;  // far too soft: the piston pushes through the plug
+  const auto model = DemPressureModel::make_with_cache(options, std::make_shared<DemResultCache>(dir.string(), ""));
+  const Case c = row("B1-15").to_case();
+  const PressureBreakdown b = model->predict(c);
+  CHECK(std::isfinite(b.sections[0].pressure_loss_Pa_per_m));
+  CHECK(b.sections[0].pressure_loss_Pa_per_m > 0);
+  CHECK_THAT(b.sections[0].notes.front(), Contains("G x 0.1") && Contains("retried"));
+  const auto entries = model->cache().list();
+  REQUIRE(entries.size() == 1);
+  const auto& j = entries[0].summary;
+  REQUIRE(j.contains("retried_at_stiffer_modulus"));
+  CHECK_THAT(j["retried_at_stiffer_modulus"]["first_reduction"].get<std::string>(), Contains("G x 1e-05"));
+  CHECK_THAT(j["retried_at_stiffer_modulus"]["first_run_stopped"].get<std::string>(), Contains("overlap"));
+  CHECK_THAT(j["reduction"].get<std::string>(), Contains("G x 0.1"));
+  // The key is the one asked for: the same model finds it again without running.
+  CHECK(model->cache().find(model->cache_key(c)).hit);
+  // At or above G x 0.1 there is no retry: the guard's stop is the answer (not tested here: it
+  // would need a load that breaks G x 0.1 on a tiny plug).
+  fs::remove_all(dir);
+}
+
 TEST_CASE("DEM model: a tiny run end to end, then the same row hits the cache", "[dem_pump][dem_model]") {
   const fs::path dir = scratch("tiny");
   const auto started = std::chrono::steady_clock::now();

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "models/dem/mix/contact_parameters.hpp"
+#include "models/dem/engine/simulation.hpp"
 #include "models/dem/pump/pipe_path.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
@@ -144,14 +145,34 @@ PressureBreakdown DemPressureModel::predict(const Case& c) const {
         "run; {} and {} hold none for it, so the data or the reduction changed since they were made): run "
         "scripts/dem_pump_batch.sh (minutes per row), or leave dem out (--models kaplan,jgj)",
         where, mix, speed, cache_->dir(), cache_->bundled_dir().empty() ? "no bundled folder" : cache_->bundled_dir()));
-  const DemResultCache::Outcome got = cache_->get_or_compute(key, [&spec] {
-    const PumpResult r = run_pump_case(spec);
-    if (!(r.stages.samples[0] > 0))
-      throw std::runtime_error(fmt::format(
-          "model 'dem': the run of mix {} at {:.3f} m/s ended at {:.3f} s without a horizontal-stage sample "
-          "(the front reached the bend during the start-up?)", spec.setup.mix_id, spec.setup.piston_speed_m_s,
-          *spec.end_time_s));
-    return pump_summary_json(spec, r);
+  const DemResultCache::Outcome got = cache_->get_or_compute(key, [&spec, &where] {
+    const auto run = [](const PumpCaseSpec& run_spec) {
+      const PumpResult r = run_pump_case(run_spec);
+      if (!(r.stages.samples[0] > 0))
+        throw std::runtime_error(fmt::format(
+            "model 'dem': the run of mix {} at {:.3f} m/s ended at {:.3f} s without a horizontal-stage sample "
+            "(the front reached the bend during the start-up?)", run_spec.setup.mix_id,
+            run_spec.setup.piston_speed_m_s, *run_spec.end_time_s));
+      return pump_summary_json(run_spec, r);
+    };
+    try {
+      return run(spec);
+    } catch (const InstabilityError& e) {
+      // The overlap guard stops a soft plug at its break-out peak (0.71 m/s, the C mixes): one
+      // retry at the stiffer modulus, whose horizontal pressure is the same within the noise
+      // (README dem-pump, sensitivity), recorded in the result.
+      if (spec.setup.reduction.shear_modulus_scale >= kRetryShearModulusScale) throw;
+      PumpCaseSpec stiffer = spec;
+      stiffer.setup.reduction.shear_modulus_scale = kRetryShearModulusScale;
+      const std::string first = e.what();
+      const std::string first_line = first.substr(0, first.find('\n'));
+      std::fprintf(stderr, "%s: %s\n%s: retrying once at shear-modulus scale %g (the dem model's rule)\n",
+                   where.c_str(), first_line.c_str(), where.c_str(), kRetryShearModulusScale);
+      nlohmann::json j = nlohmann::json::parse(run(stiffer));
+      j["retried_at_stiffer_modulus"] = {{"first_reduction", spec.setup.reduction.describe()},
+                                         {"first_run_stopped", first_line}};
+      return j.dump();
+    }
   });
 
   PressureBreakdown out;
@@ -170,9 +191,13 @@ PressureBreakdown DemPressureModel::predict(const Case& c) const {
     r.friction_Pa = loss * s.length_m;
     r.velocity_m_s = speed;
     r.wall_shear_stress_Pa = 0.5 * s.radius_m() * loss;  // force balance on a straight plug
-    r.notes.push_back(fmt::format("dem: horizontal stage of a {:g} m plug at {:.4f} m/s, {}, end {:.3f} s; {} {}",
-                                  spec.setup.plug_length_m, speed, spec.setup.reduction.describe(), *spec.end_time_s,
-                                  got.hit ? "cached" : "computed, cached as", got.result.path));
+    const auto& summary = got.result.summary;
+    const bool retried = summary.contains("retried_at_stiffer_modulus");
+    const std::string reduction = summary.value("reduction", spec.setup.reduction.describe());
+    r.notes.push_back(fmt::format("dem: horizontal stage of a {:g} m plug at {:.4f} m/s, {}{}, end {:.3f} s; {} {}",
+                                  spec.setup.plug_length_m, speed, reduction,
+                                  retried ? " (retried: the requested modulus broke the overlap guard)" : "",
+                                  *spec.end_time_s, got.hit ? "cached" : "computed, cached as", got.result.path));
     out.sections.push_back(std::move(r));
   }
   out.finalize();
