@@ -48,12 +48,14 @@ int cmd_dem_pump(const Args& args) {
                   "summary.json (stage means found from where the plug is, horizontal loss per metre,\n"
                   "contacts by pair type, velocity profiles, CAP share of the wall force). Reductions:\n"
                   "--mp-diameter-mm, --shear-modulus-scale (the pump's default {scale:g}; the slump's {shared:g}),\n"
-                  "--piston-start-m, --rayleigh-safety (README section dem-pump). A run the engine stops\n"
-                  "(an overlap past --max-overlap-fraction) exits 1 and leaves vtk/plug_failed.vtk and\n"
-                  "pressure.partial.csv.",
+                  "--piston-start-m, --rayleigh-safety (README section dem-pump). The default modulus carries\n"
+                  "the horizontal stage; the full plug's bend (about 0.65 MPa) needs --shear-modulus-scale 0.1\n"
+                  "(about 30 min on 2 threads here). A run the engine stops (an overlap past\n"
+                  "--max-overlap-fraction) exits 1 and leaves vtk/plug_failed.vtk and pressure.partial.csv.",
                   fmt::arg("scale", defaults.setup.reduction.shear_modulus_scale),
                   fmt::arg("shared", dem::DemReduction{}.shear_modulus_scale)),
-                  "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --out out/dem-pump-B1\n"
+                  "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --end-time-s 0.6 --out out/dem-pump-B1-h\n"
+                  "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --shear-modulus-scale 0.1 --threads 2 --out out/dem-pump-B1\n"
                   "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --out /tmp/p --plug-length-m 0.15 "
                   "--piston-start-m 2.9 --end-time-s 0.2"))
     return kExitOk;
