@@ -325,16 +325,17 @@ std::size_t DemResultCache::clear() const {
 }
 
 std::optional<CacheEntry> newest_cached(const DemResultCache& cache, const std::string& mix_id, double speed_m_s) {
-  for (auto entries : {cache.list(), cache.list_bundled()}) {
+  const auto newest_in = [&](std::vector<CacheEntry> entries) {
     std::optional<CacheEntry> best;
     for (auto& e : entries) {
       if (!e.problem.empty() || e.mix_id != mix_id) continue;
       if (std::fabs(e.piston_speed_m_s - speed_m_s) > 0.01 * speed_m_s) continue;
       if (!best || e.created_utc > best->created_utc) best = std::move(e);
     }
-    if (best) return best;
-  }
-  return std::nullopt;
+    return best;
+  };
+  if (auto own = newest_in(cache.list())) return own;
+  return newest_in(cache.list_bundled());  // read only when the cache folder has none
 }
 
 }  // namespace pumpsim::dem
