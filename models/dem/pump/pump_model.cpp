@@ -158,9 +158,8 @@ PressureBreakdown DemPressureModel::predict(const Case& c) const {
     try {
       return run(spec);
     } catch (const InstabilityError& e) {
-      // The overlap guard stops a soft plug at its break-out peak (0.71 m/s, the C mixes): one
-      // retry at the stiffer modulus, whose horizontal pressure is the same within the noise
-      // (README dem-pump, sensitivity), recorded in the result.
+      // The overlap guard stops a soft plug at its break-out peak (0.71 m/s, B1 and the C mixes):
+      // one retry at the stiffer modulus (kRetryShearModulusScale), recorded in the result.
       if (spec.setup.reduction.shear_modulus_scale >= kRetryShearModulusScale) throw;
       PumpCaseSpec stiffer = spec;
       stiffer.setup.reduction.shear_modulus_scale = kRetryShearModulusScale;
