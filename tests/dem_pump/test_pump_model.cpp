@@ -348,6 +348,21 @@ TEST_CASE("DEM cache: a bundled result is read when the cache folder has none, n
   fs::remove_all(bundled);
 }
 
+TEST_CASE("DEM cache: --bundle from a cache without every row is refused, exit 4, and the bundle is left as it was",
+          "[dem_pump][dem_model]") {
+  const fs::path dir = scratch("bundle-refused");
+  fs::create_directories(dir);
+  const DemResultCache cache(dir.string());
+  const auto before = cache.list_bundled().size();
+  const PumpsimRun r = run_pumpsim("dem cache --bundle --dir " + dir.string());
+  CHECK(r.exit_code == 4);
+  CHECK_THAT(r.output, Contains("18 of 18 rows have no result") && Contains("nothing written"));
+  CHECK(cache.list_bundled().size() == before);
+  CHECK_FALSE(fs::exists(cache.bundled_dir() + ".tmp"));
+  CHECK(run_pumpsim("dem cache --clear --bundled --dir " + dir.string()).exit_code == 2);
+  fs::remove_all(dir);
+}
+
 TEST_CASE("DEM model: a run the overlap guard stops is retried once at G x 0.1, and the result says so",
           "[dem_pump][dem_model]") {
   const fs::path dir = scratch("retry");
