@@ -353,11 +353,16 @@ TEST_CASE("DEM cache: --bundle from a cache without every row is refused, exit 4
   const fs::path dir = scratch("bundle-refused");
   fs::create_directories(dir);
   const DemResultCache cache(dir.string());
-  const auto before = cache.list_bundled().size();
+  const auto bundled_paths = [&cache] {
+    std::vector<std::string> paths;
+    for (const auto& e : cache.list_bundled()) paths.push_back(e.path);
+    return paths;
+  };
+  const std::vector<std::string> before = bundled_paths();
   const PumpsimRun r = run_pumpsim("dem cache --bundle --dir " + dir.string());
   CHECK(r.exit_code == 4);
   CHECK_THAT(r.output, Contains("18 of 18 rows have no result") && Contains("nothing written"));
-  CHECK(cache.list_bundled().size() == before);
+  CHECK(bundled_paths() == before);
   CHECK_FALSE(fs::exists(cache.bundled_dir() + ".tmp"));
   CHECK(run_pumpsim("dem cache --clear --bundled --dir " + dir.string()).exit_code == 2);
   fs::remove_all(dir);
