@@ -52,6 +52,7 @@ PairParameters mix_pair(const ElasticMaterial& a, const ElasticMaterial& b, cons
   p.surface_energy_J_m2 = c.surface_energy_J_m2;
   p.cohesion_energy_density_J_m3 = c.cohesion_energy_density_J_m3;
   p.tangential_damping_ratio = std::sqrt(4 * p.effective_shear_Pa / p.effective_youngs_Pa);
+  if (p.surface_energy_J_m2 > 0) p.jkr = jkr_constants(p.effective_youngs_Pa, p.surface_energy_J_m2);
   return p;
 }
 

@@ -3,6 +3,8 @@
 #pragma once
 #include <string>
 
+#include "models/dem/contact/normal.hpp"
+
 namespace pumpsim::dem {
 
 // Elastic properties of one material (a particle phase or a wall).
@@ -33,6 +35,7 @@ struct PairParameters {
   double surface_energy_J_m2 = 0;   // gamma
   double cohesion_energy_density_J_m3 = 0;  // k
   double tangential_damping_ratio = 0;      // sqrt(S_t / S_n) = sqrt(4 G* / E*), to share a sqrt
+  JkrConstants jkr;                         // from E* and gamma (normal.hpp), when gamma > 0
 };
 
 // E* = [(1 - nu1^2)/E1 + (1 - nu2^2)/E2]^-1 (Hertz; Johnson 1985, eq. 4.22).

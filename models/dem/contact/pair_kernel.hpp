@@ -24,6 +24,7 @@ struct ContactGeometry {
   double m_star;         // kg
   double rolling_radius; // m (R* for a pair, R_i on a wall)
   double sjkr_area;      // m^2, area of the intersection circle (sjkr only)
+  double cbrt_r_star;    // R*^(1/3) (JKR only; the engine keeps it per pair)
 };
 
 struct ContactResult {
@@ -71,12 +72,12 @@ inline bool compose_contact(const PairParameters& p, const ContactGeometry& g, d
       contact_radius = std::sqrt(g.r_star * delta);
       elastic = 4.0 / 3.0 * p.effective_youngs_Pa * contact_radius * delta;
     } else {
-      if (delta < 0 && delta < jkr_critical_overlap(p.effective_youngs_Pa, g.r_star, gamma)) {
+      if (delta < 0 && delta < p.jkr.critical_overlap_per_cbrt_r * g.cbrt_r_star) {
         clear_histories<kRolling>(shear, rolling_spring);
         return false;
       }
-      contact_radius = jkr_contact_radius(p.effective_youngs_Pa, g.r_star, gamma, delta);
-      elastic = jkr_force_from_contact_radius(p.effective_youngs_Pa, g.r_star, gamma, contact_radius);
+      contact_radius = jkr_contact_radius(p.jkr, g.r_star, g.cbrt_r_star, delta);
+      elastic = jkr_force(p.effective_youngs_Pa, g.r_star, p.jkr, contact_radius);
       // Friction and rolling limits use the load measured from EDEM's break point, N + 1.5 pi
       // gamma R*, which is zero where the contact breaks (an assumption of pumpsim, README).
       load_offset = jkr_edem_pull_off(g.r_star, gamma);

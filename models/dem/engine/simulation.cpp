@@ -64,6 +64,9 @@ struct Simulation::Impl {
   // Half neighbour list (j > i) in compressed rows, with the contact histories.
   std::vector<std::int32_t> row_start, neighbours;
   std::vector<Vec3> shear, rolling;
+  // Under JKR, R*^(1/3) of each listed pair and R^(1/3) of each sphere (its R* on a wall), filled
+  // with the list: the radii do not change, so the kernel needs no cube root.
+  std::vector<double> pair_cbrt_r_star, cbrt_radius;
   std::vector<Vec3> position_at_build;
   bool list_valid = false;
   // Sphere-wall histories, index i * n_walls + w.
@@ -83,6 +86,20 @@ struct Simulation::Impl {
 
   template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
   static void force_kernel(Simulation& sim);
+  // Sizes the JKR cube-root caches to the list (or empties them when `jkr` is false) ...
+  void size_cube_roots(bool jkr, std::size_t n) {
+    pair_cbrt_r_star.assign(jkr ? neighbours.size() : 0, 0.0);
+    cbrt_radius.assign(jkr ? n : 0, 0.0);
+  }
+  // ... and fills those of spheres [begin, end) and of their rows.
+  void fill_cube_roots(const Particles& p, std::size_t begin, std::size_t end) {
+    if (cbrt_radius.empty()) return;
+    for (std::size_t i = begin; i < end; ++i) {
+      cbrt_radius[i] = std::cbrt(p.radius[i]);
+      for (auto k = row_start[i]; k < row_start[i + 1]; ++k)
+        pair_cbrt_r_star[k] = std::cbrt(effective_radius(p.radius[i], p.radius[neighbours[k]]));
+    }
+  }
   static Kernel select_kernel(const ContactModel& m);
 };
 
@@ -218,6 +235,7 @@ void Simulation::remove_particles(const std::function<bool(std::size_t)>& keep) 
   if (im.list_valid) {
     std::vector<std::int32_t> rows{0}, nb;
     std::vector<Vec3> sh, ro, xb;
+    std::vector<double> cb;
     for (std::size_t i = 0; i < n; ++i) {
       if (new_index[i] < 0) continue;
       for (auto k = im.row_start[i]; k < im.row_start[i + 1]; ++k) {
@@ -226,6 +244,7 @@ void Simulation::remove_particles(const std::function<bool(std::size_t)>& keep) 
         nb.push_back(j);
         sh.push_back(im.shear[k]);
         ro.push_back(im.rolling[k]);
+        if (!im.pair_cbrt_r_star.empty()) cb.push_back(im.pair_cbrt_r_star[k]);
       }
       rows.push_back(static_cast<std::int32_t>(nb.size()));
       xb.push_back(im.position_at_build[i]);
@@ -234,6 +253,7 @@ void Simulation::remove_particles(const std::function<bool(std::size_t)>& keep) 
     im.neighbours = std::move(nb);
     im.shear = std::move(sh);
     im.rolling = std::move(ro);
+    im.pair_cbrt_r_star = std::move(cb);
     im.position_at_build = std::move(xb);
   }
   const auto compact = [&](auto& v) {
@@ -245,6 +265,7 @@ void Simulation::remove_particles(const std::function<bool(std::size_t)>& keep) 
   compact(p.position); compact(p.velocity); compact(p.angular_velocity); compact(p.force);
   compact(p.torque); compact(p.radius); compact(p.mass); compact(p.inertia); compact(p.phase);
   compact(p.id); compact(p.clump); compact(p.contact_count);
+  if (!im.cbrt_radius.empty()) compact(im.cbrt_radius);
   std::vector<Vec3> ws(m * nw), wr(m * nw);
   for (std::size_t i = 0; i < n; ++i)
     if (new_index[i] >= 0)
@@ -333,6 +354,7 @@ void Simulation::change_model(MaterialSet materials, ContactModel model, Simulat
   auto& im = *impl_;
   const bool had_list = im.initialized && im.list_valid;
   const double skin = im.skin, range = im.range;
+  const bool normal_changed = model.normal != model_.normal;
   if (model.rolling != RollingLaw::Epsd) {  // only EPSD keeps rolling springs (the kernel skips them)
     std::fill(im.rolling.begin(), im.rolling.end(), Vec3{});
     std::fill(im.wall_rolling.begin(), im.wall_rolling.end(), Vec3{});
@@ -341,7 +363,7 @@ void Simulation::change_model(MaterialSet materials, ContactModel model, Simulat
   model_ = model;
   config_ = config;
   initialize();  // clears list_valid, which would drop the histories at the next build
-  if (had_list && (im.skin != skin || im.range != range)) {
+  if (had_list && (im.skin != skin || im.range != range || normal_changed)) {
     im.list_valid = true;  // the old list, so that the rebuild carries the histories over
     rebuild_neighbours();
   }
@@ -363,6 +385,7 @@ void Simulation::rebuild_neighbours() {
   im.neighbours.clear();
   im.shear.clear();
   im.rolling.clear();
+  im.size_cube_roots(false, 0);
   im.position_at_build = p.position;
   ++builds_;
   if (n == 0) {
@@ -449,12 +472,14 @@ void Simulation::rebuild_neighbours() {
   im.neighbours.resize(total);
   im.shear.assign(total, Vec3{});
   im.rolling.assign(total, Vec3{});
+  im.size_cube_roots(model_.normal == NormalLaw::Jkr, n);
   // Each block into place, carrying the histories over from the previous list (rows sorted by j).
 #pragma omp parallel num_threads(used_threads)
   for (int t = omp_get_thread_num(); t < used_threads; t += omp_get_num_threads()) {
     const auto [begin, end] = block_of(t, used_threads);
     const auto& block = block_neighbours[static_cast<std::size_t>(t)];
     std::copy(block.begin(), block.end(), im.neighbours.begin() + im.row_start[begin]);
+    im.fill_cube_roots(p, begin, end);
     for (std::size_t i = begin; i < end && had_list && i < old_n; ++i) {
       auto ko = static_cast<std::size_t>(old_rows[i]);
       const auto ko_end = static_cast<std::size_t>(old_rows[i + 1]);
@@ -492,6 +517,8 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
   const std::int32_t* __restrict nb = im.neighbours.data();
   Vec3* __restrict shear = im.shear.data();
   Vec3* __restrict roll = im.rolling.data();
+  const double* __restrict pair_cbrt = im.pair_cbrt_r_star.data();
+  const double* __restrict cbrt_rad = im.cbrt_radius.data();
   const std::size_t np = im.n_phases, nwm = im.n_wall_materials;
   double max_overlap = 0;
   std::int64_t contacts = 0;
@@ -554,6 +581,8 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
         g.rolling_radius = g.r_star;
         if constexpr (C == CohesionLaw::Sjkr) g.sjkr_area = sjkr_pair_area(ri, rj, dist, inv_dist);
         else g.sjkr_area = 0;
+        if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = pair_cbrt[k];
+        else g.cbrt_r_star = 0;
         ContactResult res;
         if (!compose_contact<N, D, T, R, C>(pp_row[phase[j]], g, dt, shear[k], roll[k], res)) continue;
         fi += res.force;
@@ -602,6 +631,8 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
           g.rolling_radius = ri;
           if constexpr (C == CohesionLaw::Sjkr) g.sjkr_area = sjkr_wall_area(ri, ri - wg.overlap);
           else g.sjkr_area = 0;
+          if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = cbrt_rad[i];
+          else g.cbrt_r_star = 0;
           ContactResult res;
           if (!compose_contact<N, D, T, R, C>(pp, g, dt, hs, hr, res)) continue;
           f[i] += res.force;
@@ -1024,6 +1055,10 @@ Simulation Simulation::load(const std::string& path) {
       im.range = range;
     }
     im.list_valid = list_valid;
+    if (list_valid) {
+      im.size_cube_roots(sim.model_.normal == NormalLaw::Jkr, sim.particles_.size());
+      im.fill_cube_roots(sim.particles_, 0, sim.particles_.size());
+    }
     im.energy_scale = energy_scale;
   }
   im.wall_speed_seen = wall_speed;
