@@ -4,3 +4,6 @@ target_link_libraries(pumpsim_dem PUBLIC pumpsim_core pumpsim_analytical OpenMP:
 # sqrt() without the errno branch: the hot loops call it several times a contact; the results
 # are the same bits (IEEE sqrt), only the library call for a negative argument goes away.
 target_compile_options(pumpsim_dem PRIVATE -fno-math-errno)
+# The batched pair laws (engine/pair_batch.cpp) vectorise only if a division or square root may be
+# computed for a lane whose result is then not used: no FP traps are relied on anywhere.
+set_source_files_properties(engine/pair_batch.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")

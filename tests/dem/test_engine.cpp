@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <random>
+#include <string>
 
 #include "models/dem/contact/registry.hpp"
 #include "models/dem/engine/simulation.hpp"
@@ -17,11 +18,11 @@ using namespace pumpsim::dem;
 using pumpsim::units::pi;
 
 namespace {
-MaterialSet bed_materials() {
+MaterialSet bed_materials(double surface_energy_J_m2 = 0) {
   MaterialSet m;
   m.phases = {{"glass", 2500, 5e7, 0.25}, {"mortar", 2200, 2e7, 0.3}};
   m.walls = {{"steel", 7750, 2e11, 0.3}};
-  InteractionCoefficients c{0.3, 0.18, 0.08, 0, 5e4};
+  InteractionCoefficients c{0.3, 0.18, 0.08, surface_energy_J_m2, surface_energy_J_m2 > 0 ? 0 : 5e4};
   m.set_pair(0, 0, c);
   m.set_pair(0, 1, c);
   m.set_pair(1, 1, c);
@@ -30,14 +31,18 @@ MaterialSet bed_materials() {
   return m;
 }
 
-Simulation small_bed(int threads, int n = 400) {
-  SimulationConfig cfg;
-  cfg.threads = threads;
-  cfg.time_step_s = 2e-5;
+ContactModel bed_model() {
   ContactModel model;
   model.rolling = RollingLaw::Cdt;
   model.cohesion = CohesionLaw::Sjkr;
-  Simulation sim(bed_materials(), model, cfg);
+  return model;
+}
+
+Simulation small_bed(int threads, int n = 400, const ContactModel& model = bed_model()) {
+  SimulationConfig cfg;
+  cfg.threads = threads;
+  cfg.time_step_s = 2e-5;
+  Simulation sim(bed_materials(model.normal == NormalLaw::Jkr ? 0.5 : 0), model, cfg);
   sim.add_wall(make_plane("floor", 0, {0, 0, 0}, {0, 0, 1}));
   sim.add_wall(make_cylinder("tube", 0, {0, 0, 0}, {0, 0, 1}, 0.03, 0.0));
   std::mt19937_64 rng(7);
@@ -165,6 +170,56 @@ TEST_CASE("Engine: the same input and thread count give bit-identical results (1
   CHECK(worst < 1e-9);
 }
 
+TEST_CASE("Engine: the batched pair laws give the scalar loop's forces, for every combination of laws", "[dem]") {
+  // One step from the same packed bed with the laws vectorised over batches (engine/pair_batch.hpp)
+  // and in the scalar loop: the same forces and torques to round-off (FMA contracts in the
+  // vectorised variants). A law left out or a wrong entry of the batch table is off by O(1).
+  // (Over many steps the two drift apart: CDT's torque turns with omega / |omega|, so a spin
+  // near zero amplifies round-off.)
+  const std::string path = "build-dem-test-batch.bin";
+  {
+    Simulation bed = small_bed(1, 200);  // viscous, mindlin, cdt, sjkr
+    bed.run(4000);  // 80 ms: fallen and packed, spinning, springs loaded
+    bed.save(path);
+  }
+  for (NormalLaw normal : {NormalLaw::Hertz, NormalLaw::Jkr})
+    for (DampingLaw damping : {DampingLaw::None, DampingLaw::Viscous})
+      for (TangentialLaw tangential : {TangentialLaw::None, TangentialLaw::MindlinHistory})
+        for (RollingLaw rolling : {RollingLaw::None, RollingLaw::Cdt})
+          for (CohesionLaw cohesion : {CohesionLaw::None, CohesionLaw::Sjkr}) {
+            if (normal == NormalLaw::Jkr && cohesion == CohesionLaw::Sjkr) continue;  // refused
+            const ContactModel model{normal, damping, tangential, rolling, cohesion};
+            INFO(model.describe());
+            Simulation batched = Simulation::load(path), scalar = Simulation::load(path);
+            const MaterialSet materials = bed_materials(normal == NormalLaw::Jkr ? 0.5 : 0);
+            batched.change_model(materials, model, batched.config());
+            scalar.change_model(materials, model, scalar.config());
+            scalar.set_batched_pairs(false);
+            CHECK(std::string(batched.pair_kernel_variant()) != "scalar");
+            CHECK(std::string(scalar.pair_kernel_variant()) == "scalar");
+            batched.step();
+            scalar.step();
+            CHECK(batched.contact_count() > 100);
+            CHECK(batched.contact_count() == scalar.contact_count());
+            const Particles& a = batched.particles();
+            const Particles& b = scalar.particles();
+            double force_scale = 0, torque_scale = 0, force_gap = 0, torque_gap = 0;
+            for (std::size_t i = 0; i < a.size(); ++i) {
+              force_scale = std::max(force_scale, norm(b.force[i]));
+              torque_scale = std::max(torque_scale, norm(b.torque[i]));
+              force_gap = std::max(force_gap, norm(a.force[i] - b.force[i]));
+              torque_gap = std::max(torque_gap, norm(a.torque[i] - b.torque[i]));
+            }
+            CHECK(force_gap <= 1e-10 * force_scale);
+            CHECK(torque_gap <= 1e-10 * torque_scale);
+          }
+  std::remove(path.c_str());
+  // EPSD keeps its rolling springs in the scalar loop.
+  ContactModel epsd = bed_model();
+  epsd.rolling = RollingLaw::Epsd;
+  CHECK(std::string(small_bed(1, 50, epsd).pair_kernel_variant()) == "scalar");
+}
+
 TEST_CASE("Engine: a saved and loaded state continues bit-identically", "[dem]") {
   Simulation straight = small_bed(2);
   straight.run(1200);
@@ -181,9 +236,11 @@ TEST_CASE("Engine: a saved and loaded state continues bit-identically", "[dem]")
 
 TEST_CASE("Engine: a settled bed's weight is carried by the floor (wall force record)", "[dem]") {
   Simulation sim = small_bed(1, 150);
-  sim.run(30000);
   double weight = 0;
   for (double m : sim.particles().mass) weight += m * 9.81;
+  // Until at rest (far below m g h), at most 1.2 s: a late slip of the pile can take 0.2 s more.
+  sim.run(30000);
+  for (int more = 0; more < 6 && sim.kinetic_energy_J() >= 1e-4 * weight * 0.02; ++more) sim.run(5000);
   const auto& floor = sim.walls()[0];
   const auto& tube = sim.walls()[1];
   // The floor and the tube's friction together carry the weight (Janssen); the tube takes a part.

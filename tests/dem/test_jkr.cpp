@@ -79,6 +79,25 @@ TEST_CASE("JKR (EDEM form): the curve F(a), delta(a), F(a_c) = -1.5 pi gamma R*,
   }
 }
 
+TEST_CASE("JKR: the solver's constants and its lane form (fixed steps) give the early-exit bits down to the break point", "[dem][jkr]") {
+  const double e = 3e9, g = 0.374;
+  const JkrConstants k = jkr_constants(e, g);
+  CHECK(k.c == Approx(std::sqrt(4 * pi * g / e)).epsilon(1e-15));
+  CHECK(k.adhesion == Approx(4 * std::sqrt(pi * g * e)).epsilon(1e-15));
+  for (double r : {1e-4, 2e-3, 5e-3, 0.02}) {
+    const double delta_c = jkr_critical_overlap(e, r, g);
+    // delta_c = R*^(1/3) x a constant of the pair.
+    CHECK(k.critical_overlap_per_cbrt_r * std::cbrt(r) == Approx(delta_c).epsilon(1e-12));
+    // From EDEM's break point (where the solver needs the most steps, 6) to far into compression.
+    for (int step = 0; step <= 3200; ++step) {  // to 1.5e5 |delta_c|
+      const double delta = delta_c + (step < 2000 ? step * 1e-3 : std::pow(1.01, step - 2000)) * std::fabs(delta_c);
+      const double early = jkr_contact_radius<false>(k, r, std::cbrt(r), delta);
+      const double lanes = jkr_contact_radius<true>(k, r, std::cbrt(r), delta);
+      if (early != lanes) FAIL_CHECK("r " << r << " delta " << delta << ": " << early << " vs " << lanes);
+    }
+  }
+}
+
 TEST_CASE("JKR: pulled slowly under force control, the pair lets go at 3 pi gamma R* (within 1 %)", "[dem][jkr]") {
   JkrRig rig;
   const double pull_max = 3 * pi * rig.gamma * rig.r;

@@ -145,6 +145,8 @@ BenchResult run_bench(const BenchInput& in) {
   cfg.threads = in.threads;
   Simulation sim = std::move(settled);
   sim.change_model(bench_materials(in.cohesion_and_rolling), bench_model(in.cohesion_and_rolling), cfg);
+  sim.set_batched_pairs(in.batched_pairs);
+  res.pair_kernel = sim.pair_kernel_variant();
   sim.step();  // the first step (a list build if none was saved) outside the timed loop
   ProgressObserver progress("bench", in.steps);
   std::vector<Observer*> obs;

@@ -72,8 +72,12 @@ inline double jkr_force_from_contact_radius(double e_star, double r_star, double
 // smaller of two upper bounds:
 //   1 + t / 3 (the tangent at t = 0: f(1 + t/3) = t^2 (2/3 + 4t/27 + t^2/81) >= 0), and for t > 0
 //   t^(1/4) + t^(-1/2) / 4 (first order in 1/t; f = e (1/2 + 4 t^(1/4) e^2 + e^3) > 0, e = t^(-1/2) / 4):
-// 2-4 steps to round-off for t >= -0.4, up to 7 at the end of the branch.
-// cbrt_r_star = R*^(1/3), so that v = R*^(1/3) c^(1/3) needs no cube root here.
+// 2-4 steps to round-off for t >= -0.4, up to 6 down to EDEM's break point (t = -0.4708; the
+// branch ends at t = -0.4725). cbrt_r_star = R*^(1/3), so that v = R*^(1/3) c^(1/3) needs no cube
+// root here. kLanes (the batched kernel, one contact per vector lane): no early exit, a lane that
+// has converged keeps its value through kJkrLaneSteps steps, so the result is the same bits.
+inline constexpr int kJkrLaneSteps = 8;
+template <bool kLanes = false>
 inline double jkr_contact_radius(const JkrConstants& k, double r_star, double cbrt_r_star, double delta) {
   const double rc = r_star * k.c, rd = r_star * delta;
   const double v = cbrt_r_star * k.cbrt_c;
@@ -81,14 +85,21 @@ inline double jkr_contact_radius(const JkrConstants& k, double r_star, double cb
   double sigma = 1 + t / 3;
   if (t > 0) {
     const double root_t = std::sqrt(t);
-    sigma = std::fmin(sigma, std::sqrt(root_t) + 0.25 / root_t);
+    const double bound = std::sqrt(root_t) + 0.25 / root_t;
+    sigma = bound < sigma ? bound : sigma;  // fmin, as a select (vectorises)
   }
-  for (int it = 0; it < 30; ++it) {
+  int converged = 0;  // an int: one-bit arithmetic does not vectorise
+#pragma GCC unroll 8
+  for (int it = 0; it < (kLanes ? kJkrLaneSteps : 30); ++it) {
     const double s2 = sigma * sigma, s3 = s2 * sigma;
     const double f = s3 * sigma - sigma - t, df = 4 * s3 - 1, d2f = 12 * s2;
     const double step = 2 * f * df / (2 * df * df - f * d2f);
-    sigma -= step;
-    if (std::fabs(step) <= 1e-13 * sigma) break;
+    if (!converged) {
+      sigma -= step;
+      converged = std::fabs(step) <= 1e-13 * sigma;
+    }
+    if constexpr (!kLanes)
+      if (converged) break;
   }
   const double s = sigma * v;
   return s * s;

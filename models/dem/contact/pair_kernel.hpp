@@ -33,6 +33,28 @@ struct ContactResult {
   double normal_force;   // N, signed (> 0 repulsive)
 };
 
+// The geometry of a sphere-sphere contact from the centres' offset d = x_i - x_j (|d|^2 = dist2),
+// radii, masses, vi - vj and the spins; arm_i, arm_j: the lever arms to the contact point.
+[[gnu::always_inline]] inline ContactGeometry pair_contact_geometry(const Vec3& d, double dist2, double ri, double rj, double mi,
+                                             double mj, const Vec3& dv, const Vec3& wi, const Vec3& wj,
+                                             double& arm_i, double& arm_j) {
+  const double rsum = ri + rj, dist = std::sqrt(dist2), inv_dist = 1.0 / dist;
+  ContactGeometry g;
+  g.overlap = rsum - dist;
+  g.normal = d * inv_dist;
+  arm_i = ri - 0.5 * g.overlap;
+  arm_j = rj - 0.5 * g.overlap;
+  g.relative_velocity = dv - cross(wi * arm_i + wj * arm_j, g.normal);
+  g.relative_angular_velocity = wi - wj;
+  const double q = 1.0 / (rsum * (mi + mj));  // one division for R* and m*
+  g.r_star = ri * rj * (mi + mj) * q;
+  g.m_star = mi * mj * rsum * q;
+  g.rolling_radius = g.r_star;
+  g.sjkr_area = sjkr_pair_area(ri, rj, dist, inv_dist);
+  g.cbrt_r_star = 0;
+  return g;
+}
+
 // Largest negative overlap at which the model still acts (JKR's delta_c), as a positive range.
 inline double contact_range(NormalLaw normal, const PairParameters& p, double r_star) {
   if (normal != NormalLaw::Jkr || p.surface_energy_J_m2 <= 0) return 0.0;
@@ -49,38 +71,46 @@ inline void clear_histories(Vec3& shear, Vec3& rolling_spring) {
 }
 
 // Returns false (and clears the histories) when the bodies do not interact.
+// kLanes: called for one contact per vector lane (engine/pair_batch.hpp): no early return and no
+// loop that exits early; a lane out of contact computes a zero-overlap contact, then drops it (its
+// histories cleared, false returned), so a lane in contact gets the same bits as the scalar call.
 template <NormalLaw kNormal, DampingLaw kDamping, TangentialLaw kTangential, RollingLaw kRolling,
-          CohesionLaw kCohesion>
-inline bool compose_contact(const PairParameters& p, const ContactGeometry& g, double dt, Vec3& shear,
-                            Vec3& rolling_spring, ContactResult& out) {
+          CohesionLaw kCohesion, bool kLanes = false>
+[[gnu::always_inline]] inline bool compose_contact(const PairParameters& p, const ContactGeometry& g, double dt,
+                                                   Vec3& shear, Vec3& rolling_spring, ContactResult& out) {
   const double delta = g.overlap;
-  double contact_radius, elastic, load_offset = 0;
-  if constexpr (kNormal == NormalLaw::Hertz) {
-    if (delta <= 0) {
-      clear_histories<kRolling>(shear, rolling_spring);
-      return false;
-    }
-    contact_radius = std::sqrt(g.r_star * delta);
-    elastic = 4.0 / 3.0 * p.effective_youngs_Pa * contact_radius * delta;  // Hertz, normal.hpp
-  } else {
-    const double gamma = p.surface_energy_J_m2;
-    if (gamma <= 0) {
-      if (delta <= 0) {
+  double contact_radius = 0, elastic = 0, load_offset = 0;
+  // Flags as int, not bool: one-bit arithmetic does not vectorise.
+  int touching = 0;
+  const int jkr = kNormal == NormalLaw::Jkr && p.surface_energy_J_m2 > 0;
+  // Lanes compute both normal laws (no masked loads) and keep the one that applies.
+  if (kLanes || !jkr) {  // Hertz (and JKR without surface energy)
+    const int hertz_touching = delta > 0;
+    if constexpr (!kLanes)
+      if (!hertz_touching) {
         clear_histories<kRolling>(shear, rolling_spring);
         return false;
       }
-      contact_radius = std::sqrt(g.r_star * delta);
-      elastic = 4.0 / 3.0 * p.effective_youngs_Pa * contact_radius * delta;
-    } else {
-      if (delta < 0 && delta < p.jkr.critical_overlap_per_cbrt_r * g.cbrt_r_star) {
-        clear_histories<kRolling>(shear, rolling_spring);
-        return false;
-      }
-      contact_radius = jkr_contact_radius(p.jkr, g.r_star, g.cbrt_r_star, delta);
-      elastic = jkr_force(p.effective_youngs_Pa, g.r_star, p.jkr, contact_radius);
+    const double d = hertz_touching ? delta : 0;
+    const double a = std::sqrt(g.r_star * d);
+    const double f = 4.0 / 3.0 * p.effective_youngs_Pa * a * d;  // Hertz, normal.hpp
+    if (!jkr) touching = hertz_touching, contact_radius = a, elastic = f;
+  }
+  if constexpr (kNormal == NormalLaw::Jkr) {
+    if (kLanes || jkr) {
+      const int jkr_touching = !(delta < 0 && delta < p.jkr.critical_overlap_per_cbrt_r * g.cbrt_r_star);
+      if constexpr (!kLanes)
+        if (!jkr_touching) {
+          clear_histories<kRolling>(shear, rolling_spring);
+          return false;
+        }
+      const double d = jkr_touching ? delta : 0;
+      const double a = jkr_contact_radius<kLanes>(p.jkr, g.r_star, g.cbrt_r_star, d);
+      const double f = jkr_force(p.effective_youngs_Pa, g.r_star, p.jkr, a);
       // Friction and rolling limits use the load measured from EDEM's break point, N + 1.5 pi
       // gamma R*, which is zero where the contact breaks (an assumption of pumpsim, README).
-      load_offset = jkr_edem_pull_off(g.r_star, gamma);
+      const double offset = jkr_edem_pull_off(g.r_star, p.surface_energy_J_m2);
+      if (jkr) touching = jkr_touching, contact_radius = a, elastic = f, load_offset = offset;
     }
   }
   const Vec3& n = g.normal;
@@ -122,7 +152,9 @@ inline bool compose_contact(const PairParameters& p, const ContactGeometry& g, d
   } else {
     out.rolling_torque = {};
   }
-  return true;
+  if constexpr (kLanes)
+    if (!touching) clear_histories<kRolling>(shear, rolling_spring);
+  return touching != 0;
 }
 
 }  // namespace pumpsim::dem

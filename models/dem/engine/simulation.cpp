@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "models/dem/contact/pair_kernel.hpp"
+#include "models/dem/engine/pair_batch.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
 #include "src/io/output.hpp"
@@ -83,6 +84,10 @@ struct Simulation::Impl {
   bool moved_beyond_skin = false;  // set by the first half-kick: a sphere moved > skin / 2
   using Kernel = void (*)(Simulation&);
   Kernel kernel = nullptr;
+  PairBatchFunction batch = nullptr;  // the pair laws over a batch, when batched_laws()
+  PairParameterColumns pair_columns;  // pair_params as columns, for the batch
+  bool batched_pairs = true;
+  std::vector<PairBatch> thread_batch;
 
   template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
   static void force_kernel(Simulation& sim);
@@ -324,6 +329,8 @@ void Simulation::initialize() {
   for (const auto& pp : im.wall_params) im.range = std::max(im.range, contact_range(model_.normal, pp, im.max_radius));
   im.skin = config_.skin_fraction * im.max_radius;
   im.kernel = Impl::select_kernel(model_);
+  im.batch = im.batched_pairs ? pair_batch_function(model_) : nullptr;
+  im.pair_columns = PairParameterColumns(im.pair_params);
   // Energy scale for the blow-up check.
   double mass = 0, zmin = 1e300, zmax = -1e300, vmax = 0;
   const Vec3 gdir = normalized(config_.gravity_m_s2);
@@ -346,6 +353,19 @@ void Simulation::initialize() {
   im.thread_count.assign(t > 1 ? t : 0, {});
   im.thread_wall_force.assign(t, std::vector<Vec3>(walls_.size()));
   im.thread_wall_torque.assign(t, std::vector<Vec3>(walls_.size()));
+  im.thread_batch.assign(im.batch ? t : 0, PairBatch{});
+}
+
+void Simulation::set_batched_pairs(bool on) {
+  impl_->batched_pairs = on;
+  if (impl_->initialized) {
+    impl_->batch = on ? pair_batch_function(model_) : nullptr;
+    impl_->thread_batch.assign(impl_->batch ? config_.threads : 0, PairBatch{});
+  }
+}
+
+const char* Simulation::pair_kernel_variant() const {
+  return impl_->batch ? pair_batch_instruction_set() : "scalar";
 }
 
 void Simulation::change_model(MaterialSet materials, ContactModel model, SimulationConfig config) {
@@ -522,6 +542,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
   const std::size_t np = im.n_phases, nwm = im.n_wall_materials;
   double max_overlap = 0;
   std::int64_t contacts = 0;
+  constexpr bool kBatched = R != RollingLaw::Epsd;  // batched_laws()
 #pragma omp parallel num_threads(threads) reduction(max : max_overlap) reduction(+ : contacts)
   {
     const int t = omp_get_thread_num();
@@ -549,56 +570,99 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
     Vec3* wt = im.thread_wall_torque[t].data();
     std::fill(wf, wf + nw, Vec3{});
     std::fill(wt, wt + nw, Vec3{});
-#pragma omp for schedule(static, 128) nowait
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3 xi = x[i], vi = v[i], wi = w[i];
-      const double ri = rad[i], mi = mass[i];
-      const PairParameters* pp_row = &im.pair_params[phase[i] * np];
-      Vec3 fi, ti;
-      std::int32_t count_i = 0;
-      for (std::int32_t k = rows[i]; k < rows[i + 1]; ++k) {
-        const std::int32_t j = nb[k];
-        const Vec3 d = xi - x[j];
-        const double dist2 = norm2(d);
-        const double rj = rad[j], rsum = ri + rj;
-        const double reach = rsum + range;
-        if (dist2 >= reach * reach) {
-          shear[k] = {};
-          if constexpr (R == RollingLaw::Epsd) roll[k] = {};
-          continue;
+    if (kBatched && im.batch != nullptr) {
+      // Gather the pairs in reach into the thread's batch, run the laws over it vectorised
+      // (pair_batch.hpp), scatter back in the batch's order.
+      PairBatch& b = im.thread_batch[t];
+      b.size = 0;
+      const auto flush = [&] {
+        im.batch(b, im.pair_columns, dt);
+        for (int e = 0; e < b.size; ++e) {
+          shear[b.slot[e]] = {b.sx[e], b.sy[e], b.sz[e]};
+          if (!b.touching[e]) continue;
+          const std::int32_t i = b.i[e], j = b.j[e];
+          const Vec3 fe{b.fx[e], b.fy[e], b.fz[e]};
+          f[i] += fe;
+          f[j] -= fe;
+          tq[i] += Vec3{b.tix[e], b.tiy[e], b.tiz[e]};
+          tq[j] += Vec3{b.tjx[e], b.tjy[e], b.tjz[e]};
+          ++cnt[i];
+          ++cnt[j];
+          ++contacts;
+          max_overlap = std::max(max_overlap, b.overlap_fraction[e]);
         }
-        const double dist = std::sqrt(dist2), inv_dist = 1.0 / dist;
-        ContactGeometry g;
-        g.overlap = rsum - dist;
-        g.normal = d * inv_dist;
-        const double arm_i = ri - 0.5 * g.overlap, arm_j = rj - 0.5 * g.overlap;
-        g.relative_velocity = vi - v[j] - cross(wi * arm_i + w[j] * arm_j, g.normal);
-        g.relative_angular_velocity = wi - w[j];
-        const double mj = mass[j];
-        const double q = 1.0 / (rsum * (mi + mj));  // one division for R* and m*
-        g.r_star = ri * rj * (mi + mj) * q;
-        g.m_star = mi * mj * rsum * q;
-        g.rolling_radius = g.r_star;
-        if constexpr (C == CohesionLaw::Sjkr) g.sjkr_area = sjkr_pair_area(ri, rj, dist, inv_dist);
-        else g.sjkr_area = 0;
-        if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = pair_cbrt[k];
-        else g.cbrt_r_star = 0;
-        ContactResult res;
-        if (!compose_contact<N, D, T, R, C>(pp_row[phase[j]], g, dt, shear[k], roll[k], res)) continue;
-        fi += res.force;
-        f[j] -= res.force;
-        const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
-        ti += res.rolling_torque - n_x_ft * arm_i;
-        tq[j] -= res.rolling_torque + n_x_ft * arm_j;
-        ++count_i;
-        ++cnt[j];
-        ++contacts;
-        const double r_min = std::min(ri, rj);
-        if (g.overlap > max_overlap * r_min) max_overlap = g.overlap / r_min;  // divides rarely
+        b.size = 0;
+      };
+#pragma omp for schedule(static, 128) nowait
+      for (std::size_t i = 0; i < n; ++i) {
+        const Vec3 xi = x[i], vi = v[i], wi = w[i];
+        const double ri = rad[i], mi = mass[i];
+        const auto pair_row = static_cast<std::int32_t>(phase[i] * np);
+        for (std::int32_t k = rows[i]; k < rows[i + 1]; ++k) {
+          const std::int32_t j = nb[k];
+          const Vec3 d = xi - x[j];
+          const double dist2 = norm2(d);
+          const double rj = rad[j], reach = ri + rj + range;
+          if (dist2 >= reach * reach) {
+            shear[k] = {};
+            continue;
+          }
+          const int e = b.size++;
+          b.slot[e] = k;
+          b.i[e] = static_cast<std::int32_t>(i);
+          b.j[e] = j;
+          b.params[e] = pair_row + phase[j];
+          b.dx[e] = d.x, b.dy[e] = d.y, b.dz[e] = d.z, b.dist2[e] = dist2;
+          b.ri[e] = ri, b.rj[e] = rj, b.mi[e] = mi, b.mj[e] = mass[j];
+          if constexpr (N == NormalLaw::Jkr) b.cbrt_r_star[e] = pair_cbrt[k];
+          const Vec3 dv = vi - v[j], wj = w[j];
+          b.dvx[e] = dv.x, b.dvy[e] = dv.y, b.dvz[e] = dv.z;
+          b.wix[e] = wi.x, b.wiy[e] = wi.y, b.wiz[e] = wi.z;
+          b.wjx[e] = wj.x, b.wjy[e] = wj.y, b.wjz[e] = wj.z;
+          b.sx[e] = shear[k].x, b.sy[e] = shear[k].y, b.sz[e] = shear[k].z;
+          if (b.size == kPairBatchSize) flush();
+        }
       }
-      f[i] += fi;
-      tq[i] += ti;
-      cnt[i] += count_i;
+      flush();
+    } else {
+#pragma omp for schedule(static, 128) nowait
+      for (std::size_t i = 0; i < n; ++i) {
+        const Vec3 xi = x[i], vi = v[i], wi = w[i];
+        const double ri = rad[i], mi = mass[i];
+        const PairParameters* pp_row = &im.pair_params[phase[i] * np];
+        Vec3 fi, ti;
+        std::int32_t count_i = 0;
+        for (std::int32_t k = rows[i]; k < rows[i + 1]; ++k) {
+          const std::int32_t j = nb[k];
+          const Vec3 d = xi - x[j];
+          const double dist2 = norm2(d);
+          const double rj = rad[j], rsum = ri + rj;
+          const double reach = rsum + range;
+          if (dist2 >= reach * reach) {
+            shear[k] = {};
+            if constexpr (R == RollingLaw::Epsd) roll[k] = {};
+            continue;
+          }
+          double arm_i, arm_j;
+          ContactGeometry g = pair_contact_geometry(d, dist2, ri, rj, mi, mass[j], vi - v[j], wi, w[j], arm_i, arm_j);
+          if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = pair_cbrt[k];
+          ContactResult res;
+          if (!compose_contact<N, D, T, R, C>(pp_row[phase[j]], g, dt, shear[k], roll[k], res)) continue;
+          fi += res.force;
+          f[j] -= res.force;
+          const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
+          ti += res.rolling_torque - n_x_ft * arm_i;
+          tq[j] -= res.rolling_torque + n_x_ft * arm_j;
+          ++count_i;
+          ++cnt[j];
+          ++contacts;
+          const double r_min = std::min(ri, rj);
+          if (g.overlap > max_overlap * r_min) max_overlap = g.overlap / r_min;  // divides rarely
+        }
+        f[i] += fi;
+        tq[i] += ti;
+        cnt[i] += count_i;
+      }
     }
     if (nw > 0) {
 #pragma omp for schedule(static, 128)

@@ -1,0 +1,80 @@
+// The batched pair laws, one function per combination of laws (24: jkr with sjkr is refused), each compiled three times
+// (AVX-512, AVX2 + FMA, the x86-64 baseline) and chosen by the loader for the CPU it runs on.
+// FMA contracts a x b + c into one rounding, so the last bits of a run depend on the variant
+// (identical for a given CPU, thread count and seed, as before).
+#include "models/dem/engine/pair_batch.hpp"
+
+namespace pumpsim::dem {
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define PUMPSIM_CPU_VARIANTS __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#define PUMPSIM_HAS_VARIANTS 1
+#else
+#define PUMPSIM_CPU_VARIANTS
+#define PUMPSIM_HAS_VARIANTS 0
+#endif
+
+namespace {
+
+#define PUMPSIM_BATCH(NAME, N, D, T, R, C)                                                               \
+  PUMPSIM_CPU_VARIANTS void NAME(PairBatch& b, const PairParameterColumns& p, double dt) {               \
+    pair_batch_forces<NormalLaw::N, DampingLaw::D, TangentialLaw::T, RollingLaw::R, CohesionLaw::C>(b, p, dt); \
+  }
+PUMPSIM_BATCH(batch_h0000, Hertz, None, None, None, None)
+PUMPSIM_BATCH(batch_h000s, Hertz, None, None, None, Sjkr)
+PUMPSIM_BATCH(batch_h00c0, Hertz, None, None, Cdt, None)
+PUMPSIM_BATCH(batch_h00cs, Hertz, None, None, Cdt, Sjkr)
+PUMPSIM_BATCH(batch_h0m00, Hertz, None, MindlinHistory, None, None)
+PUMPSIM_BATCH(batch_h0m0s, Hertz, None, MindlinHistory, None, Sjkr)
+PUMPSIM_BATCH(batch_h0mc0, Hertz, None, MindlinHistory, Cdt, None)
+PUMPSIM_BATCH(batch_h0mcs, Hertz, None, MindlinHistory, Cdt, Sjkr)
+PUMPSIM_BATCH(batch_hv000, Hertz, Viscous, None, None, None)
+PUMPSIM_BATCH(batch_hv00s, Hertz, Viscous, None, None, Sjkr)
+PUMPSIM_BATCH(batch_hv0c0, Hertz, Viscous, None, Cdt, None)
+PUMPSIM_BATCH(batch_hv0cs, Hertz, Viscous, None, Cdt, Sjkr)
+PUMPSIM_BATCH(batch_hvm00, Hertz, Viscous, MindlinHistory, None, None)
+PUMPSIM_BATCH(batch_hvm0s, Hertz, Viscous, MindlinHistory, None, Sjkr)
+PUMPSIM_BATCH(batch_hvmc0, Hertz, Viscous, MindlinHistory, Cdt, None)
+PUMPSIM_BATCH(batch_hvmcs, Hertz, Viscous, MindlinHistory, Cdt, Sjkr)
+PUMPSIM_BATCH(batch_j0000, Jkr, None, None, None, None)
+PUMPSIM_BATCH(batch_j00c0, Jkr, None, None, Cdt, None)
+PUMPSIM_BATCH(batch_j0m00, Jkr, None, MindlinHistory, None, None)
+PUMPSIM_BATCH(batch_j0mc0, Jkr, None, MindlinHistory, Cdt, None)
+PUMPSIM_BATCH(batch_jv000, Jkr, Viscous, None, None, None)
+PUMPSIM_BATCH(batch_jv0c0, Jkr, Viscous, None, Cdt, None)
+PUMPSIM_BATCH(batch_jvm00, Jkr, Viscous, MindlinHistory, None, None)
+PUMPSIM_BATCH(batch_jvmc0, Jkr, Viscous, MindlinHistory, Cdt, None)
+#undef PUMPSIM_BATCH
+
+}  // namespace
+
+PairBatchFunction pair_batch_function(const ContactModel& m) {
+  if (!batched_laws(m)) return nullptr;
+  // Index: normal (jkr 16), damping (viscous 8), tangential (mindlin 4), rolling (cdt 2), cohesion
+  // (sjkr 1); jkr with sjkr is refused by the registry (nullptr).
+  static constexpr PairBatchFunction kTable[32] = {
+      batch_h0000, batch_h000s, batch_h00c0, batch_h00cs,
+      batch_h0m00, batch_h0m0s, batch_h0mc0, batch_h0mcs,
+      batch_hv000, batch_hv00s, batch_hv0c0, batch_hv0cs,
+      batch_hvm00, batch_hvm0s, batch_hvmc0, batch_hvmcs,
+      batch_j0000, nullptr, batch_j00c0, nullptr,
+      batch_j0m00, nullptr, batch_j0mc0, nullptr,
+      batch_jv000, nullptr, batch_jv0c0, nullptr,
+      batch_jvm00, nullptr, batch_jvmc0, nullptr,
+  };
+  const int index = (m.normal == NormalLaw::Jkr ? 16 : 0) + (m.damping == DampingLaw::Viscous ? 8 : 0) +
+                    (m.tangential == TangentialLaw::MindlinHistory ? 4 : 0) + (m.rolling == RollingLaw::Cdt ? 2 : 0) +
+                    (m.cohesion == CohesionLaw::Sjkr ? 1 : 0);
+  return kTable[index];
+}
+
+const char* pair_batch_instruction_set() {
+#if PUMPSIM_HAS_VARIANTS
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("x86-64-v4")) return "x86-64-v4";
+  if (__builtin_cpu_supports("x86-64-v3")) return "x86-64-v3";
+#endif
+  return "baseline";
+}
+
+}  // namespace pumpsim::dem

@@ -1,0 +1,119 @@
+// Sphere-sphere contacts in batches (structure of arrays), so that the contact laws run
+// vectorised over contacts: the force kernel gathers the pairs in reach into a batch (scalar),
+// pair_batch_forces runs compose_contact over the batch in one vectorised loop (GCC ivdep: `omp
+// simd` would turn the by-reference locals into per-lane arrays, which do not vectorise), and the kernel
+// scatters the forces, torques and springs back (scalar, in the batch's order, so the sums are
+// deterministic for a thread count). Used for every law but EPSD rolling friction (its spring
+// history stays in the scalar loop), and for sphere-sphere pairs only (walls: the scalar loop).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "models/dem/contact/pair_kernel.hpp"
+#include "models/dem/contact/registry.hpp"
+
+namespace pumpsim::dem {
+
+inline constexpr int kPairBatchSize = 128;  // 128 pairs x 200 bytes: the batch stays in L1
+
+struct PairBatch {
+  int size = 0;
+  // In: which pair (list slot k, spheres i and j, index of the pair parameters) and its state.
+  std::int32_t slot[kPairBatchSize], i[kPairBatchSize], j[kPairBatchSize], params[kPairBatchSize];
+  double dx[kPairBatchSize], dy[kPairBatchSize], dz[kPairBatchSize], dist2[kPairBatchSize];  // x_i - x_j
+  double ri[kPairBatchSize], rj[kPairBatchSize], mi[kPairBatchSize], mj[kPairBatchSize];
+  double cbrt_r_star[kPairBatchSize];  // JKR only
+  double dvx[kPairBatchSize], dvy[kPairBatchSize], dvz[kPairBatchSize];  // v_i - v_j
+  double wix[kPairBatchSize], wiy[kPairBatchSize], wiz[kPairBatchSize];
+  double wjx[kPairBatchSize], wjy[kPairBatchSize], wjz[kPairBatchSize];
+  double sx[kPairBatchSize], sy[kPairBatchSize], sz[kPairBatchSize];  // tangential spring (in and out)
+  // Out: force on i (j gets minus it), torques on i and on j, overlap / smaller radius, whether in
+  // contact (the rest of the row is to be ignored when not).
+  double fx[kPairBatchSize], fy[kPairBatchSize], fz[kPairBatchSize];
+  double tix[kPairBatchSize], tiy[kPairBatchSize], tiz[kPairBatchSize];
+  double tjx[kPairBatchSize], tjy[kPairBatchSize], tjz[kPairBatchSize];
+  double overlap_fraction[kPairBatchSize];
+  double touching[kPairBatchSize];  // 1 or 0 (a double: one vector type in the loop)
+};
+
+// The pair parameters as columns, one array per field, indexed like the engine's table (phase_i x
+// phases + phase_j): a lane's parameters are then plain gathers of doubles.
+struct PairParameterColumns {
+  std::vector<double> e_star, g_star, beta, friction, rolling_friction, gamma, cohesion, tangential_ratio;
+  std::vector<double> jkr_c, jkr_cbrt_c, jkr_adhesion, jkr_critical;
+  PairParameterColumns() = default;
+  explicit PairParameterColumns(const std::vector<PairParameters>& table) {
+    for (const PairParameters& p : table) {
+      e_star.push_back(p.effective_youngs_Pa);
+      g_star.push_back(p.effective_shear_Pa);
+      beta.push_back(p.damping_beta);
+      friction.push_back(p.friction);
+      rolling_friction.push_back(p.rolling_friction);
+      gamma.push_back(p.surface_energy_J_m2);
+      cohesion.push_back(p.cohesion_energy_density_J_m3);
+      tangential_ratio.push_back(p.tangential_damping_ratio);
+      jkr_c.push_back(p.jkr.c);
+      jkr_cbrt_c.push_back(p.jkr.cbrt_c);
+      jkr_adhesion.push_back(p.jkr.adhesion);
+      jkr_critical.push_back(p.jkr.critical_overlap_per_cbrt_r);
+    }
+  }
+  PairParameters row(std::int32_t k) const {
+    PairParameters p;
+    p.effective_youngs_Pa = e_star[k];
+    p.effective_shear_Pa = g_star[k];
+    p.damping_beta = beta[k];
+    p.friction = friction[k];
+    p.rolling_friction = rolling_friction[k];
+    p.surface_energy_J_m2 = gamma[k];
+    p.cohesion_energy_density_J_m3 = cohesion[k];
+    p.tangential_damping_ratio = tangential_ratio[k];
+    p.jkr = {jkr_c[k], jkr_cbrt_c[k], jkr_adhesion[k], jkr_critical[k]};
+    return p;
+  }
+};
+
+// The laws that run batched.
+inline bool batched_laws(const ContactModel& m) { return m.rolling != RollingLaw::Epsd; }
+
+// Contact forces of every pair of the batch (compose_contact with the given laws).
+template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
+[[gnu::always_inline]] inline void pair_batch_forces(PairBatch& b, const PairParameterColumns& params, double dt) {
+#pragma GCC ivdep
+  for (int e = 0; e < b.size; ++e) {
+    double arm_i, arm_j;
+    const Vec3 wi{b.wix[e], b.wiy[e], b.wiz[e]}, wj{b.wjx[e], b.wjy[e], b.wjz[e]};
+    ContactGeometry g = pair_contact_geometry(Vec3{b.dx[e], b.dy[e], b.dz[e]}, b.dist2[e], b.ri[e], b.rj[e], b.mi[e],
+                                              b.mj[e], Vec3{b.dvx[e], b.dvy[e], b.dvz[e]}, wi, wj, arm_i, arm_j);
+    if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = b.cbrt_r_star[e];
+    Vec3 shear{b.sx[e], b.sy[e], b.sz[e]}, rolling_spring;
+    ContactResult res{};
+    const bool touching =
+        compose_contact<N, D, T, R, C, true>(params.row(b.params[e]), g, dt, shear, rolling_spring, res);
+    const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
+    const Vec3 ti = res.rolling_torque - n_x_ft * arm_i, tj = -(res.rolling_torque + n_x_ft * arm_j);
+    b.fx[e] = res.force.x;
+    b.fy[e] = res.force.y;
+    b.fz[e] = res.force.z;
+    b.tix[e] = ti.x;
+    b.tiy[e] = ti.y;
+    b.tiz[e] = ti.z;
+    b.tjx[e] = tj.x;
+    b.tjy[e] = tj.y;
+    b.tjz[e] = tj.z;
+    b.sx[e] = shear.x;
+    b.sy[e] = shear.y;
+    b.sz[e] = shear.z;
+    b.overlap_fraction[e] = g.overlap / (b.ri[e] < b.rj[e] ? b.ri[e] : b.rj[e]);
+    b.touching[e] = touching ? 1.0 : 0.0;
+  }
+}
+
+// The batch function for the model's laws, compiled for AVX-512, AVX2 + FMA and the baseline and
+// picked at load time for this CPU (GCC's target_clones); nullptr when the laws are not batched.
+using PairBatchFunction = void (*)(PairBatch&, const PairParameterColumns&, double);
+PairBatchFunction pair_batch_function(const ContactModel& m);
+// "x86-64-v4", "x86-64-v3" or "baseline": which compiled variant this CPU runs (the bench reports it).
+const char* pair_batch_instruction_set();
+
+}  // namespace pumpsim::dem
