@@ -553,10 +553,12 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       f = p.force.data();
       tq = p.torque.data();
       cnt = p.contact_count.data();
-    } else {
-      im.thread_force[t].assign(n, Vec3{});
-      im.thread_torque[t].assign(n, Vec3{});
-      im.thread_count[t].assign(n, 0);
+    } else {  // zero: cleared by the previous call's reduction (below), or sized here
+      if (im.thread_force[t].size() != n) {
+        im.thread_force[t].assign(n, Vec3{});
+        im.thread_torque[t].assign(n, Vec3{});
+        im.thread_count[t].assign(n, 0);
+      }
       f = im.thread_force[t].data();
       tq = im.thread_torque[t].data();
       cnt = im.thread_count[t].data();
@@ -570,6 +572,14 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
     Vec3* wt = im.thread_wall_torque[t].data();
     std::fill(wf, wf + nw, Vec3{});
     std::fill(wt, wt + nw, Vec3{});
+    // The pairs: each thread a contiguous block of spheres holding an equal share of the list
+    // (contiguous: a thread's writes stay in its part of the arrays; by list share: balanced).
+    const int nt = omp_get_num_threads();
+    const auto share_start = [&](int k) {
+      const std::int64_t target = static_cast<std::int64_t>(rows[n]) * k / nt;
+      return static_cast<std::size_t>(std::lower_bound(rows, rows + n, target) - rows);
+    };
+    const std::size_t pair_begin = t == 0 ? 0 : share_start(t), pair_end = t == nt - 1 ? n : share_start(t + 1);
     if (kBatched && im.batch != nullptr) {
       // Gather the pairs in reach into the thread's batch, run the laws over it vectorised
       // (pair_batch.hpp), scatter back in the batch's order.
@@ -593,8 +603,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
         }
         b.size = 0;
       };
-#pragma omp for schedule(static, 128) nowait
-      for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t i = pair_begin; i < pair_end; ++i) {
         const Vec3 xi = x[i], vi = v[i], wi = w[i];
         const double ri = rad[i], mi = mass[i];
         const auto pair_row = static_cast<std::int32_t>(phase[i] * np);
@@ -625,8 +634,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       }
       flush();
     } else {
-#pragma omp for schedule(static, 128) nowait
-      for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t i = pair_begin; i < pair_end; ++i) {
         const Vec3 xi = x[i], vi = v[i], wi = w[i];
         const double ri = rad[i], mi = mass[i];
         const PairParameters* pp_row = &im.pair_params[phase[i] * np];
@@ -721,10 +729,13 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       if (threads > 1) {
         Vec3 fs, ts;
         std::int32_t cs = 0;
-        for (int k = 0; k < threads; ++k) {
+        for (int k = 0; k < threads; ++k) {  // and clear them for the next call
           fs += im.thread_force[k][i];
           ts += im.thread_torque[k][i];
           cs += im.thread_count[k][i];
+          im.thread_force[k][i] = {};
+          im.thread_torque[k][i] = {};
+          im.thread_count[k][i] = 0;
         }
         p.force[i] = fs;
         p.torque[i] = ts;
