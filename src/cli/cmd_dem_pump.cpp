@@ -38,7 +38,7 @@ int cmd_dem_pump(const Args& args) {
       ("max-overlap-fraction",
        po::value<std::string>()->default_value(fmt::format("{:g}", defaults.max_overlap_fraction)),
        "stop the run when an overlap passes this fraction of a radius (the engine's guard)");
-  add_reduction_options(options, defaults.setup.reduction);  // the pump's G x 0.03
+  add_reduction_options(options, defaults.setup.reduction);  // the whole case's G x 0.1
   po::variables_map vm;
   if (!parse_args(args, options, vm, "pumpsim dem pump --mix ID --speed-m-s V --out DIR [options]",
                   fmt::format(
@@ -47,15 +47,17 @@ int cmd_dem_pump(const Args& args) {
                   "Writes pressure.csv and pressure.png (Figure 18), contacts.png (Figures 20-22), vtk/ and\n"
                   "summary.json (stage means found from where the plug is, horizontal loss per metre,\n"
                   "contacts by pair type, velocity profiles, CAP share of the wall force). Reductions:\n"
-                  "--mp-diameter-mm, --shear-modulus-scale (the pump's default {scale:g}; the slump's {shared:g}),\n"
-                  "--piston-start-m, --rayleigh-safety (README section dem-pump). The default modulus carries\n"
-                  "the horizontal stage; the full plug's bend (about 0.65 MPa) needs --shear-modulus-scale 0.1\n"
-                  "(about 30 min on 2 threads here). A run the engine stops (an overlap past\n"
-                  "--max-overlap-fraction) exits 1 and leaves vtk/plug_failed.vtk and pressure.partial.csv.",
+                  "--mp-diameter-mm, --shear-modulus-scale (the whole case's default {scale:g}, which carries the\n"
+                  "full plug's bend, about 0.65 MPa; the horizontal stage alone runs at {horizontal:g} in the dem\n"
+                  "model; the slump's {shared:g}), --piston-start-m, --rayleigh-safety (README section dem-pump).\n"
+                  "The defaults run the whole B1 case in about 17 min on 1 thread here, 13 min on 2.\n"
+                  "A run the engine stops (an overlap past --max-overlap-fraction) exits 1 and leaves\n"
+                  "vtk/plug_failed.vtk and pressure.partial.csv.",
                   fmt::arg("scale", defaults.setup.reduction.shear_modulus_scale),
+                  fmt::arg("horizontal", dem::kHorizontalStageShearModulusScale),
                   fmt::arg("shared", dem::DemReduction{}.shear_modulus_scale)),
-                  "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --end-time-s 0.6 --out out/dem-pump-B1-h\n"
-                  "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --shear-modulus-scale 0.1 --threads 2 --out out/dem-pump-B1\n"
+                  "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --out out/dem-pump-B1\n"
+                  "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --end-time-s 0.6 --shear-modulus-scale 0.03 --out out/dem-pump-B1-h\n"
                   "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --out /tmp/p --plug-length-m 0.15 "
                   "--piston-start-m 2.9 --end-time-s 0.2"))
     return kExitOk;

@@ -104,7 +104,7 @@ TEST_CASE("DEM model: the piston speed of a flow is Q / (pi D^2 / 4)", "[dem_pum
   const PumpCaseSpec defaults = default_pump_case();
   CHECK(spec.setup.plug_length_m == defaults.setup.plug_length_m);
   CHECK(spec.setup.piston_start_m == defaults.setup.piston_start_m);
-  CHECK(spec.setup.reduction.shear_modulus_scale == defaults.setup.reduction.shear_modulus_scale);
+  CHECK(spec.setup.reduction.shear_modulus_scale == kHorizontalStageShearModulusScale);  // not the whole case's
   CHECK(spec.setup.reduction.mp_diameter_m == defaults.setup.reduction.mp_diameter_m);
   // It ends after the start-up plus the horizontal window, before the front reaches the bend.
   REQUIRE(spec.end_time_s);

@@ -17,8 +17,8 @@ namespace pumpsim::dem {
 namespace {
 
 #define PUMPSIM_BATCH(NAME, N, D, T, R, C)                                                               \
-  PUMPSIM_CPU_VARIANTS void NAME(PairBatch& b, const PairParameterColumns& p, double dt) {               \
-    pair_batch_forces<NormalLaw::N, DampingLaw::D, TangentialLaw::T, RollingLaw::R, CohesionLaw::C>(b, p, dt); \
+  PUMPSIM_CPU_VARIANTS void NAME(PairBatch& b, const PairSources& s, const PairParameterColumns& p, double dt) { \
+    pair_batch_forces<NormalLaw::N, DampingLaw::D, TangentialLaw::T, RollingLaw::R, CohesionLaw::C>(b, s, p, dt); \
   }
 PUMPSIM_BATCH(batch_h0000, Hertz, None, None, None, None)
 PUMPSIM_BATCH(batch_h000s, Hertz, None, None, None, Sjkr)

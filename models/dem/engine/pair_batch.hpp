@@ -14,19 +14,15 @@
 
 namespace pumpsim::dem {
 
-inline constexpr int kPairBatchSize = 128;  // 128 pairs x 200 bytes: the batch stays in L1
+inline constexpr int kPairBatchSize = 128;  // 128 pairs x 160 bytes: the batch stays in L1
 
 struct PairBatch {
   int size = 0;
-  // In: which pair (list slot k, spheres i and j, index of the pair parameters) and its state.
+  // In: which pair (list slot k, spheres i and j, index of the pair parameters) and x_i - x_j
+  // (found by the gather, which keeps the pairs in reach); the rest is read by index (PairSources).
   std::int32_t slot[kPairBatchSize], i[kPairBatchSize], j[kPairBatchSize], params[kPairBatchSize];
-  double dx[kPairBatchSize], dy[kPairBatchSize], dz[kPairBatchSize], dist2[kPairBatchSize];  // x_i - x_j
-  double ri[kPairBatchSize], rj[kPairBatchSize], mi[kPairBatchSize], mj[kPairBatchSize];
-  double cbrt_r_star[kPairBatchSize];  // JKR only
-  double dvx[kPairBatchSize], dvy[kPairBatchSize], dvz[kPairBatchSize];  // v_i - v_j
-  double wix[kPairBatchSize], wiy[kPairBatchSize], wiz[kPairBatchSize];
-  double wjx[kPairBatchSize], wjy[kPairBatchSize], wjz[kPairBatchSize];
-  double sx[kPairBatchSize], sy[kPairBatchSize], sz[kPairBatchSize];  // tangential spring (in and out)
+  double dx[kPairBatchSize], dy[kPairBatchSize], dz[kPairBatchSize], dist2[kPairBatchSize];
+  double sx[kPairBatchSize], sy[kPairBatchSize], sz[kPairBatchSize];  // out: the tangential spring
   // Out: force on i (j gets minus it), torques on i and on j, overlap / smaller radius, whether in
   // contact (the rest of the row is to be ignored when not).
   double fx[kPairBatchSize], fy[kPairBatchSize], fz[kPairBatchSize];
@@ -73,20 +69,34 @@ struct PairParameterColumns {
   }
 };
 
+// What the batch reads by its indices: the spheres' arrays, and the list's springs and R*^(1/3)
+// (JKR) by slot.
+struct PairSources {
+  const Vec3* velocity;
+  const Vec3* spin;
+  const double* radius;
+  const double* mass;
+  const Vec3* shear;
+  const double* cbrt_r_star;
+};
+
 // The laws that run batched.
 inline bool batched_laws(const ContactModel& m) { return m.rolling != RollingLaw::Epsd; }
 
 // Contact forces of every pair of the batch (compose_contact with the given laws).
 template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
-[[gnu::always_inline]] inline void pair_batch_forces(PairBatch& b, const PairParameterColumns& params, double dt) {
+[[gnu::always_inline]] inline void pair_batch_forces(PairBatch& b, const PairSources& src,
+                                                     const PairParameterColumns& params, double dt) {
 #pragma GCC ivdep
   for (int e = 0; e < b.size; ++e) {
+    const std::int32_t i = b.i[e], j = b.j[e], k = b.slot[e];
+    const double ri = src.radius[i], rj = src.radius[j];
     double arm_i, arm_j;
-    const Vec3 wi{b.wix[e], b.wiy[e], b.wiz[e]}, wj{b.wjx[e], b.wjy[e], b.wjz[e]};
-    ContactGeometry g = pair_contact_geometry(Vec3{b.dx[e], b.dy[e], b.dz[e]}, b.dist2[e], b.ri[e], b.rj[e], b.mi[e],
-                                              b.mj[e], Vec3{b.dvx[e], b.dvy[e], b.dvz[e]}, wi, wj, arm_i, arm_j);
-    if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = b.cbrt_r_star[e];
-    Vec3 shear{b.sx[e], b.sy[e], b.sz[e]}, rolling_spring;
+    ContactGeometry g = pair_contact_geometry(Vec3{b.dx[e], b.dy[e], b.dz[e]}, b.dist2[e], ri, rj, src.mass[i],
+                                              src.mass[j], src.velocity[i] - src.velocity[j], src.spin[i],
+                                              src.spin[j], arm_i, arm_j);
+    if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = src.cbrt_r_star[k];
+    Vec3 shear = src.shear[k], rolling_spring;
     ContactResult res{};
     const bool touching =
         compose_contact<N, D, T, R, C, true>(params.row(b.params[e]), g, dt, shear, rolling_spring, res);
@@ -104,14 +114,14 @@ template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw 
     b.sx[e] = shear.x;
     b.sy[e] = shear.y;
     b.sz[e] = shear.z;
-    b.overlap_fraction[e] = g.overlap / (b.ri[e] < b.rj[e] ? b.ri[e] : b.rj[e]);
+    b.overlap_fraction[e] = g.overlap / (ri < rj ? ri : rj);
     b.touching[e] = touching ? 1.0 : 0.0;
   }
 }
 
 // The batch function for the model's laws, compiled for AVX-512, AVX2 + FMA and the baseline and
 // picked at load time for this CPU (GCC's target_clones); nullptr when the laws are not batched.
-using PairBatchFunction = void (*)(PairBatch&, const PairParameterColumns&, double);
+using PairBatchFunction = void (*)(PairBatch&, const PairSources&, const PairParameterColumns&, double);
 PairBatchFunction pair_batch_function(const ContactModel& m);
 // "x86-64-v4", "x86-64-v3" or "baseline": which compiled variant this CPU runs (the bench reports it).
 const char* pair_batch_instruction_set();

@@ -585,8 +585,9 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       // (pair_batch.hpp), scatter back in the batch's order.
       PairBatch& b = im.thread_batch[t];
       b.size = 0;
+      const PairSources sources{v, w, rad, mass, shear, pair_cbrt};
       const auto flush = [&] {
-        im.batch(b, im.pair_columns, dt);
+        im.batch(b, sources, im.pair_columns, dt);
         for (int e = 0; e < b.size; ++e) {
           shear[b.slot[e]] = {b.sx[e], b.sy[e], b.sz[e]};
           if (!b.touching[e]) continue;
@@ -604,8 +605,8 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
         b.size = 0;
       };
       for (std::size_t i = pair_begin; i < pair_end; ++i) {
-        const Vec3 xi = x[i], vi = v[i], wi = w[i];
-        const double ri = rad[i], mi = mass[i];
+        const Vec3 xi = x[i];
+        const double ri = rad[i];
         const auto pair_row = static_cast<std::int32_t>(phase[i] * np);
         for (std::int32_t k = rows[i]; k < rows[i + 1]; ++k) {
           const std::int32_t j = nb[k];
@@ -622,13 +623,6 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
           b.j[e] = j;
           b.params[e] = pair_row + phase[j];
           b.dx[e] = d.x, b.dy[e] = d.y, b.dz[e] = d.z, b.dist2[e] = dist2;
-          b.ri[e] = ri, b.rj[e] = rj, b.mi[e] = mi, b.mj[e] = mass[j];
-          if constexpr (N == NormalLaw::Jkr) b.cbrt_r_star[e] = pair_cbrt[k];
-          const Vec3 dv = vi - v[j], wj = w[j];
-          b.dvx[e] = dv.x, b.dvy[e] = dv.y, b.dvz[e] = dv.z;
-          b.wix[e] = wi.x, b.wiy[e] = wi.y, b.wiz[e] = wi.z;
-          b.wjx[e] = wj.x, b.wjy[e] = wj.y, b.wjz[e] = wj.z;
-          b.sx[e] = shear[k].x, b.sy[e] = shear[k].y, b.sz[e] = shear[k].z;
           if (b.size == kPairBatchSize) flush();
         }
       }

@@ -56,10 +56,11 @@ PumpCaseSpec default_pump_case() {
   // dem-pump: the full 0.935 m plug jams against the piston (the pressure rises at ~1.4 MPa/s
   // for 0.1 s, no start-up spike) and at G x 0.01 an MP-MP contact 33 mm ahead of the piston
   // passes the 20 % overlap guard at 0.14 MPa; at a given overlap the force scales with E, so
-  // G x 0.03 carries three times that.
+  // G x 0.03 carries three times that, enough for the horizontal stage, and G x 0.1 the bend's
+  // 0.65 MPa (largest overlap 13.6-15.5 %; at G x 0.03 it would be about 35 %).
   s.setup.reduction.shear_modulus_scale = kPumpShearModulusScale;
-  // With it 35 % of the Rayleigh step (EDEM's guidance: 20-40 %), which keeps the step of the
-  // shared default (2.5e-5 s): 0.35 / sqrt(3) = 0.2 x 1.01.
+  // With it 35 % of the Rayleigh step (EDEM's guidance: 20-40 %): 1.40e-5 s at G x 0.1, 2.55e-5 s
+  // at G x 0.03 (the shared default's 2.5e-5 s: 0.35 / sqrt(3) = 0.2 x 1.01).
   s.rayleigh_safety = kPumpRayleighSafety;
   return s;
 }

@@ -33,9 +33,13 @@ double time_to_travel_s(double distance_m, double speed_m_s, double ramp_s);
 // Pump-specific defaults (labelled assumptions; README section dem-pump gives the measurements):
 // a 0.1 s speed ramp, inside the 0.2 s start-up that the stage means exclude.
 constexpr double kDefaultPistonRampS = 0.1;
-// G x 0.03 instead of the shared G x 0.01 (DemReduction), and 35 % of the Rayleigh time step:
-// why in default_pump_case().
-constexpr double kPumpShearModulusScale = 0.03;
+// The shear-modulus scale of the whole case (`pumpsim dem pump`, default_pump_case()): G x 0.1,
+// which carries the full plug's bend (about 0.65 MPa); the horizontal stage alone (the `dem`
+// model and its nine-mix batch) runs at G x 0.03, inside the run-to-run noise of it for that
+// stage and 1.8 x fewer steps; both instead of the shared G x 0.01 (DemReduction), with 35 % of
+// the Rayleigh time step: why in default_pump_case().
+constexpr double kPumpShearModulusScale = 0.1;
+constexpr double kHorizontalStageShearModulusScale = 0.03;
 constexpr double kPumpRayleighSafety = 0.35;
 
 struct PumpCaseSpec {

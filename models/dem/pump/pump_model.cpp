@@ -45,6 +45,7 @@ std::unique_ptr<DemPressureModel> DemPressureModel::make_with_cache(const ModelO
                          "plug_length_m", "cached_only"});
   PumpCaseSpec base = default_pump_case();
   DemReduction& r = base.setup.reduction;
+  r.shear_modulus_scale = kHorizontalStageShearModulusScale;  // the model runs the horizontal stage only
   r.mp_diameter_m = checked(options, "mp_diameter_m", r.mp_diameter_m, 1e-3, 0.05);
   r.shear_modulus_scale = checked(options, "shear_modulus_scale", r.shear_modulus_scale, 1e-6, 1);
   r.seed = static_cast<std::uint64_t>(checked(options, "seed", static_cast<double>(r.seed), 0, 1e15, true));

@@ -36,10 +36,10 @@ inline constexpr double kHorizontalWindow_s = 0.4;
 // A run the engine stops as unstable (in practice its overlap guard; also a non-finite state or an
 // energy blow-up, which a stiffer modulus with its own time step may cure too) is run once more at
 // this shear-modulus scale when the requested one is below it, and the result says so
-// ("retried_at_stiffer_modulus", the reduction it ran at). At the pump case's G x 0.03 the break-out
-// peak at 0.71 m/s overlaps 17-20 %; G x 0.1 moves the horizontal pressure within the run-to-run
-// noise (README dem-pump).
-inline constexpr double kRetryShearModulusScale = 0.1;
+// ("retried_at_stiffer_modulus", the reduction it ran at). At the horizontal stage's G x 0.03 the
+// break-out peak at 0.71 m/s overlaps 17-20 %; the whole case's G x 0.1 moves the horizontal
+// pressure within the run-to-run noise (README dem-pump).
+inline constexpr double kRetryShearModulusScale = kPumpShearModulusScale;
 
 // The piston speed that carries flow Q through a full pipe of diameter D: U = Q / (pi D^2 / 4).
 double piston_speed_for_flow(double flow_m3_s, double diameter_m);
