@@ -1,6 +1,9 @@
 // `pumpsim dem pump`: the reduced DEM pumping case (models/dem/pump/pump_case.hpp).
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <thread>
+
 #include "models/dem/engine/limits.hpp"
 #include "models/dem/pump/pump_case.hpp"
 #include "src/cli/cli.hpp"
@@ -11,7 +14,10 @@
 namespace pumpsim::cli {
 
 int cmd_dem_pump(const Args& args) {
-  const dem::PumpCaseSpec defaults = dem::default_pump_case();
+  dem::PumpCaseSpec defaults = dem::default_pump_case();
+  // The whole case is the long run users start by hand: all the machine's cores by default (the
+  // dem model and the batch keep 1 thread a run; results are bit-identical for a thread count).
+  defaults.setup.reduction.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   po::options_description options("options");
   options.add_options()
       ("mix", po::value<std::string>()->default_value("B1"), "mix id of data/mixes.csv (A1..C3)")
@@ -50,11 +56,13 @@ int cmd_dem_pump(const Args& args) {
                   "--mp-diameter-mm, --shear-modulus-scale (the whole case's default {scale:g}, which carries the\n"
                   "full plug's bend, about 0.65 MPa; the horizontal stage alone runs at {horizontal:g} in the dem\n"
                   "model; the slump's {shared:g}), --piston-start-m, --rayleigh-safety (README section dem-pump).\n"
-                  "The defaults run the whole B1 case in about 17 min on 1 thread here, 13 min on 2.\n"
+                  "The defaults (--threads: this machine's {cores} cores) run the whole B1 case in about 13 min\n"
+                  "on 2 cores here, 20 on 1.\n"
                   "A run the engine stops (an overlap past --max-overlap-fraction) exits 1 and leaves\n"
                   "vtk/plug_failed.vtk and pressure.partial.csv.",
                   fmt::arg("scale", defaults.setup.reduction.shear_modulus_scale),
                   fmt::arg("horizontal", dem::kHorizontalStageShearModulusScale),
+                  fmt::arg("cores", defaults.setup.reduction.threads),
                   fmt::arg("shared", dem::DemReduction{}.shear_modulus_scale)),
                   "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --out out/dem-pump-B1\n"
                   "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --end-time-s 0.6 --shear-modulus-scale 0.03 --out out/dem-pump-B1-h\n"

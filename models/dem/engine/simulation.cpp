@@ -582,26 +582,40 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
     const std::size_t pair_begin = t == 0 ? 0 : share_start(t), pair_end = t == nt - 1 ? n : share_start(t + 1);
     if (kBatched && im.batch != nullptr) {
       // Gather the pairs in reach into the thread's batch, run the laws over it vectorised
-      // (pair_batch.hpp), scatter back in the batch's order.
+      // (pair_batch.hpp), scatter back in the batch's order; sphere i's sums stay in registers
+      // while the batch is on i's row, as in the scalar loop.
       PairBatch& b = im.thread_batch[t];
       b.size = 0;
       const PairSources sources{v, w, rad, mass, shear, pair_cbrt};
       const auto flush = [&] {
         im.batch(b, sources, im.pair_columns, dt);
+        std::int32_t row = -1, count_i = 0;
+        Vec3 fi, ti;
+        const auto end_row = [&] {
+          if (row < 0) return;
+          f[row] += fi;
+          tq[row] += ti;
+          cnt[row] += count_i;
+        };
         for (int e = 0; e < b.size; ++e) {
           shear[b.slot[e]] = {b.sx[e], b.sy[e], b.sz[e]};
           if (!b.touching[e]) continue;
           const std::int32_t i = b.i[e], j = b.j[e];
+          if (i != row) {
+            end_row();
+            row = i, fi = {}, ti = {}, count_i = 0;
+          }
           const Vec3 fe{b.fx[e], b.fy[e], b.fz[e]};
-          f[i] += fe;
+          fi += fe;
           f[j] -= fe;
-          tq[i] += Vec3{b.tix[e], b.tiy[e], b.tiz[e]};
+          ti += Vec3{b.tix[e], b.tiy[e], b.tiz[e]};
           tq[j] += Vec3{b.tjx[e], b.tjy[e], b.tjz[e]};
-          ++cnt[i];
+          ++count_i;
           ++cnt[j];
           ++contacts;
           max_overlap = std::max(max_overlap, b.overlap_fraction[e]);
         }
+        end_row();
         b.size = 0;
       };
       for (std::size_t i = pair_begin; i < pair_end; ++i) {
