@@ -244,8 +244,16 @@ TEST_CASE("Engine: a settled bed's weight is carried by the floor (wall force re
   const auto& floor = sim.walls()[0];
   const auto& tube = sim.walls()[1];
   // The floor and the tube's friction together carry the weight (Janssen); the tube takes a part.
-  CHECK(-(floor.force.z + tube.force.z) == Approx(weight).epsilon(0.01));
-  CHECK(-floor.force.z > 0.5 * weight);
+  // Averaged over 0.04 s: a bed at rest still rings at the contacts' frequencies.
+  double carried = 0, on_floor = 0;
+  const int window = 2000;
+  for (int s = 0; s < window; ++s) {
+    sim.step();
+    carried -= floor.force.z + tube.force.z;
+    on_floor -= floor.force.z;
+  }
+  CHECK(carried / window == Approx(weight).epsilon(0.01));
+  CHECK(on_floor / window > 0.5 * weight);
   CHECK(sim.kinetic_energy_J() < 1e-4 * weight * 0.02);  // at rest: far below m g h
 }
 
