@@ -6,7 +6,8 @@ centre-of-mass height of the settled bed).
 LIGGGHTS: /work/shared/bench/liggghts/ (in.settle, then in.bench), copied to a temporary folder
 (the shared folder is read-only); 1 rank, and 2 ranks with mpirun when it exists.
 pumpsim:  pumpsim dem bench, 1 and 2 threads, from one settled bed saved with --state.
-Each timing is repeated --repeat times; the best and the spread (min..max) are printed, because
+Each timing is repeated --repeat times, the two codes alternating run by run (the host drifts); the
+best and the spread (min..max) are printed, because
 the machine is shared.
 
 usage: bench/compare_liggghts.py [--pumpsim build-dem/pumpsim] [--steps 20000] [--repeat 2]
@@ -107,40 +108,44 @@ def main():
     run_json([args.pumpsim, "dem", "bench", "--steps", "1", "--state", state, "--json"], tmp,
              os.path.join(tmp, "pumpsim_settle.log"))
 
+    # The two codes alternate, run by run, at each thread/rank count: the host's speed drifts by
+    # tens of percent over minutes, and a drift then falls on both codes alike.
+    counts = [int(c) for c in args.parallel.split(",")]
     for case in args.cases.split(","):
+        folder = os.path.join(tmp, f"liggghts_{case}")
         if not args.skip_liggghts:
-            folder = os.path.join(tmp, f"liggghts_{case}")
             shutil.copytree(base, folder)
             if case == "no-cohesion":
                 no_cohesion_variant(folder)
-            counts = [int(c) for c in args.parallel.split(",")]
-            launches = [(1, ["liggghts"])] if 1 in counts else []
-            if have_mpirun:
-                launches += [(c, ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(c), "liggghts"])
-                             for c in counts if c > 1]
-            for ranks, launcher in launches:
-                figs = []
-                for k in range(args.repeat):
-                    log = os.path.join(folder, f"bench_{ranks}_{k}.log")
+        for par in counts:
+            if par == 1:
+                launcher = ["liggghts"]
+            elif have_mpirun:
+                launcher = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(par), "liggghts"]
+            else:
+                launcher = None
+            run_liggghts = not args.skip_liggghts and launcher is not None
+            figs, rates, cpu_rates = [], [], []
+            for k in range(args.repeat):
+                if run_liggghts:
+                    log = os.path.join(folder, f"bench_{par}_{k}.log")
                     figs.append(liggghts_figures(run(launcher + ["-in", "in.bench", "-var", "nsteps", str(args.steps)],
                                                      folder, log)))
                     figs[-1]["cpu_rate"] = N_PARTICLES * args.steps / LAST_CPU[0]
-                    print(f"  LIGGGHTS {case} {ranks} rank(s): {figs[-1]['rate']:.3e} particle-steps/s", flush=True)
-                results.append((case, "LIGGGHTS", ranks, [f["rate"] for f in figs], figs[-1]["contacts_per_particle"],
-                                figs[-1]["zc"], [f["cpu_rate"] for f in figs]))
-        for threads in [int(c) for c in args.parallel.split(",")]:
-            rates, cpu_rates = [], []
-            for k in range(args.repeat):
-                cmd = [args.pumpsim, "dem", "bench", "--steps", str(args.steps), "--threads", str(threads),
+                    print(f"  LIGGGHTS {case} {par} rank(s): {figs[-1]['rate']:.3e} particle-steps/s", flush=True)
+                cmd = [args.pumpsim, "dem", "bench", "--steps", str(args.steps), "--threads", str(par),
                        "--state", state, "--json"]
                 if case == "no-cohesion":
                     cmd.append("--no-cohesion")
-                log = os.path.join(tmp, f"pumpsim_{case}_{threads}_{k}.json")
+                log = os.path.join(tmp, f"pumpsim_{case}_{par}_{k}.json")
                 out = json.loads(run_json(cmd, tmp, log))
                 rates.append(out["particle_steps_per_second"])
                 cpu_rates.append(N_PARTICLES * args.steps / LAST_CPU[0])
-                print(f"  pumpsim {case} {threads} thread(s): {rates[-1]:.3e} particle-steps/s", flush=True)
-            results.append((case, "pumpsim", threads, rates, out["contacts_per_particle"], out["centre_of_mass_z_m"],
+                print(f"  pumpsim {case} {par} thread(s): {rates[-1]:.3e} particle-steps/s", flush=True)
+            if run_liggghts:
+                results.append((case, "LIGGGHTS", par, [f["rate"] for f in figs], figs[-1]["contacts_per_particle"],
+                                figs[-1]["zc"], [f["cpu_rate"] for f in figs]))
+            results.append((case, "pumpsim", par, rates, out["contacts_per_particle"], out["centre_of_mass_z_m"],
                             cpu_rates))
 
     print()
