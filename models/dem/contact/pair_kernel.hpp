@@ -35,9 +35,10 @@ struct ContactResult {
 
 // The geometry of a sphere-sphere contact from the centres' offset d = x_i - x_j (|d|^2 = dist2),
 // radii, masses, vi - vj and the spins; arm_i, arm_j: the lever arms to the contact point.
-[[gnu::always_inline]] inline ContactGeometry pair_contact_geometry(const Vec3& d, double dist2, double ri, double rj, double mi,
-                                             double mj, const Vec3& dv, const Vec3& wi, const Vec3& wj,
-                                             double& arm_i, double& arm_j) {
+[[gnu::always_inline]] inline ContactGeometry pair_contact_geometry(const Vec3& d, double dist2, double ri, double rj,
+                                                                   double mi, double mj, const Vec3& dv,
+                                                                   const Vec3& wi, const Vec3& wj, double& arm_i,
+                                                                   double& arm_j) {
   const double rsum = ri + rj, dist = std::sqrt(dist2), inv_dist = 1.0 / dist;
   ContactGeometry g;
   g.overlap = rsum - dist;
