@@ -328,6 +328,7 @@ int cmd_dem_bench(const Args& args) {
                         {"cohesion_and_rolling", r.cohesion_and_rolling}, {"time_step_s", r.time_step_s},
                         {"settle_seconds", r.settle_seconds}, {"wall_seconds", r.wall_seconds},
                         {"cpu_seconds", r.cpu_seconds}, {"neighbour_builds", r.neighbour_builds},
+                        {"list_pairs_per_particle", r.list_pairs_per_particle},
                         {"particle_steps_per_second", r.particle_steps_per_second},
                         {"contacts_per_particle", r.contacts_per_particle}, {"bed_height_m", r.bed_height_m},
                         {"centre_of_mass_z_m", r.centre_of_mass_z_m}, {"kinetic_energy_J", r.kinetic_energy_J},

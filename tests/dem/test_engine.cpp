@@ -1,6 +1,7 @@
 // Engine: walls' geometry, registry checks, time step, determinism, save/load, instability,
 // wall force records.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -168,6 +169,52 @@ TEST_CASE("Engine: the same input and thread count give bit-identical results (1
   for (std::size_t i = 0; i < one.particles().size(); ++i)
     worst = std::max(worst, norm(one.particles().position[i] - two.particles().position[i]));
   CHECK(worst < 1e-9);
+}
+
+TEST_CASE("Engine: 2 threads give 1 thread's forces when the spheres' order is scrambled (halos span the bed)",
+          "[dem]") {
+  // Spheres added in a shuffled order: a thread's pairs reach spheres far past its block (its
+  // halo is most of the bed), which the block's owner must add in.
+  auto scrambled_bed = [](int threads) {
+    Simulation ordered = small_bed(1);
+    ordered.run(10000);  // settled into a bed
+    SimulationConfig cfg = ordered.config();
+    cfg.threads = threads;
+    Simulation sim(bed_materials(0), bed_model(), cfg);
+    sim.add_wall(make_plane("floor", 0, {0, 0, 0}, {0, 0, 1}));
+    sim.add_wall(make_cylinder("tube", 0, {0, 0, 0}, {0, 0, 1}, 0.03, 0.0));
+    std::vector<std::size_t> order(ordered.particles().size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::shuffle(order.begin(), order.end(), std::mt19937_64(11));
+    const auto& p = ordered.particles();
+    for (std::size_t k : order) {
+      const std::size_t i = sim.add_particle(p.position[k], p.velocity[k], p.radius[k], p.phase[k]);
+      sim.particles().angular_velocity[i] = p.angular_velocity[k];
+    }
+    sim.initialize();
+    sim.run(20);
+    return sim;
+  };
+  const Simulation one = scrambled_bed(1), two = scrambled_bed(2);
+  const auto& p1 = one.particles();
+  const auto& p2 = two.particles();
+  REQUIRE(p1.size() == p2.size());
+  double force_scale = 0, worst_force = 0, worst_torque = 0;
+  for (std::size_t i = 0; i < p1.size(); ++i) force_scale = std::max(force_scale, norm(p1.force[i]));
+  std::int64_t contacts1 = 0, contacts2 = 0;
+  for (std::size_t i = 0; i < p1.size(); ++i) {
+    worst_force = std::max(worst_force, norm(p1.force[i] - p2.force[i]));
+    worst_torque = std::max(worst_torque, norm(p1.torque[i] - p2.torque[i]) / (force_scale * p1.radius[i]));
+    contacts1 += p1.contact_count[i];
+    contacts2 += p2.contact_count[i];
+  }
+  CHECK(one.contact_count() > 100);
+  CHECK(contacts1 == contacts2);
+  CHECK(worst_force < 1e-9 * force_scale);
+  CHECK(worst_torque < 1e-9);
+  const Vec3 floor1 = one.walls()[0].force, floor2 = two.walls()[0].force;
+  CHECK(norm(floor1) > 0);
+  CHECK(norm(floor1 - floor2) < 1e-9 * norm(floor1));
 }
 
 TEST_CASE("Engine: the batched pair laws give the scalar loop's forces, for every combination of laws", "[dem]") {

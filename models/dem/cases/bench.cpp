@@ -169,6 +169,7 @@ BenchResult run_bench(const BenchInput& in) {
   res.bed_height_m = 2 * res.centre_of_mass_z_m;
   res.kinetic_energy_J = sim.kinetic_energy_J();
   res.neighbour_builds = sim.neighbour_builds() - builds_before;
+  res.list_pairs_per_particle = static_cast<double>(sim.neighbour_pairs()) / static_cast<double>(in.particles);
   return res;
 }
 

@@ -37,6 +37,7 @@ struct BenchResult {
   double bed_height_m = 0;          // 2 x centre of mass height (a uniform bed)
   double kinetic_energy_J = 0;
   std::int64_t neighbour_builds = 0;  // during the timed phase
+  double list_pairs_per_particle = 0;  // Verlet-list pairs / particles at the end (LIGGGHTS: "Ave neighs/atom")
   std::string pair_kernel;            // Simulation::pair_kernel_variant()
 };
 

@@ -73,8 +73,11 @@ struct Simulation::Impl {
   // Sphere-wall histories, index i * n_walls + w.
   std::vector<Vec3> wall_shear, wall_rolling;
   // Per-thread accumulation, reduced in thread order (deterministic for a given thread count).
-  std::vector<std::vector<Vec3>> thread_force, thread_torque, thread_wall_force, thread_wall_torque;
-  std::vector<std::vector<std::int32_t>> thread_count;
+  // With threads: each thread's block of spheres [begin, end), and its halo [end, top), the
+  // spheres past its block its pairs reach (j > i), whose sums it keeps apart (halo_*).
+  std::vector<std::size_t> thread_end, thread_top;
+  std::vector<std::vector<Vec3>> halo_force, halo_torque, thread_wall_force, thread_wall_torque;
+  std::vector<std::vector<std::int32_t>> halo_count;
   double max_overlap_fraction = 0;
   std::int64_t contacts = 0;
   std::vector<Clump> clumps;
@@ -348,9 +351,11 @@ void Simulation::initialize() {
   im.list_valid = false;
   im.initialized = true;
   const int t = config_.threads;
-  im.thread_force.assign(t > 1 ? t : 0, {});
-  im.thread_torque.assign(t > 1 ? t : 0, {});
-  im.thread_count.assign(t > 1 ? t : 0, {});
+  im.halo_force.assign(t, {});
+  im.halo_torque.assign(t, {});
+  im.halo_count.assign(t, {});
+  im.thread_end.assign(t, 0);
+  im.thread_top.assign(t, 0);
   im.thread_wall_force.assign(t, std::vector<Vec3>(walls_.size()));
   im.thread_wall_torque.assign(t, std::vector<Vec3>(walls_.size()));
   im.thread_batch.assign(im.batch ? t : 0, PairBatch{});
@@ -546,40 +551,44 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
 #pragma omp parallel num_threads(threads) reduction(max : max_overlap) reduction(+ : contacts)
   {
     const int t = omp_get_thread_num();
-    Vec3* __restrict f;
-    Vec3* __restrict tq;
-    std::int32_t* __restrict cnt;
-    if (threads == 1) {
-      f = p.force.data();
-      tq = p.torque.data();
-      cnt = p.contact_count.data();
-    } else {  // zero: cleared by the previous call's reduction (below), or sized here
-      if (im.thread_force[t].size() != n) {
-        im.thread_force[t].assign(n, Vec3{});
-        im.thread_torque[t].assign(n, Vec3{});
-        im.thread_count[t].assign(n, 0);
-      }
-      f = im.thread_force[t].data();
-      tq = im.thread_torque[t].data();
-      cnt = im.thread_count[t].data();
-    }
-    if (threads == 1) {
-      std::fill(f, f + n, Vec3{});
-      std::fill(tq, tq + n, Vec3{});
-      std::fill(cnt, cnt + n, 0);
-    }
-    Vec3* wf = im.thread_wall_force[t].data();
-    Vec3* wt = im.thread_wall_torque[t].data();
-    std::fill(wf, wf + nw, Vec3{});
-    std::fill(wt, wt + nw, Vec3{});
-    // The pairs: each thread a contiguous block of spheres holding an equal share of the list
-    // (contiguous: a thread's writes stay in its part of the arrays; by list share: balanced).
+    // Each thread a contiguous block of spheres holding an equal share of the list (by list share:
+    // balanced); it computes the block's pairs and wall contacts and writes the block's sums
+    // straight into the particle arrays, those of the spheres past its block that its pairs reach
+    // (its halo) apart, which the halo's owner adds after the barrier.
     const int nt = omp_get_num_threads();
     const auto share_start = [&](int k) {
       const std::int64_t target = static_cast<std::int64_t>(rows[n]) * k / nt;
       return static_cast<std::size_t>(std::lower_bound(rows, rows + n, target) - rows);
     };
     const std::size_t pair_begin = t == 0 ? 0 : share_start(t), pair_end = t == nt - 1 ? n : share_start(t + 1);
+    std::size_t top = pair_end;
+    for (std::size_t i = pair_begin; i < pair_end; ++i)
+      if (rows[i + 1] > rows[i]) top = std::max(top, static_cast<std::size_t>(nb[rows[i + 1] - 1]) + 1);
+    im.thread_end[t] = pair_end;
+    im.thread_top[t] = top;
+    im.halo_force[t].assign(top - pair_end, Vec3{});
+    im.halo_torque[t].assign(top - pair_end, Vec3{});
+    im.halo_count[t].assign(top - pair_end, 0);
+    Vec3* __restrict f = p.force.data();
+    Vec3* __restrict tq = p.torque.data();
+    std::int32_t* __restrict cnt = p.contact_count.data();
+    std::fill(f + pair_begin, f + pair_end, Vec3{});
+    std::fill(tq + pair_begin, tq + pair_end, Vec3{});
+    std::fill(cnt + pair_begin, cnt + pair_end, 0);
+    Vec3* __restrict halo_f = im.halo_force[t].data();
+    Vec3* __restrict halo_t = im.halo_torque[t].data();
+    std::int32_t* __restrict halo_c = im.halo_count[t].data();
+    const auto add_to_j = [&](std::int32_t j, const Vec3& force, const Vec3& torque) {  // in the block or the halo
+      const bool halo = static_cast<std::size_t>(j) >= pair_end;
+      const std::size_t k = halo ? static_cast<std::size_t>(j) - pair_end : static_cast<std::size_t>(j);
+      (halo ? halo_f : f)[k] += force;
+      (halo ? halo_t : tq)[k] += torque;
+      ++(halo ? halo_c : cnt)[k];
+    };
+    Vec3* wf = im.thread_wall_force[t].data();
+    Vec3* wt = im.thread_wall_torque[t].data();
+    std::fill(wf, wf + nw, Vec3{});
+    std::fill(wt, wt + nw, Vec3{});
     if (kBatched && im.batch != nullptr) {
       // Gather the pairs in reach into the thread's batch, run the laws over it vectorised
       // (pair_batch.hpp), scatter back in the batch's order; sphere i's sums stay in registers
@@ -607,39 +616,53 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
           }
           const Vec3 fe{b.fx[e], b.fy[e], b.fz[e]};
           fi += fe;
-          f[j] -= fe;
           ti += Vec3{b.tix[e], b.tiy[e], b.tiz[e]};
-          tq[j] += Vec3{b.tjx[e], b.tjy[e], b.tjz[e]};
+          add_to_j(j, -fe, Vec3{b.tjx[e], b.tjy[e], b.tjz[e]});
           ++count_i;
-          ++cnt[j];
           ++contacts;
           max_overlap = std::max(max_overlap, b.overlap_fraction[e]);
         }
         end_row();
         b.size = 0;
       };
+      // Without branches on the distance (which no predictor guesses): every pair is written at
+      // the batch's end, which moves on only for the pairs in reach; the others' springs are zeroed.
+      const Vec3* __restrict xs = x;
+      const double* __restrict radii = rad;
+      const std::uint8_t* __restrict phases = phase;
+      const std::int32_t* __restrict row_start = rows;
+      const std::int32_t* __restrict list = nb;
+      Vec3* __restrict springs = shear;
+      const double reach_beyond = range;
+      int size = 0;  // b.size, in a register
       for (std::size_t i = pair_begin; i < pair_end; ++i) {
-        const Vec3 xi = x[i];
-        const double ri = rad[i];
-        const auto pair_row = static_cast<std::int32_t>(phase[i] * np);
-        for (std::int32_t k = rows[i]; k < rows[i + 1]; ++k) {
-          const std::int32_t j = nb[k];
-          const Vec3 d = xi - x[j];
+        const Vec3 xi = xs[i];
+        const double ri = radii[i];
+        const auto pair_row = static_cast<std::int32_t>(phases[i] * np);
+        const std::int32_t k_end = row_start[i + 1];
+        for (std::int32_t k = row_start[i]; k < k_end; ++k) {
+          const std::int32_t j = list[k];
+          const Vec3 d = xi - xs[j];
           const double dist2 = norm2(d);
-          const double rj = rad[j], reach = ri + rj + range;
-          if (dist2 >= reach * reach) {
-            shear[k] = {};
-            continue;
-          }
-          const int e = b.size++;
+          const double reach = ri + radii[j] + reach_beyond;
+          const int e = size;
           b.slot[e] = k;
           b.i[e] = static_cast<std::int32_t>(i);
           b.j[e] = j;
-          b.params[e] = pair_row + phase[j];
+          b.params[e] = pair_row + phases[j];
           b.dx[e] = d.x, b.dy[e] = d.y, b.dz[e] = d.z, b.dist2[e] = dist2;
-          if (b.size == kPairBatchSize) flush();
+          const int in_reach = dist2 < reach * reach;
+          const double keep = in_reach;  // the batch writes the springs of the pairs in reach
+          springs[k] = springs[k] * keep;
+          size = e + in_reach;
+          if (size == kPairBatchSize) {
+            b.size = size;
+            flush();
+            size = 0;
+          }
         }
       }
+      b.size = size;
       flush();
     } else {
       for (std::size_t i = pair_begin; i < pair_end; ++i) {
@@ -665,12 +688,10 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
           ContactResult res;
           if (!compose_contact<N, D, T, R, C>(pp_row[phase[j]], g, dt, shear[k], roll[k], res)) continue;
           fi += res.force;
-          f[j] -= res.force;
           const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
           ti += res.rolling_torque - n_x_ft * arm_i;
-          tq[j] -= res.rolling_torque + n_x_ft * arm_j;
+          add_to_j(j, -res.force, -(res.rolling_torque + n_x_ft * arm_j));
           ++count_i;
-          ++cnt[j];
           ++contacts;
           const double r_min = std::min(ri, rj);
           if (g.overlap > max_overlap * r_min) max_overlap = g.overlap / r_min;  // divides rarely
@@ -681,73 +702,77 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       }
     }
     if (nw > 0) {
-#pragma omp for schedule(static, 128)
-      for (std::size_t i = 0; i < n; ++i) {
-        const double ri = rad[i];
-        for (std::size_t iw = 0; iw < nw; ++iw) {
-          const Wall& wall = sim.walls_[iw];
-          Vec3& hs = im.wall_shear[i * nw + iw];
-          Vec3& hr = im.wall_rolling[i * nw + iw];
-          if (!wall_may_touch(wall, x[i], ri, range)) {
-            hs = {};
-            if constexpr (R == RollingLaw::Epsd) hr = {};
-            continue;
+      // The thread's spheres wall by wall (a sphere's wall forces added in wall order), in chunks:
+      // the chunk's spheres that may touch are flagged and listed without a branch per sphere (the
+      // others' histories zeroed), then their contacts computed.
+      constexpr int kChunk = 128;
+      std::uint8_t may[kChunk];
+      std::int32_t listed[kChunk];
+      for (std::size_t iw = 0; iw < nw; ++iw) {
+        const Wall& wall = sim.walls_[iw];
+        for (std::size_t begin = pair_begin; begin < pair_end; begin += kChunk) {
+          const int size = static_cast<int>(std::min<std::size_t>(kChunk, pair_end - begin));
+          wall_may_touch_all(wall, x + begin, rad + begin, size, range, may);
+          int count = 0;
+          for (int e = 0; e < size; ++e) {
+            const std::size_t slot = (begin + e) * nw + iw;
+            const double keep = may[e];
+            im.wall_shear[slot] *= keep;
+            if constexpr (R == RollingLaw::Epsd) im.wall_rolling[slot] *= keep;
+            listed[count] = static_cast<std::int32_t>(begin + e);
+            count += may[e];
           }
-          const WallContactGeometry wg = wall_contact_geometry(wall, x[i], ri);
-          if (!wg.candidate || wg.overlap <= -range) {
-            hs = {};
-            if constexpr (R == RollingLaw::Epsd) hr = {};
-            continue;
+          for (int q = 0; q < count; ++q) {
+            const std::size_t i = static_cast<std::size_t>(listed[q]);
+            const double ri = rad[i];
+            Vec3& hs = im.wall_shear[i * nw + iw];
+            Vec3& hr = im.wall_rolling[i * nw + iw];
+            const WallContactGeometry wg = wall_contact_geometry(wall, x[i], ri);
+            if (!wg.candidate || wg.overlap <= -range) {
+              hs = {};
+              if constexpr (R == RollingLaw::Epsd) hr = {};
+              continue;
+            }
+            const PairParameters& pp = im.wall_params[phase[i] * nwm + wall.material];
+            ContactGeometry g;
+            g.overlap = wg.overlap;
+            g.normal = wg.normal;
+            const double arm = ri - wg.overlap;
+            g.relative_velocity = v[i] - cross(w[i], g.normal) * arm - wall_point_velocity(wall, wg.contact_point);
+            g.relative_angular_velocity = w[i] - wall.angular_velocity;
+            g.r_star = ri;
+            g.m_star = mass[i];
+            g.rolling_radius = ri;
+            if constexpr (C == CohesionLaw::Sjkr) g.sjkr_area = sjkr_wall_area(ri, ri - wg.overlap);
+            else g.sjkr_area = 0;
+            if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = cbrt_rad[i];
+            else g.cbrt_r_star = 0;
+            ContactResult res;
+            if (!compose_contact<N, D, T, R, C>(pp, g, dt, hs, hr, res)) continue;
+            f[i] += res.force;
+            const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
+            tq[i] += res.rolling_torque - n_x_ft * arm;
+            wf[iw] -= res.force;
+            wt[iw] -= cross(wg.contact_point - wall.origin, res.force) + res.rolling_torque;
+            if (wg.overlap > max_overlap * ri) max_overlap = wg.overlap / ri;
           }
-          const PairParameters& pp = im.wall_params[phase[i] * nwm + wall.material];
-          ContactGeometry g;
-          g.overlap = wg.overlap;
-          g.normal = wg.normal;
-          const double arm = ri - wg.overlap;
-          g.relative_velocity = v[i] - cross(w[i], g.normal) * arm - wall_point_velocity(wall, wg.contact_point);
-          g.relative_angular_velocity = w[i] - wall.angular_velocity;
-          g.r_star = ri;
-          g.m_star = mass[i];
-          g.rolling_radius = ri;
-          if constexpr (C == CohesionLaw::Sjkr) g.sjkr_area = sjkr_wall_area(ri, ri - wg.overlap);
-          else g.sjkr_area = 0;
-          if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = cbrt_rad[i];
-          else g.cbrt_r_star = 0;
-          ContactResult res;
-          if (!compose_contact<N, D, T, R, C>(pp, g, dt, hs, hr, res)) continue;
-          f[i] += res.force;
-          const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
-          tq[i] += res.rolling_torque - n_x_ft * arm;
-          wf[iw] -= res.force;
-          wt[iw] -= cross(wg.contact_point - wall.origin, res.force) + res.rolling_torque;
-          if (wg.overlap > max_overlap * ri) max_overlap = wg.overlap / ri;
         }
       }
-    } else {
-#pragma omp barrier
     }
-    // Reduce the per-thread arrays in thread order, add gravity, and (during a step) give the
-    // free spheres the second half-kick of velocity Verlet (clumps follow in integrate_clumps_
-    // second_half, after their sums).
+#pragma omp barrier
+    // Each thread its block: the halos of the blocks before it that reach a sphere added in
+    // thread order, gravity added, and (during a step) the free spheres given the second half-kick
+    // of velocity Verlet (clumps follow in integrate_clumps_second_half, after their sums).
     const Vec3 gravity = sim.config_.gravity_m_s2;
     const bool kick = im.kick_after_forces;
     const double h = 0.5 * dt;
-#pragma omp for schedule(static) nowait  // the region's end is the barrier
-    for (std::size_t i = 0; i < n; ++i) {
-      if (threads > 1) {
-        Vec3 fs, ts;
-        std::int32_t cs = 0;
-        for (int k = 0; k < threads; ++k) {  // and clear them for the next call
-          fs += im.thread_force[k][i];
-          ts += im.thread_torque[k][i];
-          cs += im.thread_count[k][i];
-          im.thread_force[k][i] = {};
-          im.thread_torque[k][i] = {};
-          im.thread_count[k][i] = 0;
-        }
-        p.force[i] = fs;
-        p.torque[i] = ts;
-        p.contact_count[i] = cs;
+    for (std::size_t i = pair_begin; i < pair_end; ++i) {
+      for (int k = 0; k < t; ++k) {
+        if (i >= im.thread_top[k]) continue;
+        const std::size_t slot = i - im.thread_end[k];
+        p.force[i] += im.halo_force[k][slot];
+        p.torque[i] += im.halo_torque[k][slot];
+        p.contact_count[i] += im.halo_count[k][slot];
       }
       p.force[i] += gravity * mass[i];
       if (kick && p.clump[i] < 0) {
@@ -956,6 +981,9 @@ double Simulation::kinetic_energy_J() const {
 }
 double Simulation::max_overlap_fraction() const { return impl_->max_overlap_fraction; }
 std::int64_t Simulation::contact_count() const { return impl_->contacts; }
+std::int64_t Simulation::neighbour_pairs() const {
+  return impl_->list_valid ? static_cast<std::int64_t>(impl_->neighbours.size()) : 0;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Save / load

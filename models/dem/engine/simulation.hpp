@@ -131,6 +131,7 @@ class Simulation {
   double max_overlap_fraction() const;  // last step: max overlap / smaller radius
   std::int64_t contact_count() const;   // particle-particle contacts with force, last step
   std::int64_t neighbour_builds() const { return builds_; }
+  std::int64_t neighbour_pairs() const;  // pairs (j > i) in the current Verlet list
 
   // Full state to / from a binary file (particles, walls' poses and velocities, contact
   // histories, time, step): a run saved and loaded continues bit-identically. Wall motion

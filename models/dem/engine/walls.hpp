@@ -3,6 +3,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -53,32 +54,56 @@ struct WallContactGeometry {
 };
 WallContactGeometry wall_contact_geometry(const Wall& wall, const Vec3& centre, double radius);
 
-// A cheap test (no square root) that a sphere cannot touch the wall within `range` beyond
-// contact; false means "skip", true means "compute wall_contact_geometry".
-inline bool wall_may_touch(const Wall& w, const Vec3& c, double r, double range) {
+// A cheap test (no square root but for the torus) that a sphere cannot touch the wall within
+// `range` beyond contact; false means "skip", true means "compute wall_contact_geometry".
+template <WallShape kShape>
+inline bool wall_may_touch_shape(const Wall& w, const Vec3& c, double r, double range) {
   const Vec3 rel = c - w.origin;
+  if constexpr (kShape == WallShape::Plane || kShape == WallShape::Disc) {
+    return dot(rel, w.axis) < r + range;
+  } else if constexpr (kShape == WallShape::Cylinder) {
+    const double s = dot(rel, w.axis);
+    const double rho2 = norm2(rel) - s * s;
+    if (w.inside) {
+      const double free = w.radius - r - range;  // the sphere touches when rho > free
+      return free <= 0 || rho2 > free * free;
+    }
+    const double reach = w.radius + r + range;
+    return rho2 < reach * reach;
+  } else if constexpr (kShape == WallShape::Torus) {  // spheres well inside the tube (all along the ring) cannot touch
+    const double z = dot(rel, w.axis);
+    const double rho = std::sqrt(std::max(0.0, norm2(rel) - z * z));
+    const double free = w.tube_radius - r - range;
+    return free <= 0 || (rho - w.radius) * (rho - w.radius) + z * z > free * free;
+  } else {
+    return true;
+  }
+}
+
+// The shape's test for one sphere.
+inline bool wall_may_touch(const Wall& w, const Vec3& c, double r, double range) {
   switch (w.shape) {
-    case WallShape::Plane:
-    case WallShape::Disc:
-      return dot(rel, w.axis) < r + range;
-    case WallShape::Cylinder: {
-      const double s = dot(rel, w.axis);
-      const double rho2 = norm2(rel) - s * s;
-      if (w.inside) {
-        const double free = w.radius - r - range;  // the sphere touches when rho > free
-        return free <= 0 || rho2 > free * free;
-      }
-      const double reach = w.radius + r + range;
-      return rho2 < reach * reach;
-    }
-    case WallShape::Torus: {  // spheres well inside the tube (all along the ring) cannot touch
-      const double z = dot(rel, w.axis);
-      const double rho = std::sqrt(std::max(0.0, norm2(rel) - z * z));
-      const double free = w.tube_radius - r - range;
-      return free <= 0 || (rho - w.radius) * (rho - w.radius) + z * z > free * free;
-    }
-    default:
-      return true;
+    case WallShape::Plane: return wall_may_touch_shape<WallShape::Plane>(w, c, r, range);
+    case WallShape::Disc: return wall_may_touch_shape<WallShape::Disc>(w, c, r, range);
+    case WallShape::Cylinder: return wall_may_touch_shape<WallShape::Cylinder>(w, c, r, range);
+    case WallShape::Torus: return wall_may_touch_shape<WallShape::Torus>(w, c, r, range);
+    default: return true;
+  }
+}
+
+// The test for `count` spheres (centres, radii), one flag each (1: may touch): the shape is
+// chosen once, outside the loop, which then runs without a branch per sphere.
+inline void wall_may_touch_all(const Wall& w, const Vec3* centres, const double* radii, int count, double range,
+                               std::uint8_t* may) {
+  const auto each = [&](auto test) {
+    for (int e = 0; e < count; ++e) may[e] = test(w, centres[e], radii[e], range) ? 1 : 0;
+  };
+  switch (w.shape) {
+    case WallShape::Plane: each(wall_may_touch_shape<WallShape::Plane>); break;
+    case WallShape::Disc: each(wall_may_touch_shape<WallShape::Disc>); break;
+    case WallShape::Cylinder: each(wall_may_touch_shape<WallShape::Cylinder>); break;
+    case WallShape::Torus: each(wall_may_touch_shape<WallShape::Torus>); break;
+    default: each(wall_may_touch_shape<WallShape::Cone>); break;
   }
 }
 
