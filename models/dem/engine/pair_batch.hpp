@@ -23,12 +23,12 @@ struct PairBatch {
   std::int32_t slot[kPairBatchSize], i[kPairBatchSize], j[kPairBatchSize], params[kPairBatchSize];
   double dx[kPairBatchSize], dy[kPairBatchSize], dz[kPairBatchSize], dist2[kPairBatchSize];
   double sx[kPairBatchSize], sy[kPairBatchSize], sz[kPairBatchSize];  // out: the tangential spring
-  // Out: force on i (j gets minus it), torques on i and on j, overlap / smaller radius, whether in
+  // Out: force on i (j gets minus it), torques on i and on j, overlap and smaller radius, whether in
   // contact (the rest of the row is to be ignored when not).
   double fx[kPairBatchSize], fy[kPairBatchSize], fz[kPairBatchSize];
   double tix[kPairBatchSize], tiy[kPairBatchSize], tiz[kPairBatchSize];
   double tjx[kPairBatchSize], tjy[kPairBatchSize], tjz[kPairBatchSize];
-  double overlap_fraction[kPairBatchSize];
+  double overlap[kPairBatchSize], min_radius[kPairBatchSize];
   double touching[kPairBatchSize];  // 1 or 0 (a double: one vector type in the loop)
 };
 
@@ -37,6 +37,7 @@ struct PairBatch {
 struct PairParameterColumns {
   std::vector<double> e_star, g_star, beta, friction, rolling_friction, gamma, cohesion, tangential_ratio;
   std::vector<double> jkr_c, jkr_cbrt_c, jkr_adhesion, jkr_critical;
+  bool uniform = false;  // one row, or all rows alike: the parameters are loop invariants
   PairParameterColumns() = default;
   explicit PairParameterColumns(const std::vector<PairParameters>& table) {
     for (const PairParameters& p : table) {
@@ -53,6 +54,14 @@ struct PairParameterColumns {
       jkr_adhesion.push_back(p.jkr.adhesion);
       jkr_critical.push_back(p.jkr.critical_overlap_per_cbrt_r);
     }
+    uniform = !table.empty();
+    for (std::size_t k = 1; k < table.size() && uniform; ++k) uniform = same_row(0, k);
+  }
+  bool same_row(std::size_t a, std::size_t b) const {
+    for (const std::vector<double>* c : {&e_star, &g_star, &beta, &friction, &rolling_friction, &gamma, &cohesion,
+                                         &tangential_ratio, &jkr_c, &jkr_cbrt_c, &jkr_adhesion, &jkr_critical})
+      if ((*c)[a] != (*c)[b]) return false;
+    return true;
   }
   PairParameters row(std::int32_t k) const {
     PairParameters p;
@@ -83,10 +92,11 @@ struct PairSources {
 // The laws that run batched.
 inline bool batched_laws(const ContactModel& m) { return m.rolling != RollingLaw::Epsd; }
 
-// Contact forces of every pair of the batch (compose_contact with the given laws).
-template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
-[[gnu::always_inline]] inline void pair_batch_forces(PairBatch& b, const PairSources& src,
-                                                     const PairParameterColumns& params, double dt) {
+// Contact forces of every pair of the batch (compose_contact with the given laws), the pair
+// parameters of pair e given by parameters_of(b.params[e]).
+template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C, typename ParametersOf>
+[[gnu::always_inline]] inline void pair_batch_loop(PairBatch& b, const PairSources& src, const ParametersOf& parameters_of,
+                                                   double dt) {
 #pragma GCC ivdep
   for (int e = 0; e < b.size; ++e) {
     const std::int32_t i = b.i[e], j = b.j[e], k = b.slot[e];
@@ -99,7 +109,7 @@ template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw 
     Vec3 shear = src.shear[k], rolling_spring;
     ContactResult res{};
     const bool touching =
-        compose_contact<N, D, T, R, C, true>(params.row(b.params[e]), g, dt, shear, rolling_spring, res);
+        compose_contact<N, D, T, R, C, true>(parameters_of(b.params[e]), g, dt, shear, rolling_spring, res);
     const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
     const Vec3 ti = res.rolling_torque - n_x_ft * arm_i, tj = -(res.rolling_torque + n_x_ft * arm_j);
     b.fx[e] = res.force.x;
@@ -114,8 +124,21 @@ template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw 
     b.sx[e] = shear.x;
     b.sy[e] = shear.y;
     b.sz[e] = shear.z;
-    b.overlap_fraction[e] = g.overlap / (ri < rj ? ri : rj);
+    b.overlap[e] = g.overlap;
+    b.min_radius[e] = ri < rj ? ri : rj;
     b.touching[e] = touching ? 1.0 : 0.0;
+  }
+}
+
+// The same with the parameters read by index, or, when all pairs share them, held in registers.
+template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
+[[gnu::always_inline]] inline void pair_batch_forces(PairBatch& b, const PairSources& src,
+                                                     const PairParameterColumns& params, double dt) {
+  if (params.uniform) {
+    const PairParameters shared = params.row(0);
+    pair_batch_loop<N, D, T, R, C>(b, src, [&](std::int32_t) -> const PairParameters& { return shared; }, dt);
+  } else {
+    pair_batch_loop<N, D, T, R, C>(b, src, [&](std::int32_t k) { return params.row(k); }, dt);
   }
 }
 

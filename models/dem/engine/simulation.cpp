@@ -524,6 +524,28 @@ void Simulation::rebuild_neighbours() {
 // ---------------------------------------------------------------------------------------------
 // Forces: the templated kernel, chosen once per run
 
+namespace {
+// Where a thread adds a pair's force on sphere j: its block's spheres [.., end) in the particle
+// arrays, those past its block in its halo (index j - end). Held by value, so that the loops
+// keep the pointers in registers.
+struct BlockSums {
+  Vec3* __restrict force;
+  Vec3* __restrict torque;
+  std::int32_t* __restrict count;
+  Vec3* __restrict halo_force;
+  Vec3* __restrict halo_torque;
+  std::int32_t* __restrict halo_count;
+  std::size_t end;
+  void add_to_j(std::int32_t j, const Vec3& f, const Vec3& t) const {
+    const bool halo = static_cast<std::size_t>(j) >= end;
+    const std::size_t k = halo ? static_cast<std::size_t>(j) - end : static_cast<std::size_t>(j);
+    (halo ? halo_force : force)[k] += f;
+    (halo ? halo_torque : torque)[k] += t;
+    ++(halo ? halo_count : count)[k];
+  }
+};
+}  // namespace
+
 template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
 void Simulation::Impl::force_kernel(Simulation& sim) {
   auto& im = *sim.impl_;
@@ -575,16 +597,13 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
     std::fill(f + pair_begin, f + pair_end, Vec3{});
     std::fill(tq + pair_begin, tq + pair_end, Vec3{});
     std::fill(cnt + pair_begin, cnt + pair_end, 0);
-    Vec3* __restrict halo_f = im.halo_force[t].data();
-    Vec3* __restrict halo_t = im.halo_torque[t].data();
-    std::int32_t* __restrict halo_c = im.halo_count[t].data();
-    const auto add_to_j = [&](std::int32_t j, const Vec3& force, const Vec3& torque) {  // in the block or the halo
-      const bool halo = static_cast<std::size_t>(j) >= pair_end;
-      const std::size_t k = halo ? static_cast<std::size_t>(j) - pair_end : static_cast<std::size_t>(j);
-      (halo ? halo_f : f)[k] += force;
-      (halo ? halo_t : tq)[k] += torque;
-      ++(halo ? halo_c : cnt)[k];
-    };
+    const BlockSums sums{f,
+                         tq,
+                         cnt,
+                         im.halo_force[t].data(),
+                         im.halo_torque[t].data(),
+                         im.halo_count[t].data(),
+                         pair_end};
     Vec3* wf = im.thread_wall_force[t].data();
     Vec3* wt = im.thread_wall_torque[t].data();
     std::fill(wf, wf + nw, Vec3{});
@@ -598,16 +617,21 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       const PairSources sources{v, w, rad, mass, shear, pair_cbrt};
       const auto flush = [&] {
         im.batch(b, sources, im.pair_columns, dt);
+        // Locals, not the captures: the loop keeps them in registers.
+        const BlockSums out = sums;
+        Vec3* __restrict springs_out = shear;
+        std::int64_t batch_contacts = 0;
+        double batch_max_overlap = max_overlap;
         std::int32_t row = -1, count_i = 0;
         Vec3 fi, ti;
         const auto end_row = [&] {
           if (row < 0) return;
-          f[row] += fi;
-          tq[row] += ti;
-          cnt[row] += count_i;
+          out.force[row] += fi;
+          out.torque[row] += ti;
+          out.count[row] += count_i;
         };
         for (int e = 0; e < b.size; ++e) {
-          shear[b.slot[e]] = {b.sx[e], b.sy[e], b.sz[e]};
+          springs_out[b.slot[e]] = {b.sx[e], b.sy[e], b.sz[e]};
           if (!b.touching[e]) continue;
           const std::int32_t i = b.i[e], j = b.j[e];
           if (i != row) {
@@ -617,12 +641,15 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
           const Vec3 fe{b.fx[e], b.fy[e], b.fz[e]};
           fi += fe;
           ti += Vec3{b.tix[e], b.tiy[e], b.tiz[e]};
-          add_to_j(j, -fe, Vec3{b.tjx[e], b.tjy[e], b.tjz[e]});
+          out.add_to_j(j, -fe, Vec3{b.tjx[e], b.tjy[e], b.tjz[e]});
           ++count_i;
-          ++contacts;
-          max_overlap = std::max(max_overlap, b.overlap_fraction[e]);
+          ++batch_contacts;
+          if (b.overlap[e] > batch_max_overlap * b.min_radius[e])  // divides rarely
+            batch_max_overlap = b.overlap[e] / b.min_radius[e];
         }
         end_row();
+        contacts += batch_contacts;
+        max_overlap = batch_max_overlap;
         b.size = 0;
       };
       // Without branches on the distance (which no predictor guesses): every pair is written at
@@ -690,7 +717,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
           fi += res.force;
           const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
           ti += res.rolling_torque - n_x_ft * arm_i;
-          add_to_j(j, -res.force, -(res.rolling_torque + n_x_ft * arm_j));
+          sums.add_to_j(j, -res.force, -(res.rolling_torque + n_x_ft * arm_j));
           ++count_i;
           ++contacts;
           const double r_min = std::min(ri, rj);

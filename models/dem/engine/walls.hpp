@@ -93,17 +93,19 @@ inline bool wall_may_touch(const Wall& w, const Vec3& c, double r, double range)
 
 // The test for `count` spheres (centres, radii), one flag each (1: may touch): the shape is
 // chosen once, outside the loop, which then runs without a branch per sphere.
+template <WallShape kShape>
+inline void wall_may_touch_each(const Wall& w, const Vec3* __restrict centres, const double* __restrict radii,
+                                int count, double range, std::uint8_t* __restrict may) {
+  for (int e = 0; e < count; ++e) may[e] = wall_may_touch_shape<kShape>(w, centres[e], radii[e], range) ? 1 : 0;
+}
 inline void wall_may_touch_all(const Wall& w, const Vec3* centres, const double* radii, int count, double range,
                                std::uint8_t* may) {
-  const auto each = [&](auto test) {
-    for (int e = 0; e < count; ++e) may[e] = test(w, centres[e], radii[e], range) ? 1 : 0;
-  };
   switch (w.shape) {
-    case WallShape::Plane: each(wall_may_touch_shape<WallShape::Plane>); break;
-    case WallShape::Disc: each(wall_may_touch_shape<WallShape::Disc>); break;
-    case WallShape::Cylinder: each(wall_may_touch_shape<WallShape::Cylinder>); break;
-    case WallShape::Torus: each(wall_may_touch_shape<WallShape::Torus>); break;
-    default: each(wall_may_touch_shape<WallShape::Cone>); break;
+    case WallShape::Plane: wall_may_touch_each<WallShape::Plane>(w, centres, radii, count, range, may); break;
+    case WallShape::Disc: wall_may_touch_each<WallShape::Disc>(w, centres, radii, count, range, may); break;
+    case WallShape::Cylinder: wall_may_touch_each<WallShape::Cylinder>(w, centres, radii, count, range, may); break;
+    case WallShape::Torus: wall_may_touch_each<WallShape::Torus>(w, centres, radii, count, range, may); break;
+    default: wall_may_touch_each<WallShape::Cone>(w, centres, radii, count, range, may); break;
   }
 }
 
