@@ -217,9 +217,10 @@ TEST_CASE("Engine: 2 threads give 1 thread's forces when the spheres' order is s
   CHECK(norm(floor1 - floor2) < 1e-9 * norm(floor1));
 }
 
-TEST_CASE("Engine: the batched pair laws give the scalar loop's forces, for every combination of laws", "[dem]") {
-  // One step from the same packed bed with the laws vectorised over batches (engine/pair_batch.hpp)
-  // and in the scalar loop: the same forces and torques to round-off (FMA contracts in the
+TEST_CASE("Engine: the batched pair and wall laws give the scalar loop's forces, for every combination of laws",
+          "[dem]") {
+  // One step from the same packed bed with the laws vectorised over batches (engine/pair_batch.hpp;
+  // sphere-sphere and sphere-wall) and in the scalar loop: the same forces and torques to round-off (FMA contracts in the
   // vectorised variants). A law left out or a wrong entry of the batch table is off by O(1).
   // (Over many steps the two drift apart: CDT's torque turns with omega / |omega|, so a spin
   // near zero amplifies round-off.)
@@ -259,6 +260,10 @@ TEST_CASE("Engine: the batched pair laws give the scalar loop's forces, for ever
             }
             CHECK(force_gap <= 1e-10 * force_scale);
             CHECK(torque_gap <= 1e-10 * torque_scale);
+            // The wall laws run batched too: the floor carries the bed alike.
+            const Vec3 floor_batched = batched.walls()[0].force, floor_scalar = scalar.walls()[0].force;
+            CHECK(norm(floor_scalar) > 0);
+            CHECK(norm(floor_batched - floor_scalar) <= 1e-10 * norm(floor_scalar));
           }
   std::remove(path.c_str());
   // EPSD keeps its rolling springs in the scalar loop.

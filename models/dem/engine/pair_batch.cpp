@@ -1,4 +1,4 @@
-// The batched pair laws, one function per combination of laws (24: jkr with sjkr is refused), each compiled three times
+// The batched pair and wall laws, one function per combination of laws (24: jkr with sjkr is refused), each compiled three times
 // (AVX-512, AVX2 + FMA, the x86-64 baseline) and chosen by the loader for the CPU it runs on.
 // FMA contracts a x b + c into one rounding, so the last bits of a run depend on the variant
 // (identical for a given CPU, thread count and seed, as before).
@@ -19,6 +19,9 @@ namespace {
 #define PUMPSIM_BATCH(NAME, N, D, T, R, C)                                                               \
   PUMPSIM_CPU_VARIANTS void NAME(PairBatch& b, const PairSources& s, const PairParameterColumns& p, double dt) { \
     pair_batch_forces<NormalLaw::N, DampingLaw::D, TangentialLaw::T, RollingLaw::R, CohesionLaw::C>(b, s, p, dt); \
+  }                                                                                                      \
+  PUMPSIM_CPU_VARIANTS void wall_##NAME(WallBatch& b, const Vec3* s, const PairParameterColumns& p, double dt) { \
+    wall_batch_forces<NormalLaw::N, DampingLaw::D, TangentialLaw::T, RollingLaw::R, CohesionLaw::C>(b, s, p, dt); \
   }
 PUMPSIM_BATCH(batch_h0000, Hertz, None, None, None, None)
 PUMPSIM_BATCH(batch_h000s, Hertz, None, None, None, Sjkr)
@@ -48,10 +51,18 @@ PUMPSIM_BATCH(batch_jvmc0, Jkr, Viscous, MindlinHistory, Cdt, None)
 
 }  // namespace
 
+namespace {
+// Index: normal (jkr 16), damping (viscous 8), tangential (mindlin 4), rolling (cdt 2), cohesion
+// (sjkr 1); jkr with sjkr is refused by the registry (nullptr).
+int law_index(const ContactModel& m) {
+  return (m.normal == NormalLaw::Jkr ? 16 : 0) + (m.damping == DampingLaw::Viscous ? 8 : 0) +
+         (m.tangential == TangentialLaw::MindlinHistory ? 4 : 0) + (m.rolling == RollingLaw::Cdt ? 2 : 0) +
+         (m.cohesion == CohesionLaw::Sjkr ? 1 : 0);
+}
+}  // namespace
+
 PairBatchFunction pair_batch_function(const ContactModel& m) {
   if (!batched_laws(m)) return nullptr;
-  // Index: normal (jkr 16), damping (viscous 8), tangential (mindlin 4), rolling (cdt 2), cohesion
-  // (sjkr 1); jkr with sjkr is refused by the registry (nullptr).
   static constexpr PairBatchFunction kTable[32] = {
       batch_h0000, batch_h000s, batch_h00c0, batch_h00cs,
       batch_h0m00, batch_h0m0s, batch_h0mc0, batch_h0mcs,
@@ -62,10 +73,22 @@ PairBatchFunction pair_batch_function(const ContactModel& m) {
       batch_jv000, nullptr, batch_jv0c0, nullptr,
       batch_jvm00, nullptr, batch_jvmc0, nullptr,
   };
-  const int index = (m.normal == NormalLaw::Jkr ? 16 : 0) + (m.damping == DampingLaw::Viscous ? 8 : 0) +
-                    (m.tangential == TangentialLaw::MindlinHistory ? 4 : 0) + (m.rolling == RollingLaw::Cdt ? 2 : 0) +
-                    (m.cohesion == CohesionLaw::Sjkr ? 1 : 0);
-  return kTable[index];
+  return kTable[law_index(m)];
+}
+
+WallBatchFunction wall_batch_function(const ContactModel& m) {
+  if (!batched_laws(m)) return nullptr;
+  static constexpr WallBatchFunction kTable[32] = {
+      wall_batch_h0000, wall_batch_h000s, wall_batch_h00c0, wall_batch_h00cs,
+      wall_batch_h0m00, wall_batch_h0m0s, wall_batch_h0mc0, wall_batch_h0mcs,
+      wall_batch_hv000, wall_batch_hv00s, wall_batch_hv0c0, wall_batch_hv0cs,
+      wall_batch_hvm00, wall_batch_hvm0s, wall_batch_hvmc0, wall_batch_hvmcs,
+      wall_batch_j0000, nullptr, wall_batch_j00c0, nullptr,
+      wall_batch_j0m00, nullptr, wall_batch_j0mc0, nullptr,
+      wall_batch_jv000, nullptr, wall_batch_jv0c0, nullptr,
+      wall_batch_jvm00, nullptr, wall_batch_jvmc0, nullptr,
+  };
+  return kTable[law_index(m)];
 }
 
 const char* pair_batch_instruction_set() {

@@ -142,10 +142,81 @@ template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw 
   }
 }
 
+// Sphere-wall contacts in batches, the same way: the kernel computes each candidate's geometry
+// (scalar: it depends on the wall's shape) into the batch, the laws run over it vectorised, the
+// kernel adds the results to the sphere and the wall.
+struct WallBatch {
+  int size = 0;
+  // In: the wall history's index, the sphere, the index of the pair parameters, and the geometry.
+  std::int32_t slot[kPairBatchSize], i[kPairBatchSize], params[kPairBatchSize];
+  double overlap[kPairBatchSize], nx[kPairBatchSize], ny[kPairBatchSize], nz[kPairBatchSize];
+  double vx[kPairBatchSize], vy[kPairBatchSize], vz[kPairBatchSize];  // relative velocity, contact point
+  double wx[kPairBatchSize], wy[kPairBatchSize], wz[kPairBatchSize];  // relative angular velocity
+  double radius[kPairBatchSize], mass[kPairBatchSize], sjkr_area[kPairBatchSize], cbrt_radius[kPairBatchSize];
+  double px[kPairBatchSize], py[kPairBatchSize], pz[kPairBatchSize];  // contact point (the kernel's, for the wall torque)
+  // Out: the spring, the force and torque on the sphere, the rolling torque, whether in contact.
+  double sx[kPairBatchSize], sy[kPairBatchSize], sz[kPairBatchSize];
+  double fx[kPairBatchSize], fy[kPairBatchSize], fz[kPairBatchSize];
+  double tx[kPairBatchSize], ty[kPairBatchSize], tz[kPairBatchSize];
+  double rx[kPairBatchSize], ry[kPairBatchSize], rz[kPairBatchSize];
+  double touching[kPairBatchSize];
+};
+
+template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C, typename ParametersOf>
+[[gnu::always_inline]] inline void wall_batch_loop(WallBatch& b, const Vec3* springs, const ParametersOf& parameters_of,
+                                                   double dt) {
+#pragma GCC ivdep
+  for (int e = 0; e < b.size; ++e) {
+    ContactGeometry g;
+    g.overlap = b.overlap[e];
+    g.normal = {b.nx[e], b.ny[e], b.nz[e]};
+    g.relative_velocity = {b.vx[e], b.vy[e], b.vz[e]};
+    g.relative_angular_velocity = {b.wx[e], b.wy[e], b.wz[e]};
+    g.r_star = b.radius[e];
+    g.m_star = b.mass[e];
+    g.rolling_radius = b.radius[e];
+    g.sjkr_area = b.sjkr_area[e];
+    g.cbrt_r_star = b.cbrt_radius[e];
+    Vec3 shear = springs[b.slot[e]], rolling_spring;
+    ContactResult res{};
+    const bool touching =
+        compose_contact<N, D, T, R, C, true>(parameters_of(b.params[e]), g, dt, shear, rolling_spring, res);
+    const double arm = b.radius[e] - g.overlap;
+    const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
+    const Vec3 torque = res.rolling_torque - n_x_ft * arm;
+    b.sx[e] = shear.x;
+    b.sy[e] = shear.y;
+    b.sz[e] = shear.z;
+    b.fx[e] = res.force.x;
+    b.fy[e] = res.force.y;
+    b.fz[e] = res.force.z;
+    b.tx[e] = torque.x;
+    b.ty[e] = torque.y;
+    b.tz[e] = torque.z;
+    b.rx[e] = res.rolling_torque.x;
+    b.ry[e] = res.rolling_torque.y;
+    b.rz[e] = res.rolling_torque.z;
+    b.touching[e] = touching ? 1.0 : 0.0;
+  }
+}
+
+template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
+[[gnu::always_inline]] inline void wall_batch_forces(WallBatch& b, const Vec3* springs,
+                                                     const PairParameterColumns& params, double dt) {
+  if (params.uniform) {
+    const PairParameters shared = params.row(0);
+    wall_batch_loop<N, D, T, R, C>(b, springs, [&](std::int32_t) -> const PairParameters& { return shared; }, dt);
+  } else {
+    wall_batch_loop<N, D, T, R, C>(b, springs, [&](std::int32_t k) { return params.row(k); }, dt);
+  }
+}
+
 // The batch function for the model's laws, compiled for AVX-512, AVX2 + FMA and the baseline and
 // picked at load time for this CPU (GCC's target_clones); nullptr when the laws are not batched.
 using PairBatchFunction = void (*)(PairBatch&, const PairSources&, const PairParameterColumns&, double);
 PairBatchFunction pair_batch_function(const ContactModel& m);
+using WallBatchFunction = void (*)(WallBatch&, const Vec3* springs, const PairParameterColumns&, double);
+WallBatchFunction wall_batch_function(const ContactModel& m);
 // "x86-64-v4", "x86-64-v3" or "baseline": which compiled variant this CPU runs (the bench reports it).
 const char* pair_batch_instruction_set();
 

@@ -88,6 +88,9 @@ struct Simulation::Impl {
   using Kernel = void (*)(Simulation&);
   Kernel kernel = nullptr;
   PairBatchFunction batch = nullptr;  // the pair laws over a batch, when batched_laws()
+  WallBatchFunction wall_batch = nullptr;  // and the wall laws
+  PairParameterColumns wall_columns;       // wall_params as columns
+  std::vector<WallBatch> thread_wall_batch;
   PairParameterColumns pair_columns;  // pair_params as columns, for the batch
   bool batched_pairs = true;
   std::vector<PairBatch> thread_batch;
@@ -333,7 +336,9 @@ void Simulation::initialize() {
   im.skin = config_.skin_fraction * im.max_radius;
   im.kernel = Impl::select_kernel(model_);
   im.batch = im.batched_pairs ? pair_batch_function(model_) : nullptr;
+  im.wall_batch = im.batched_pairs ? wall_batch_function(model_) : nullptr;
   im.pair_columns = PairParameterColumns(im.pair_params);
+  im.wall_columns = PairParameterColumns(im.wall_params);
   // Energy scale for the blow-up check.
   double mass = 0, zmin = 1e300, zmax = -1e300, vmax = 0;
   const Vec3 gdir = normalized(config_.gravity_m_s2);
@@ -359,13 +364,16 @@ void Simulation::initialize() {
   im.thread_wall_force.assign(t, std::vector<Vec3>(walls_.size()));
   im.thread_wall_torque.assign(t, std::vector<Vec3>(walls_.size()));
   im.thread_batch.assign(im.batch ? t : 0, PairBatch{});
+  im.thread_wall_batch.assign(im.wall_batch ? t : 0, WallBatch{});
 }
 
 void Simulation::set_batched_pairs(bool on) {
   impl_->batched_pairs = on;
   if (impl_->initialized) {
     impl_->batch = on ? pair_batch_function(model_) : nullptr;
+    impl_->wall_batch = on ? wall_batch_function(model_) : nullptr;
     impl_->thread_batch.assign(impl_->batch ? config_.threads : 0, PairBatch{});
+    impl_->thread_wall_batch.assign(impl_->wall_batch ? config_.threads : 0, WallBatch{});
   }
 }
 
@@ -749,6 +757,18 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
             listed[count] = static_cast<std::int32_t>(begin + e);
             count += may[e];
           }
+          // The contacts: each candidate's geometry here (it depends on the shape); the laws in
+          // the vectorised batch (one chunk's contacts at most, so one flush per chunk) or here.
+          const auto add_contact = [&](std::size_t i, const Vec3& force, const Vec3& torque, const Vec3& rolling,
+                                       const Vec3& contact_point, double overlap) {
+            f[i] += force;
+            tq[i] += torque;
+            wf[iw] -= force;
+            wt[iw] -= cross(contact_point - wall.origin, force) + rolling;
+            if (overlap > max_overlap * rad[i]) max_overlap = overlap / rad[i];
+          };
+          WallBatch* batch = kBatched && im.wall_batch != nullptr ? &im.thread_wall_batch[t] : nullptr;
+          int batched = 0;
           for (int q = 0; q < count; ++q) {
             const std::size_t i = static_cast<std::size_t>(listed[q]);
             const double ri = rad[i];
@@ -760,7 +780,6 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
               if constexpr (R == RollingLaw::Epsd) hr = {};
               continue;
             }
-            const PairParameters& pp = im.wall_params[phase[i] * nwm + wall.material];
             ContactGeometry g;
             g.overlap = wg.overlap;
             g.normal = wg.normal;
@@ -774,14 +793,39 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
             else g.sjkr_area = 0;
             if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = cbrt_rad[i];
             else g.cbrt_r_star = 0;
+            const auto params = static_cast<std::int32_t>(phase[i] * nwm + static_cast<std::size_t>(wall.material));
+            if (batch != nullptr) {
+              WallBatch& wb = *batch;
+              const int e = batched++;
+              wb.slot[e] = static_cast<std::int32_t>(i * nw + iw);
+              wb.i[e] = static_cast<std::int32_t>(i);
+              wb.params[e] = params;
+              wb.overlap[e] = g.overlap;
+              wb.nx[e] = g.normal.x, wb.ny[e] = g.normal.y, wb.nz[e] = g.normal.z;
+              wb.vx[e] = g.relative_velocity.x, wb.vy[e] = g.relative_velocity.y, wb.vz[e] = g.relative_velocity.z;
+              wb.wx[e] = g.relative_angular_velocity.x, wb.wy[e] = g.relative_angular_velocity.y,
+              wb.wz[e] = g.relative_angular_velocity.z;
+              wb.radius[e] = ri, wb.mass[e] = g.m_star, wb.sjkr_area[e] = g.sjkr_area, wb.cbrt_radius[e] = g.cbrt_r_star;
+              wb.px[e] = wg.contact_point.x, wb.py[e] = wg.contact_point.y, wb.pz[e] = wg.contact_point.z;
+              continue;
+            }
             ContactResult res;
-            if (!compose_contact<N, D, T, R, C>(pp, g, dt, hs, hr, res)) continue;
-            f[i] += res.force;
+            if (!compose_contact<N, D, T, R, C>(im.wall_params[static_cast<std::size_t>(params)], g, dt, hs, hr, res))
+              continue;
             const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
-            tq[i] += res.rolling_torque - n_x_ft * arm;
-            wf[iw] -= res.force;
-            wt[iw] -= cross(wg.contact_point - wall.origin, res.force) + res.rolling_torque;
-            if (wg.overlap > max_overlap * ri) max_overlap = wg.overlap / ri;
+            add_contact(i, res.force, res.rolling_torque - n_x_ft * arm, res.rolling_torque, wg.contact_point,
+                        wg.overlap);
+          }
+          if (batched > 0) {
+            WallBatch& wb = *batch;
+            wb.size = batched;
+            im.wall_batch(wb, im.wall_shear.data(), im.wall_columns, dt);
+            for (int e = 0; e < batched; ++e) {
+              im.wall_shear[static_cast<std::size_t>(wb.slot[e])] = {wb.sx[e], wb.sy[e], wb.sz[e]};
+              if (!wb.touching[e]) continue;
+              add_contact(static_cast<std::size_t>(wb.i[e]), {wb.fx[e], wb.fy[e], wb.fz[e]}, {wb.tx[e], wb.ty[e], wb.tz[e]},
+                          {wb.rx[e], wb.ry[e], wb.rz[e]}, {wb.px[e], wb.py[e], wb.pz[e]}, wb.overlap[e]);
+            }
           }
         }
       }
