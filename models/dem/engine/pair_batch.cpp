@@ -49,9 +49,6 @@ PUMPSIM_BATCH(batch_jvm00, Jkr, Viscous, MindlinHistory, None, None)
 PUMPSIM_BATCH(batch_jvmc0, Jkr, Viscous, MindlinHistory, Cdt, None)
 #undef PUMPSIM_BATCH
 
-}  // namespace
-
-namespace {
 // Index: normal (jkr 16), damping (viscous 8), tangential (mindlin 4), rolling (cdt 2), cohesion
 // (sjkr 1); jkr with sjkr is refused by the registry (nullptr).
 int law_index(const ContactModel& m) {
@@ -59,36 +56,33 @@ int law_index(const ContactModel& m) {
          (m.tangential == TangentialLaw::MindlinHistory ? 4 : 0) + (m.rolling == RollingLaw::Cdt ? 2 : 0) +
          (m.cohesion == CohesionLaw::Sjkr ? 1 : 0);
 }
+
+// The functions of a law combination, by law_index (nullptr: refused).
+struct BatchFunctions {
+  PairBatchFunction pairs;
+  WallBatchFunction walls;
+};
+#define PUMPSIM_ENTRY(NAME) BatchFunctions{NAME, wall_##NAME}
+constexpr BatchFunctions kNone{nullptr, nullptr};
+constexpr BatchFunctions kBatchTable[32] = {
+    PUMPSIM_ENTRY(batch_h0000), PUMPSIM_ENTRY(batch_h000s), PUMPSIM_ENTRY(batch_h00c0), PUMPSIM_ENTRY(batch_h00cs),
+    PUMPSIM_ENTRY(batch_h0m00), PUMPSIM_ENTRY(batch_h0m0s), PUMPSIM_ENTRY(batch_h0mc0), PUMPSIM_ENTRY(batch_h0mcs),
+    PUMPSIM_ENTRY(batch_hv000), PUMPSIM_ENTRY(batch_hv00s), PUMPSIM_ENTRY(batch_hv0c0), PUMPSIM_ENTRY(batch_hv0cs),
+    PUMPSIM_ENTRY(batch_hvm00), PUMPSIM_ENTRY(batch_hvm0s), PUMPSIM_ENTRY(batch_hvmc0), PUMPSIM_ENTRY(batch_hvmcs),
+    PUMPSIM_ENTRY(batch_j0000), kNone, PUMPSIM_ENTRY(batch_j00c0), kNone,
+    PUMPSIM_ENTRY(batch_j0m00), kNone, PUMPSIM_ENTRY(batch_j0mc0), kNone,
+    PUMPSIM_ENTRY(batch_jv000), kNone, PUMPSIM_ENTRY(batch_jv0c0), kNone,
+    PUMPSIM_ENTRY(batch_jvm00), kNone, PUMPSIM_ENTRY(batch_jvmc0), kNone,
+};
+#undef PUMPSIM_ENTRY
 }  // namespace
 
 PairBatchFunction pair_batch_function(const ContactModel& m) {
-  if (!batched_laws(m)) return nullptr;
-  static constexpr PairBatchFunction kTable[32] = {
-      batch_h0000, batch_h000s, batch_h00c0, batch_h00cs,
-      batch_h0m00, batch_h0m0s, batch_h0mc0, batch_h0mcs,
-      batch_hv000, batch_hv00s, batch_hv0c0, batch_hv0cs,
-      batch_hvm00, batch_hvm0s, batch_hvmc0, batch_hvmcs,
-      batch_j0000, nullptr, batch_j00c0, nullptr,
-      batch_j0m00, nullptr, batch_j0mc0, nullptr,
-      batch_jv000, nullptr, batch_jv0c0, nullptr,
-      batch_jvm00, nullptr, batch_jvmc0, nullptr,
-  };
-  return kTable[law_index(m)];
+  return batched_laws(m) ? kBatchTable[law_index(m)].pairs : nullptr;
 }
 
 WallBatchFunction wall_batch_function(const ContactModel& m) {
-  if (!batched_laws(m)) return nullptr;
-  static constexpr WallBatchFunction kTable[32] = {
-      wall_batch_h0000, wall_batch_h000s, wall_batch_h00c0, wall_batch_h00cs,
-      wall_batch_h0m00, wall_batch_h0m0s, wall_batch_h0mc0, wall_batch_h0mcs,
-      wall_batch_hv000, wall_batch_hv00s, wall_batch_hv0c0, wall_batch_hv0cs,
-      wall_batch_hvm00, wall_batch_hvm0s, wall_batch_hvmc0, wall_batch_hvmcs,
-      wall_batch_j0000, nullptr, wall_batch_j00c0, nullptr,
-      wall_batch_j0m00, nullptr, wall_batch_j0mc0, nullptr,
-      wall_batch_jv000, nullptr, wall_batch_jv0c0, nullptr,
-      wall_batch_jvm00, nullptr, wall_batch_jvmc0, nullptr,
-  };
-  return kTable[law_index(m)];
+  return batched_laws(m) ? kBatchTable[law_index(m)].walls : nullptr;
 }
 
 const char* pair_batch_instruction_set() {
