@@ -740,7 +740,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       // The thread's spheres wall by wall (a sphere's wall forces added in wall order), in chunks:
       // the chunk's spheres that may touch are flagged and listed without a branch per sphere (the
       // others' histories zeroed), then their contacts computed.
-      constexpr int kChunk = 128;
+      constexpr int kChunk = kPairBatchSize;  // a chunk's contacts fit one wall batch
       std::uint8_t may[kChunk];
       std::int32_t listed[kChunk];
       for (std::size_t iw = 0; iw < nw; ++iw) {
