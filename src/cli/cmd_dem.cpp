@@ -299,8 +299,9 @@ int cmd_dem_bench(const Args& args) {
       ("state", po::value<std::string>(), "settled bed file: loaded if it exists, else written")
       ("liggghts-dump", po::value<std::string>(), "start from LIGGGHTS's settled bed instead: a text dump "
                                                   "(custom id x y z vx vy vz omegax omegay omegaz radius)")
-      ("scalar-pairs", po::bool_switch(), "the pair laws in the scalar loop instead of vectorised batches "
-                                          "(the same forces to round-off; for comparison)")
+      ("scalar-pairs", po::bool_switch(), "the sphere-sphere and sphere-wall laws in the scalar loops "
+                                          "instead of vectorised batches (the same forces to round-off; "
+                                          "for comparison)")
       ("json", po::bool_switch(), "print the result as JSON");
   po::variables_map vm;
   if (!parse_args(args, options, vm, "pumpsim dem bench [options]",

@@ -4,7 +4,7 @@
 // simd` would turn the by-reference locals into per-lane arrays, which do not vectorise), and the kernel
 // scatters the forces, torques and springs back (scalar, in the batch's order, so the sums are
 // deterministic for a thread count). Used for every law but EPSD rolling friction (its spring
-// history stays in the scalar loop), and for sphere-sphere pairs only (walls: the scalar loop).
+// history stays in the scalar loop); sphere-wall contacts have their own batch (WallBatch, below).
 #pragma once
 #include <cstdint>
 #include <vector>

@@ -119,8 +119,9 @@ class Simulation {
   const PairParameters& pair_parameters(int phase_a, int phase_b) const;
   const PairParameters& wall_pair_parameters(int phase, int wall_material) const;
   void set_gravity(const Vec3& g) { config_.gravity_m_s2 = g; }
-  // Hertz pairs without EPSD run their laws vectorised over batches (engine/pair_batch.hpp); off:
-  // the scalar loop, for comparison (the same forces to round-off). Not saved; on by default.
+  // Without EPSD the sphere-sphere and sphere-wall laws run vectorised over batches
+  // (engine/pair_batch.hpp); off: the scalar loops, for comparison (the same forces to round-off).
+  // Not saved; on by default.
   void set_batched_pairs(bool on);
   // Which compiled variant the batched laws run here ("x86-64-v4", "x86-64-v3", "baseline"), or
   // "scalar" when the laws are not batched.
