@@ -53,7 +53,11 @@ fi
 start=$SECONDS
 mapfile -t files < <(grep -o '"file": *"[^"]*"' "$build/compile_commands.json" |
   sed -E 's/"file": *"(.*)"/\1/' | grep -E "^$root/(src|models|validation)/" | sort -u)
-tidy=(clang-tidy-14 -p "$build" --quiet)
+# clang does not know GCC's -mtune-ctrl (models/dem/CMakeLists.txt): clang-tidy reads a copy of
+# the compilation database without it.
+db=$(mktemp -d)
+sed -E 's/ -mtune-ctrl=[^ "]*//g' "$build/compile_commands.json" >"$db/compile_commands.json"
+tidy=(clang-tidy-14 -p "$db" --quiet)
 what="checks in .clang-tidy"
 if ((deep)); then
   tidy+=("--checks=clang-analyzer-core.*,clang-analyzer-cplusplus.*,clang-analyzer-deadcode.DeadStores")
@@ -67,7 +71,7 @@ if ! printf '%s\n' "${files[@]}" |
   echo "static: clang-tidy found problems (above)"
   status=1
 fi
-rm -f "$log"
+rm -rf "$log" "$db"
 echo "static: clang-tidy took $((SECONDS - start)) s"
 if ((status == 0)); then echo "static: clean"; fi
 exit $status

@@ -5,5 +5,7 @@ target_link_libraries(pumpsim_dem PUBLIC pumpsim_core pumpsim_analytical OpenMP:
 # are the same bits (IEEE sqrt), only the library call for a negative argument goes away.
 target_compile_options(pumpsim_dem PRIVATE -fno-math-errno)
 # The batched pair laws (engine/pair_batch.cpp) vectorise only if a division or square root may be
-# computed for a lane whose result is then not used: no FP traps are relied on anywhere.
-set_source_files_properties(engine/pair_batch.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
+# computed for a lane whose result is then not used: no FP traps are relied on anywhere. Their
+# loads by index as hardware gathers (GCC's generic tuning emulates them with scalar loads): 2-3 %
+# faster on the bench (bench/ab_pumpsim.sh).
+set_source_files_properties(engine/pair_batch.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-mtune-ctrl=use_gather_2parts,use_gather_4parts,use_gather")

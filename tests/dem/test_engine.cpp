@@ -272,6 +272,64 @@ TEST_CASE("Engine: the batched pair and wall laws give the scalar loop's forces,
   CHECK(std::string(small_bed(1, 50, epsd).pair_kernel_variant()) == "scalar");
 }
 
+TEST_CASE("Engine: a contact that ends forgets its tangential spring (pair and wall, batched and scalar)", "[dem]") {
+  // Sphere 0 slides on the floor and sphere 1 slides on sphere 0 (overlaps 10 um, 1 mm/s): their
+  // springs load for 20 steps. Then both leave their contacts for one step, by 30 um (the pair
+  // stays in the Verlet list, out of reach) or by 0.3 m (the list is rebuilt without it), and
+  // come back: their forces must be those of spheres that did the same
+  // from the start. A spring kept would give 21 steps' worth: a tangential force 21 times as large.
+  const double r = 0.004, overlap = 1e-5, v = 1e-3;
+  const auto place = [&](Simulation& sim) {
+    Particles& p = sim.particles();
+    p.position[0] = {0, 0, r - overlap};
+    p.position[1] = {0, 0, 3 * r - 2 * overlap};
+    p.velocity[0] = {v, 0, 0};
+    p.velocity[1] = {-v, 0, 0};
+    p.angular_velocity[0] = p.angular_velocity[1] = {};
+  };
+  const auto make = [&](bool batched) {
+    SimulationConfig cfg;
+    cfg.gravity_m_s2 = {0, 0, 0};
+    cfg.time_step_s = 1e-6;
+    Simulation sim(bed_materials(), ContactModel{}, cfg);  // hertz, viscous, mindlin
+    sim.add_wall(make_plane("floor", 0, {0, 0, 0}, {0, 0, 1}));
+    sim.add_particle({}, {}, r, 0);
+    sim.add_particle({}, {}, r, 0);
+    sim.set_batched_pairs(batched);
+    sim.initialize();
+    place(sim);
+    return sim;
+  };
+  for (bool batched : {true, false})
+    for (double away : {3e-5, 0.3}) {
+      INFO((batched ? "batched" : "scalar") << ", away by " << away << " m");
+      const auto step_away_and_back = [&](Simulation& sim) {
+        place(sim);
+        sim.particles().position[0].z += away;
+        sim.particles().position[1].z += 3 * away;
+        sim.step();
+        CHECK(sim.contact_count() == 0);
+        CHECK(norm(sim.walls()[0].force) == 0);
+        place(sim);
+        sim.step();
+      };
+      Simulation loaded = make(batched), fresh = make(batched);
+      loaded.run(20);
+      CHECK(std::fabs(loaded.particles().force[1].x) > 0);  // the pair's spring pulls sphere 1 back
+      step_away_and_back(loaded);
+      step_away_and_back(fresh);
+      const Particles& a = loaded.particles();
+      const Particles& b = fresh.particles();
+      for (std::size_t i : {0, 1}) {
+        INFO("sphere " << i);
+        CHECK(std::fabs(b.force[i].x) > 0);
+        CHECK(a.force[i].x == Approx(b.force[i].x).epsilon(1e-9));
+        CHECK(a.force[i].z == Approx(b.force[i].z).epsilon(1e-9));
+      }
+      CHECK(loaded.walls()[0].force.x == Approx(fresh.walls()[0].force.x).epsilon(1e-9));
+    }
+}
+
 TEST_CASE("Engine: a saved and loaded state continues bit-identically", "[dem]") {
   Simulation straight = small_bed(2);
   straight.run(1200);

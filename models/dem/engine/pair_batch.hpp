@@ -22,7 +22,9 @@ struct PairBatch {
   // (found by the gather, which keeps the pairs in reach); the rest is read by index (PairSources).
   std::int32_t slot[kPairBatchSize], i[kPairBatchSize], j[kPairBatchSize], params[kPairBatchSize];
   double dx[kPairBatchSize], dy[kPairBatchSize], dz[kPairBatchSize], dist2[kPairBatchSize];
-  double sx[kPairBatchSize], sy[kPairBatchSize], sz[kPairBatchSize];  // out: the tangential spring
+  // In and out: the tangential spring (copied in by the gather, a row read where a gather by slot
+  // would be three).
+  double sx[kPairBatchSize], sy[kPairBatchSize], sz[kPairBatchSize];
   // Out: force on i (j gets minus it), torques on i and on j, overlap and smaller radius, whether in
   // contact (the rest of the row is to be ignored when not).
   double fx[kPairBatchSize], fy[kPairBatchSize], fz[kPairBatchSize];
@@ -78,14 +80,12 @@ struct PairParameterColumns {
   }
 };
 
-// What the batch reads by its indices: the spheres' arrays, and the list's springs and R*^(1/3)
-// (JKR) by slot.
+// What the batch reads by its indices: the spheres' arrays, and the list's R*^(1/3) (JKR) by slot.
 struct PairSources {
   const Vec3* velocity;
   const Vec3* spin;
   const double* radius;
   const double* mass;
-  const Vec3* shear;
   const double* cbrt_r_star;
 };
 
@@ -106,7 +106,7 @@ template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw 
                                               src.mass[j], src.velocity[i] - src.velocity[j], src.spin[i],
                                               src.spin[j], arm_i, arm_j);
     if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = src.cbrt_r_star[k];
-    Vec3 shear = src.shear[k], rolling_spring;
+    Vec3 shear{b.sx[e], b.sy[e], b.sz[e]}, rolling_spring;
     ContactResult res{};
     const bool touching =
         compose_contact<N, D, T, R, C, true>(parameters_of(b.params[e]), g, dt, shear, rolling_spring, res);

@@ -70,8 +70,11 @@ struct Simulation::Impl {
   std::vector<double> pair_cbrt_r_star, cbrt_radius;
   std::vector<Vec3> position_at_build;
   bool list_valid = false;
-  // Sphere-wall histories, index i * n_walls + w.
+  // Sphere-wall histories, index i * n_walls + w, and whether each may be non-zero (it was a
+  // candidate last step), so that only those are zeroed when the sphere leaves the wall; emptied
+  // where the histories are resized or reordered (then all are taken as possibly non-zero).
   std::vector<Vec3> wall_shear, wall_rolling;
+  std::vector<std::uint8_t> wall_listed;
   // Per-thread accumulation, reduced in thread order (deterministic for a given thread count).
   // With threads: each thread's block of spheres [begin, end), and its halo [end, top), the
   // spheres past its block its pairs reach (j > i), whose sums it keeps apart (halo_*).
@@ -144,6 +147,7 @@ std::size_t Simulation::add_particle(const Vec3& x, const Vec3& v, double radius
   p.contact_count.push_back(0);
   impl_->wall_shear.resize(p.size() * walls_.size());
   impl_->wall_rolling.resize(p.size() * walls_.size());
+  impl_->wall_listed.clear();
   impl_->list_valid = false;
   return p.size() - 1;
 }
@@ -161,6 +165,7 @@ std::size_t Simulation::add_wall(const Wall& wall, WallMotion motion) {
     }
   impl_->wall_shear = std::move(s);
   impl_->wall_rolling = std::move(r);
+  impl_->wall_listed.clear();
   walls_.push_back(wall);
   wall_motions_.push_back(std::move(motion));
   return walls_.size() - 1;
@@ -286,6 +291,7 @@ void Simulation::remove_particles(const std::function<bool(std::size_t)>& keep) 
       }
   im.wall_shear = std::move(ws);
   im.wall_rolling = std::move(wr);
+  im.wall_listed.clear();
   for (auto& c : im.clumps)
     for (auto& i : c.members) i = static_cast<std::size_t>(new_index[i]);
 }
@@ -578,6 +584,8 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
   double max_overlap = 0;
   std::int64_t contacts = 0;
   constexpr bool kBatched = R != RollingLaw::Epsd;  // batched_laws()
+  if (im.wall_listed.size() != im.wall_shear.size()) im.wall_listed.assign(im.wall_shear.size(), 1);
+  std::uint8_t* __restrict wall_listed = im.wall_listed.data();
 #pragma omp parallel num_threads(threads) reduction(max : max_overlap) reduction(+ : contacts)
   {
     const int t = omp_get_thread_num();
@@ -622,7 +630,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       // while the batch is on i's row, as in the scalar loop.
       PairBatch& b = im.thread_batch[t];
       b.size = 0;
-      const PairSources sources{v, w, rad, mass, shear, pair_cbrt};
+      const PairSources sources{v, w, rad, mass, pair_cbrt};
       const auto flush = [&] {
         im.batch(b, sources, im.pair_columns, dt);
         // Locals, not the captures: the loop keeps them in registers.
@@ -630,38 +638,26 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
         Vec3* __restrict springs_out = shear;
         std::int64_t batch_contacts = 0;
         double batch_max_overlap = max_overlap;
-        std::int32_t row = -1, count_i = 0;
-        Vec3 fi, ti;
-        const auto end_row = [&] {
-          if (row < 0) return;
-          out.force[row] += fi;
-          out.torque[row] += ti;
-          out.count[row] += count_i;
-        };
         for (int e = 0; e < b.size; ++e) {
           springs_out[b.slot[e]] = {b.sx[e], b.sy[e], b.sz[e]};
           if (!b.touching[e]) continue;
           const std::int32_t i = b.i[e], j = b.j[e];
-          if (i != row) {
-            end_row();
-            row = i, fi = {}, ti = {}, count_i = 0;
-          }
           const Vec3 fe{b.fx[e], b.fy[e], b.fz[e]};
-          fi += fe;
-          ti += Vec3{b.tix[e], b.tiy[e], b.tiz[e]};
+          out.force[i] += fe;
+          out.torque[i] += Vec3{b.tix[e], b.tiy[e], b.tiz[e]};
+          ++out.count[i];
           out.add_to_j(j, -fe, Vec3{b.tjx[e], b.tjy[e], b.tjz[e]});
-          ++count_i;
           ++batch_contacts;
           if (b.overlap[e] > batch_max_overlap * b.min_radius[e])  // divides rarely
             batch_max_overlap = b.overlap[e] / b.min_radius[e];
         }
-        end_row();
         contacts += batch_contacts;
         max_overlap = batch_max_overlap;
         b.size = 0;
       };
       // Without branches on the distance (which no predictor guesses): every pair is written at
-      // the batch's end, which moves on only for the pairs in reach; the others' springs are zeroed.
+      // the batch's end, which moves on only for the pairs in reach; every spring is moved into the
+      // batch and zeroed in the list, and the flush writes back those of the pairs in reach.
       const Vec3* __restrict xs = x;
       const double* __restrict radii = rad;
       const std::uint8_t* __restrict phases = phase;
@@ -686,10 +682,9 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
           b.j[e] = j;
           b.params[e] = pair_row + phases[j];
           b.dx[e] = d.x, b.dy[e] = d.y, b.dz[e] = d.z, b.dist2[e] = dist2;
-          const int in_reach = dist2 < reach * reach;
-          const double keep = in_reach;  // the batch writes the springs of the pairs in reach
-          springs[k] = springs[k] * keep;
-          size = e + in_reach;
+          b.sx[e] = springs[k].x, b.sy[e] = springs[k].y, b.sz[e] = springs[k].z;
+          springs[k] = {};
+          size = e + (dist2 < reach * reach);
           if (size == kPairBatchSize) {
             b.size = size;
             flush();
@@ -751,9 +746,11 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
           int count = 0;
           for (int e = 0; e < size; ++e) {
             const std::size_t slot = (begin + e) * nw + iw;
-            const double keep = may[e];
-            im.wall_shear[slot] *= keep;
-            if constexpr (R == RollingLaw::Epsd) im.wall_rolling[slot] *= keep;
+            if (wall_listed[slot] > may[e]) {  // left the wall: rare, so predicted
+              im.wall_shear[slot] = {};
+              if constexpr (R == RollingLaw::Epsd) im.wall_rolling[slot] = {};
+            }
+            wall_listed[slot] = may[e];
             listed[count] = static_cast<std::int32_t>(begin + e);
             count += may[e];
           }
