@@ -130,16 +130,24 @@ template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw 
   }
 }
 
-// The same with the parameters read by index, or, when all pairs share them, held in registers.
+// Runs loop(parameters_of), parameters_of(k) giving row k of the parameters: read by index, or,
+// when all rows are alike, one row held in registers (loop invariants).
+template <typename Loop>
+[[gnu::always_inline]] inline void with_pair_parameters(const PairParameterColumns& params, const Loop& loop) {
+  if (params.uniform) {
+    const PairParameters shared = params.row(0);
+    loop([&](std::int32_t) -> const PairParameters& { return shared; });
+  } else {
+    loop([&](std::int32_t k) { return params.row(k); });
+  }
+}
+
 template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
 [[gnu::always_inline]] inline void pair_batch_forces(PairBatch& b, const PairSources& src,
                                                      const PairParameterColumns& params, double dt) {
-  if (params.uniform) {
-    const PairParameters shared = params.row(0);
-    pair_batch_loop<N, D, T, R, C>(b, src, [&](std::int32_t) -> const PairParameters& { return shared; }, dt);
-  } else {
-    pair_batch_loop<N, D, T, R, C>(b, src, [&](std::int32_t k) { return params.row(k); }, dt);
-  }
+  with_pair_parameters(params, [&](const auto& parameters_of) __attribute__((always_inline)) {
+    pair_batch_loop<N, D, T, R, C>(b, src, parameters_of, dt);
+  });
 }
 
 // Sphere-wall contacts in batches, the same way: the kernel computes each candidate's geometry
@@ -203,12 +211,9 @@ template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw 
 template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
 [[gnu::always_inline]] inline void wall_batch_forces(WallBatch& b, const Vec3* springs,
                                                      const PairParameterColumns& params, double dt) {
-  if (params.uniform) {
-    const PairParameters shared = params.row(0);
-    wall_batch_loop<N, D, T, R, C>(b, springs, [&](std::int32_t) -> const PairParameters& { return shared; }, dt);
-  } else {
-    wall_batch_loop<N, D, T, R, C>(b, springs, [&](std::int32_t k) { return params.row(k); }, dt);
-  }
+  with_pair_parameters(params, [&](const auto& parameters_of) __attribute__((always_inline)) {
+    wall_batch_loop<N, D, T, R, C>(b, springs, parameters_of, dt);
+  });
 }
 
 // The batch function for the model's laws, compiled for AVX-512, AVX2 + FMA and the baseline and
