@@ -39,7 +39,7 @@ TEST_CASE("Plug: B1 at the default solid fraction has the asked counts, no overl
   }
   CHECK(found == spec.counts);
   CHECK(plug.max_overlap_fraction <= spec.overlap_tolerance);
-  CHECK(max_pair_overlap_fraction(plug.particles) == plug.max_overlap_fraction);
+  CHECK(max_overlap_fraction(plug.particles) == plug.max_overlap_fraction);
   CHECK(plug.max_wall_penetration_m <= 1e-12);
   CHECK(plug.solid_fraction == Approx(kDefaultPlugSolidFraction).epsilon(0.02));
 }

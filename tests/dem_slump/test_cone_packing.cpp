@@ -5,7 +5,7 @@
 #include "models/dem/mix/mix_inputs.hpp"
 #include "models/dem/mix/particles.hpp"
 #include "models/dem/slump/cone.hpp"
-#include "models/dem/slump/packing.hpp"
+#include "models/dem/mix/packing.hpp"
 #include "src/core/errors.hpp"
 
 using namespace pumpsim;

@@ -1,18 +1,15 @@
 // Generating the concrete plug: a dense random packing of CAP and MP spheres inside a straight
-// length of pipe, without overlaps beyond a small tolerance, reproducible from a seed.
-//
-// Method (collective rearrangement, in the spirit of Jodrey & Tory 1985 and Bezrukov et al.
-// 2002): centres are drawn uniformly in the pipe at full size, then in each sweep every
-// overlapping pair is pushed apart along its line of centres (Gauss-Seidel, over-relaxed, each
-// partner moving in inverse proportion to its volume) and every sphere is put back inside the
-// pipe, until the largest overlap is below the tolerance. Optionally the radii start smaller
-// (`initial_scale` < 1) and grow in steps of 1 %; measured slower for these plugs, so off by
-// default. Deterministic for a seed (own uniform from mt19937_64, no library distribution).
+// length of pipe, without overlaps beyond a small tolerance, reproducible from a seed: the
+// collective rearrangement of models/dem/mix/packing.hpp in a cylinder, with centres drawn
+// uniformly in the pipe at full size and each sweep over-relaxed (1.8 x the overlap). Optionally
+// the radii start smaller (`initial_scale` < 1) and grow in steps of 1 %; measured slower for these
+// plugs, so off by default.
 #pragma once
 #include <cstdint>
 #include <vector>
 
 #include "models/dem/engine/vec3.hpp"
+#include "models/dem/mix/packing.hpp"
 #include "models/dem/mix/particles.hpp"
 
 namespace pumpsim::dem {
@@ -29,12 +26,7 @@ struct PlugSpec {
   int max_sweeps = 4000;             // total relaxation sweeps before giving up
 };
 
-struct PlugParticle {
-  Vec3 position;  // m, pipe frame
-  double radius_m = 0;
-  int class_index = 0;  // into PlugSpec::classes
-  ParticleKind kind = ParticleKind::CAP;
-};
+using PlugParticle = PackedSphere;  // position in the pipe frame; class_index into PlugSpec::classes
 
 struct Plug {
   std::vector<PlugParticle> particles;
@@ -44,11 +36,9 @@ struct Plug {
   int sweeps = 0;
 };
 
-// Throws InfeasibleError when the packing cannot reach the tolerance within max_sweeps (the
-// solid fraction asked for is too high for this method), naming what was reached.
+// Throws InfeasibleError when a particle does not fit the pipe, or the packing cannot reach the
+// tolerance within max_sweeps (the solid fraction asked for is too high for this method), naming
+// what was reached. (max_overlap_fraction of packing.hpp checks a plug's particles.)
 Plug generate_plug(const PlugSpec& spec);
-
-// Largest overlap / smaller radius over all pairs (cell list; for checks and tests).
-double max_pair_overlap_fraction(const std::vector<PlugParticle>& particles);
 
 }  // namespace pumpsim::dem

@@ -12,7 +12,7 @@
 #include "models/dem/io/checkpoint.hpp"
 #include "models/dem/io/vtk.hpp"
 #include "models/dem/mix/particles.hpp"
-#include "models/dem/slump/packing.hpp"
+#include "models/dem/mix/packing.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
 #include "src/io/output.hpp"

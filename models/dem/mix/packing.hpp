@@ -1,16 +1,18 @@
 // A dense random packing of CAP and MP spheres inside any region that can say whether a sphere is
-// inside and put one back inside: used to fill the slump cone (models/dem/pump/plug.hpp does the
-// same for a straight pipe only, hence this generic version).
+// inside and put one back inside: the pump's plug (a straight pipe, models/dem/pump/plug.hpp) and
+// the slump cone.
 //
-// Method: the collective rearrangement of the plug generator (Jodrey & Tory 1985; Bezrukov et al.
-// 2002): centres drawn uniformly in the region (rejection in its bounding box), radii start at
-// `initial_scale` of full size; each sweep pushes every overlapping pair apart along its line of
-// centres (Gauss-Seidel, each partner moving in inverse proportion to its volume) and puts every
-// sphere back inside; when the largest overlap is below the stage tolerance the radii grow by 1 %
-// and the next stage relaxes again, until full size. Deterministic for a seed.
+// Method: collective rearrangement (Jodrey & Tory 1985; Bezrukov et al. 2002): centres drawn
+// uniformly in the region (by the region's own draw, or by rejection in its bounding box), radii
+// start at `initial_scale` of full size; each sweep pushes every overlapping pair apart along its
+// line of centres (Gauss-Seidel, by `relaxation` times the overlap, each partner moving in inverse
+// proportion to its volume) and puts every sphere back inside; when the largest overlap is below
+// the stage tolerance the radii grow by 1 % and the next stage relaxes again, until full size.
+// Deterministic for a seed (own uniform from mt19937_64, no library distribution).
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "models/dem/engine/vec3.hpp"
@@ -25,6 +27,9 @@ struct PackingRegion {
   std::function<bool(const Vec3& centre, double r)> contains;
   // Moves the centre so that the sphere lies inside (no-op if it does).
   std::function<void(Vec3& centre, double r)> confine;
+  // Optional: a uniform centre for a sphere of full radius r, from uniform01() in [0, 1); without
+  // it, rejection in the bounding box at the first stage's radius.
+  std::function<Vec3(const std::function<double()>& uniform01, double r)> draw;
 };
 
 // The frustum of a cone standing on z = 0 with axis +z: radius `bottom_radius` at z = 0,
@@ -40,6 +45,12 @@ struct PackingSpec {
   double overlap_tolerance = 0.005;  // largest overlap / smaller radius accepted at the end
   double initial_scale = 0.85;       // radii at the first stage, relative to full size
   int max_sweeps = 4000;
+  // A sweep pushes an overlapping pair apart by this times its overlap: 1.01 (slightly past
+  // contact, so that a sweep does not stall); the plug over-relaxes (pump/plug.cpp).
+  double relaxation = 1.01;
+  // The error message when it does not converge: "the <what> did not converge: ...; <remedy>".
+  std::string what = "packing";
+  std::string remedy = "ask for a lower solid fraction";
 };
 
 struct PackedSphere {

@@ -1,4 +1,4 @@
-#include "models/dem/slump/packing.hpp"
+#include "models/dem/mix/packing.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -159,9 +159,15 @@ Packing pack_region(const PackingSpec& spec) {
     const size_t j = static_cast<size_t>(uniform01(rng) * static_cast<double>(i + 1));
     std::swap(ps[i], ps[std::min(j, i)]);
   }
-  // Uniform centres: rejection in the bounding box for the starting (scaled) radius.
+  // Uniform centres: the region's draw, or rejection in the bounding box for the starting (scaled)
+  // radius.
   const Vec3 span = region.upper - region.lower;
+  const std::function<double()> uniform = [&rng] { return uniform01(rng); };
   for (auto& s : ps) {
+    if (region.draw) {
+      s.position = region.draw(uniform, s.radius_m);
+      continue;
+    }
     const double r0 = s.radius_m * spec.initial_scale;
     Vec3 p;
     int tries = 0;
@@ -186,10 +192,9 @@ Packing pack_region(const PackingSpec& spec) {
     do {
       if (++sweeps > spec.max_sweeps)
         throw InfeasibleError(fmt::format(
-            "the packing did not converge: after {} sweeps the radii reached {:.3f} of full size "
-            "with overlaps up to {:.3f} of a radius (solid fraction {:.3f} asked); ask for a lower "
-            "solid fraction",
-            spec.max_sweeps, scale, worst, packing.solid_fraction));
+            "the {} did not converge: after {} sweeps the radii reached {:.3f} of full size with "
+            "overlaps up to {:.3f} of a radius (solid fraction {:.3f} asked); {}",
+            spec.what, spec.max_sweeps, scale, worst, packing.solid_fraction, spec.remedy));
       grid.build(ps);
       worst = 0;
       for (size_t i = 0; i < ps.size(); ++i) {
@@ -203,8 +208,9 @@ Packing pack_region(const PackingSpec& spec) {
           if (overlap <= 0) return;
           worst = std::max(worst, overlap / std::min(a.radius_m, b.radius_m));
           const Vec3 n = dist > 0 ? d * (1.0 / dist) : Vec3{1, 0, 0};
-          const double va = sphere_volume(a.radius_m), vb = sphere_volume(b.radius_m);
-          const double push = 1.01 * overlap;  // slightly past contact, so a sweep does not stall
+          const double va = a.radius_m * a.radius_m * a.radius_m;  // volumes: 4 pi / 3 cancels
+          const double vb = b.radius_m * b.radius_m * b.radius_m;
+          const double push = spec.relaxation * overlap;
           a.position += n * (push * vb / (va + vb));
           b.position -= n * (push * va / (va + vb));
         });
