@@ -626,8 +626,8 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
     std::fill(wt, wt + nw, Vec3{});
     if (kBatched && im.batch != nullptr) {
       // Gather the pairs in reach into the thread's batch, run the laws over it vectorised
-      // (pair_batch.hpp), scatter back in the batch's order; sphere i's sums stay in registers
-      // while the batch is on i's row, as in the scalar loop.
+      // (pair_batch.hpp), scatter back in the batch's order (each pair's force and torques added
+      // to i and to j in place, so the sums' order is fixed for a thread count).
       PairBatch& b = im.thread_batch[t];
       b.size = 0;
       const PairSources sources{v, w, rad, mass, pair_cbrt};
