@@ -348,23 +348,29 @@ TEST_CASE("Engine: a settled bed's weight is carried by the floor (wall force re
   Simulation sim = small_bed(1, 150);
   double weight = 0;
   for (double m : sim.particles().mass) weight += m * 9.81;
-  // Until at rest (far below m g h), at most 1.2 s: a late slip of the pile can take 0.2 s more.
-  sim.run(30000);
-  for (int more = 0; more < 6 && sim.kinetic_energy_J() >= 1e-4 * weight * 0.02; ++more) sim.run(5000);
+  const double at_rest = 1e-4 * weight * 0.02;  // kinetic energy far below m g h
   const auto& floor = sim.walls()[0];
   const auto& tube = sim.walls()[1];
   // The floor and the tube's friction together carry the weight (Janssen); the tube takes a part.
-  // Averaged over 0.04 s: a bed at rest still rings at the contacts' frequencies.
+  // Averaged over 0.04 s: a bed at rest still rings at the contacts' frequencies. Until at rest, at
+  // most 1.2 s; a late slip of the pile (its time depends on round-off: the settle is chaotic) can
+  // take 0.2 s more, and one during the window makes the window measure again.
+  sim.run(30000);
   double carried = 0, on_floor = 0;
   const int window = 2000;
-  for (int s = 0; s < window; ++s) {
-    sim.step();
-    carried -= floor.force.z + tube.force.z;
-    on_floor -= floor.force.z;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    for (int more = 0; more < 6 && sim.kinetic_energy_J() >= at_rest; ++more) sim.run(5000);
+    carried = on_floor = 0;
+    for (int s = 0; s < window; ++s) {
+      sim.step();
+      carried -= floor.force.z + tube.force.z;
+      on_floor -= floor.force.z;
+    }
+    if (sim.kinetic_energy_J() < at_rest) break;
   }
   CHECK(carried / window == Approx(weight).epsilon(0.01));
   CHECK(on_floor / window > 0.5 * weight);
-  CHECK(sim.kinetic_energy_J() < 1e-4 * weight * 0.02);  // at rest: far below m g h
+  CHECK(sim.kinetic_energy_J() < at_rest);
 }
 
 TEST_CASE("Engine: an unstable run stops with a message saying what to change", "[dem]") {
