@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <thread>
 
 #include "models/dem/engine/limits.hpp"
@@ -43,7 +44,11 @@ int cmd_dem_pump(const Args& args) {
        "time step as a fraction of the Rayleigh time step (EDEM's guidance: up to 0.4; ignored with --time-step-s)")
       ("max-overlap-fraction",
        po::value<std::string>()->default_value(fmt::format("{:g}", defaults.max_overlap_fraction)),
-       "stop the run when an overlap passes this fraction of a radius (the engine's guard)");
+       "stop the run when an overlap passes this fraction of a radius (the engine's guard)")
+      ("energy-audit", po::bool_switch(),
+       "audit the horizontal stage's energy (piston work = layer + contact dissipation + kinetic and potential "
+       "energy change; summary.json energy_audit); the contact laws then run unbatched (slower)");
+  add_wall_law_options(options, defaults.setup.layer);
   add_reduction_options(options, defaults.setup.reduction);  // the whole case's G x 0.1
   po::variables_map vm;
   if (!parse_args(args, options, vm, "pumpsim dem pump --mix ID --speed-m-s V --out DIR [options]",
@@ -83,6 +88,8 @@ int cmd_dem_pump(const Args& args) {
   spec.startup_s = quantity(vm, "startup-s", "s", 0, 10);
   spec.rayleigh_safety = quantity(vm, "rayleigh-safety", "", 0.01, dem::kMaxTimeStepRayleighFraction);
   spec.max_overlap_fraction = quantity(vm, "max-overlap-fraction", "", 1e-6, 1);
+  spec.setup.layer = read_wall_law(vm);
+  spec.energy_audit = vm["energy-audit"].as<bool>();
   spec.out_dir = vm["out"].as<std::string>();
   dem::RunControl control(checkpoint_options(vm, "pump", args, spec.out_dir));
   const auto r = dem::run_pump_case(spec, control);
@@ -95,8 +102,25 @@ int cmd_dem_pump(const Args& args) {
   fmt::print("stage mean pressure (MPa): horizontal {:.4f}, bend {:.4f}, vertical {:.4f}\n",
              units::pa_to_mpa(st.pressure_Pa[0]), units::pa_to_mpa(st.pressure_Pa[1]),
              units::pa_to_mpa(st.pressure_Pa[2]));
-  fmt::print("horizontal loss {:.4f} MPa/m; written to {}\n", units::pa_to_mpa(r.horizontal_loss_Pa_per_m),
-             spec.out_dir);
+  fmt::print("horizontal loss {:.4f} MPa/m; break-out peak {:.4f} MPa at {:.3f} s\n",
+             units::pa_to_mpa(r.horizontal_loss_Pa_per_m), units::pa_to_mpa(r.peak_pressure_Pa), r.peak_time_s);
+  if (spec.setup.layer.enabled)
+    fmt::print("wall law: lubricating layer (e {:g} mm{}{}); in the horizontal stage it carries {:.1f} % of the "
+               "pipe's axial force ({:.0f} particles in its band, {:.0f} reaching through)\n",
+               units::m_to_mm(spec.setup.layer.thickness_m),
+               spec.setup.layer.cap_reach_through ? ", CAP reach through" : "",
+               spec.setup.layer.bulk_yield_factor > 0
+                   ? fmt::format(", + {:g} tau0", spec.setup.layer.bulk_yield_factor)
+                   : std::string(),
+               100 * st.layer_share_of_wall_axial_force[0], st.layer_band_particles[0], st.layer_reach_through[0]);
+  else
+    fmt::print("wall law: Coulomb friction\n");
+  if (spec.energy_audit && std::isfinite(r.energy_audit.closure))
+    fmt::print("energy audit, horizontal stage: piston work {:.4g} J = layer {:.4g} + contacts {:.4g} + kinetic {:.4g} "
+               "+ potential {:.4g} J, closure {:+.2f} %\n",
+               r.energy_audit.piston_work_J, r.energy_audit.layer_dissipation_J, r.energy_audit.contact_dissipation_J,
+               r.energy_audit.kinetic_change_J, r.energy_audit.potential_change_J, 100 * r.energy_audit.closure);
+  fmt::print("written to {}\n", spec.out_dir);
   return kExitOk;
 }
 

@@ -41,6 +41,42 @@ dem::DemReduction read_reduction(const po::variables_map& vm) {
   return r;
 }
 
+void add_wall_law_options(po::options_description& options, const dem::PipeLayerSpec& d) {
+  options.add_options()
+      ("wall-law", po::value<std::string>()->default_value(d.enabled ? "layer" : "coulomb")->value_name("LAW"),
+       "the pipe wall's law: 'layer' (the lubricating layer of the mix's tribometer values, tau_w = tau0_LL + "
+       "(mu_LL / e) u, carried by the particles in a band e at the wall) or 'coulomb' (Coulomb friction, the paper's)")
+      ("layer-thickness-mm", po::value<std::string>()->default_value(fmt::format("{:g}", units::m_to_mm(d.thickness_m)))->value_name("MM"),
+       "the layer's thickness e (the same default as the kaplan model; an assumption)")
+      ("layer-patch-mm", po::value<std::string>()->default_value(fmt::format("{:g}", units::m_to_mm(d.patch_m)))->value_name("MM"),
+       "size of the wall patches that share the layer's force (an assumption: about a coarse-aggregate particle)")
+      ("layer-regularisation-m-s",
+       po::value<std::string>()->default_value(fmt::format("{:g}", d.regularisation_speed_m_s))->value_name("M/S"),
+       "slip speed below which the layer's yield term fades to zero (smooth; an assumption)")
+      ("cap-reach-through", po::bool_switch()->default_value(d.cap_reach_through),
+       "coarse aggregate touching the wall keeps Coulomb friction there and takes no share of the layer")
+      ("reach-through-gap-fraction",
+       po::value<std::string>()->default_value(fmt::format("{:g}", d.reach_through_gap_fraction))->value_name("NUM"),
+       "with --cap-reach-through: the gap (as a fraction of e) below which a CAP reaches through the layer")
+      ("bulk-yield-factor", po::value<std::string>()->default_value(fmt::format("{:g}", d.bulk_yield_factor))->value_name("C"),
+       "adds C x the bulk's yield stress tau0 to the layer's yield stress (the closed loop's second effect; 0: off)");
+}
+
+dem::PipeLayerSpec read_wall_law(const po::variables_map& vm) {
+  dem::PipeLayerSpec s;
+  const std::string law = vm["wall-law"].as<std::string>();
+  if (law != "layer" && law != "coulomb")
+    throw UsageError(fmt::format("--wall-law: expected 'layer' or 'coulomb', got '{}'", law));
+  s.enabled = law == "layer";
+  s.thickness_m = units::mm_to_m(quantity(vm, "layer-thickness-mm", "mm", 0.01, 50));
+  s.patch_m = units::mm_to_m(quantity(vm, "layer-patch-mm", "mm", 1, 200));
+  s.regularisation_speed_m_s = quantity(vm, "layer-regularisation-m-s", "m/s", 0, 10);
+  s.cap_reach_through = vm["cap-reach-through"].as<bool>();
+  s.reach_through_gap_fraction = quantity(vm, "reach-through-gap-fraction", "", 0, 1);
+  s.bulk_yield_factor = quantity(vm, "bulk-yield-factor", "", 0, 1000);
+  return s;
+}
+
 Args without_flag(const Args& args, const std::string& name, bool valued) {
   Args out;
   const std::string flag = "--" + name;

@@ -4,6 +4,7 @@
 #pragma once
 #include "models/dem/cases/reduction.hpp"
 #include "models/dem/io/checkpoint.hpp"
+#include "models/dem/pump/pump_setup.hpp"
 #include "src/cli/cli.hpp"
 
 namespace pumpsim::cli {
@@ -15,6 +16,12 @@ void add_reduction_options(po::options_description& options, const dem::DemReduc
 // Reads and checks them (mp diameter 1..50 mm, modulus scale 1e-6..1, threads 1..256, time step
 // 1e-9..1e-2 s when given).
 dem::DemReduction read_reduction(const po::variables_map& vm);
+
+// The pipe wall's law of the pumping case (models/dem/pump/pump_setup.hpp, PipeLayerSpec):
+// --wall-law coulomb|layer, --layer-thickness-mm, --layer-patch-mm, --layer-regularisation-m-s,
+// --cap-reach-through, --reach-through-gap-fraction, --bulk-yield-factor.
+void add_wall_law_options(po::options_description& options, const dem::PipeLayerSpec& defaults);
+dem::PipeLayerSpec read_wall_law(const po::variables_map& vm);
 
 // The run control of `pumpsim dem <subcommand>` writing into out_dir: the checkpoint interval,
 // the stop step, resume or not, and the command words to save (`args` minus --resume and

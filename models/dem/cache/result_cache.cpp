@@ -154,6 +154,15 @@ DemCacheKey dem_cache_key(const PumpCaseSpec& spec) {
       {"piston_ramp_s", spec.piston_ramp_s},
       {"rayleigh_safety", spec.rayleigh_safety},
       {"max_overlap_fraction", spec.max_overlap_fraction},
+      {"wall_law",
+       s.layer.enabled ? json{{"law", "lubricating layer"},
+                              {"thickness_m", s.layer.thickness_m},
+                              {"patch_m", s.layer.patch_m},
+                              {"regularisation_speed_m_s", s.layer.regularisation_speed_m_s},
+                              {"cap_reach_through", s.layer.cap_reach_through},
+                              {"reach_through_gap_fraction", s.layer.reach_through_gap_fraction},
+                              {"bulk_yield_factor", s.layer.bulk_yield_factor}}
+                       : json{{"law", "Coulomb friction"}}},
   };
   key.hash = fnv1a64_hex(key.fields.dump());
   return key;

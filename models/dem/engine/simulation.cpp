@@ -36,6 +36,10 @@ void MaterialSet::set_wall_pair(int phase, int wall_material, const InteractionC
   wall_pair_table.resize(phases.size() * walls.size());
   wall_pair_table[checked_index(phase, wall_material, walls.size(), phases.size(), "phase-wall pair")] = c;
 }
+void MaterialSet::set_wall_layer(int phase, int wall_material, const LubricatingLayerLaw& law) {
+  wall_layer_table.resize(phases.size() * walls.size());
+  wall_layer_table[checked_index(phase, wall_material, walls.size(), phases.size(), "phase-wall layer")] = law;
+}
 const InteractionCoefficients& MaterialSet::pair(int a, int b) const {
   const auto k = checked_index(a, b, phases.size(), phases.size(), "phase pair");
   if (k >= pair_table.size()) throw std::invalid_argument("phase pair coefficients were never set");
@@ -96,6 +100,9 @@ struct Simulation::Impl {
   std::vector<WallBatch> thread_wall_batch;
   PairParameterColumns pair_columns;  // pair_params as columns, for the batch
   bool batched_pairs = true;
+  WallLayer layer;             // the lubricating layer (inactive without one)
+  bool audit = false;          // energy audit: scalar laws, contact power summed
+  double contact_power = 0;    // W, last step (audit only)
   std::vector<PairBatch> thread_batch;
 
   template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
@@ -324,6 +331,14 @@ void Simulation::initialize() {
       im.wall_params[a * im.n_wall_materials + w] =
           mix_pair(mats.phases[a], mats.walls[w], mats.wall_pair_table[a * im.n_wall_materials + w]);
   }
+  if (!mats.wall_layer_table.empty()) {
+    if (mats.wall_layer_table.size() != im.n_phases * im.n_wall_materials)
+      throw std::invalid_argument("lubricating-layer table: call MaterialSet::set_wall_layer after filling phases and walls");
+    // Where the layer is intact it replaces Coulomb friction at the wall (engine/wall_layer.hpp).
+    for (std::size_t k = 0; k < mats.wall_layer_table.size(); ++k)
+      if (mats.wall_layer_table[k].enabled && !mats.wall_layer_table[k].reach_through) im.wall_params[k].friction = 0;
+  }
+  im.layer.build(walls_, mats.wall_layer_table, im.n_phases, im.n_wall_materials, mats.layer_patch_m);
   const auto& p = particles_;
   im.max_radius = 0;
   rayleigh_dt_ = 0;
@@ -341,8 +356,8 @@ void Simulation::initialize() {
   for (const auto& pp : im.wall_params) im.range = std::max(im.range, contact_range(model_.normal, pp, im.max_radius));
   im.skin = config_.skin_fraction * im.max_radius;
   im.kernel = Impl::select_kernel(model_);
-  im.batch = im.batched_pairs ? pair_batch_function(model_) : nullptr;
-  im.wall_batch = im.batched_pairs ? wall_batch_function(model_) : nullptr;
+  im.batch = im.batched_pairs && !im.audit ? pair_batch_function(model_) : nullptr;
+  im.wall_batch = im.batched_pairs && !im.audit ? wall_batch_function(model_) : nullptr;
   im.pair_columns = PairParameterColumns(im.pair_params);
   im.wall_columns = PairParameterColumns(im.wall_params);
   // Energy scale for the blow-up check.
@@ -376,6 +391,7 @@ void Simulation::initialize() {
 void Simulation::set_batched_pairs(bool on) {
   impl_->batched_pairs = on;
   if (impl_->initialized) {
+    on = on && !impl_->audit;
     impl_->batch = on ? pair_batch_function(model_) : nullptr;
     impl_->wall_batch = on ? wall_batch_function(model_) : nullptr;
     impl_->thread_batch.assign(impl_->batch ? config_.threads : 0, PairBatch{});
@@ -586,7 +602,9 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
   constexpr bool kBatched = R != RollingLaw::Epsd;  // batched_laws()
   if (im.wall_listed.size() != im.wall_shear.size()) im.wall_listed.assign(im.wall_shear.size(), 1);
   std::uint8_t* __restrict wall_listed = im.wall_listed.data();
-#pragma omp parallel num_threads(threads) reduction(max : max_overlap) reduction(+ : contacts)
+  const bool audit = im.audit;
+  double contact_power = 0;
+#pragma omp parallel num_threads(threads) reduction(max : max_overlap) reduction(+ : contacts, contact_power)
   {
     const int t = omp_get_thread_num();
     // Each thread a contiguous block of spheres holding an equal share of the list (by list share:
@@ -718,6 +736,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
           ContactResult res;
           if (!compose_contact<N, D, T, R, C>(pp_row[phase[j]], g, dt, shear[k], roll[k], res)) continue;
           fi += res.force;
+          if (audit) contact_power += dot(res.force, g.relative_velocity) + dot(res.rolling_torque, g.relative_angular_velocity);
           const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
           ti += res.rolling_torque - n_x_ft * arm_i;
           sums.add_to_j(j, -res.force, -(res.rolling_torque + n_x_ft * arm_j));
@@ -809,6 +828,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
             ContactResult res;
             if (!compose_contact<N, D, T, R, C>(im.wall_params[static_cast<std::size_t>(params)], g, dt, hs, hr, res))
               continue;
+            if (audit) contact_power += dot(res.force, g.relative_velocity) + dot(res.rolling_torque, g.relative_angular_velocity);
             const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
             add_contact(i, res.force, res.rolling_torque - n_x_ft * arm, res.rolling_torque, wg.contact_point,
                         wg.overlap);
@@ -860,6 +880,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
   }
   im.max_overlap_fraction = max_overlap;
   im.contacts = contacts;
+  im.contact_power = contact_power;
 }
 
 Simulation::Impl::Kernel Simulation::Impl::select_kernel(const ContactModel& m) {
@@ -893,7 +914,29 @@ Simulation::Impl::Kernel Simulation::Impl::select_kernel(const ContactModel& m) 
 }
 
 void Simulation::compute_forces() {
-  impl_->kernel(*this);
+  auto& im = *impl_;
+  if (im.layer.active()) {
+    // The layer's forces join the contacts' before the second half-kick, which the kernel then
+    // leaves to this function (without a layer the kernel kicks in its last loop, as before).
+    const bool kick = im.kick_after_forces;
+    im.kick_after_forces = false;
+    im.kernel(*this);
+    im.kick_after_forces = kick;
+    auto& p = particles_;
+    im.layer.apply(p, walls_, p.force.data(), p.torque.data(), dt_, config_.threads);
+    if (kick) {
+      const double h = 0.5 * dt_;
+      const std::size_t n = p.size();
+#pragma omp parallel for num_threads(config_.threads) schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        if (p.clump[i] >= 0) continue;
+        p.velocity[i] += p.force[i] * (h / p.mass[i]);
+        p.angular_velocity[i] += p.torque[i] * (h / p.inertia[i]);
+      }
+    }
+  } else {
+    im.kernel(*this);
+  }
   // Rigid clumps: total force and torque about the centre of mass.
   for (auto& c : impl_->clumps) {
     c.force = {};
@@ -1048,6 +1091,13 @@ double Simulation::kinetic_energy_J() const {
   return e;
 }
 double Simulation::max_overlap_fraction() const { return impl_->max_overlap_fraction; }
+LayerStepRecord Simulation::layer_record() const { return impl_->layer.last(); }
+std::vector<Vec3> Simulation::layer_force_by_wall() const { return impl_->layer.force_on_particles_by_wall(); }
+void Simulation::set_energy_audit(bool on) {
+  impl_->audit = on;
+  set_batched_pairs(impl_->batched_pairs);
+}
+double Simulation::contact_power_W() const { return impl_->contact_power; }
 std::int64_t Simulation::contact_count() const { return impl_->contacts; }
 std::int64_t Simulation::neighbour_pairs() const {
   return impl_->list_valid ? static_cast<std::int64_t>(impl_->neighbours.size()) : 0;
@@ -1057,10 +1107,11 @@ std::int64_t Simulation::neighbour_pairs() const {
 // Save / load
 
 namespace {
-// Version 2 adds the neighbour-search scales (largest radius seen, skin, reach) and the Rayleigh
+// Version 3 adds the lubricating-layer table and patch size (at the end). Version 2 adds the neighbour-search scales (largest radius seen, skin, reach) and the Rayleigh
 // time step of the run, which initialize() would recompute from the particles left after a
 // removal; version 1 files still load.
-constexpr char kMagic[] = "PUMPSIM-DEM-STATE-2";
+constexpr char kMagic[] = "PUMPSIM-DEM-STATE-3";
+constexpr char kMagicVersion2[] = "PUMPSIM-DEM-STATE-2";
 constexpr char kMagicVersion1[] = "PUMPSIM-DEM-STATE-1";
 
 struct Writer {
@@ -1160,6 +1211,8 @@ void Simulation::save(const std::string& path) const {
     w.pod(c.force); w.pod(c.torque);
   }
   w.pod(im.max_radius); w.pod(im.skin); w.pod(im.range);
+  w.vec(materials_.wall_layer_table);
+  w.pod(materials_.layer_patch_m);
   write_file_atomic(path, w.out);
 }
 
@@ -1171,7 +1224,7 @@ Simulation Simulation::load(const std::string& path) {
   const std::string data = buffer.str();
   Reader r{data, path};
   const std::string magic = r.str();
-  if (magic != kMagic && magic != kMagicVersion1)
+  if (magic != kMagic && magic != kMagicVersion2 && magic != kMagicVersion1)
     throw InputError(path, 0, 0, fmt::format("not a DEM state file (expected header {})", kMagic));
   const auto config = r.pod<SimulationConfig>();
   ContactModel model;
@@ -1218,9 +1271,13 @@ Simulation Simulation::load(const std::string& path) {
     c.torque = r.pod<Vec3>();
     im.clumps.push_back(std::move(c));
   }
-  const bool has_scales = magic == kMagic;
+  const bool has_scales = magic != kMagicVersion1;
   const double max_radius = has_scales ? r.pod<double>() : 0, skin = has_scales ? r.pod<double>() : 0,
                range = has_scales ? r.pod<double>() : 0;
+  if (magic == kMagic) {
+    r.vec(sim.materials_.wall_layer_table);
+    sim.materials_.layer_patch_m = r.pod<double>();
+  }
   if (r.at != data.size()) throw InputError(path, 0, 0, "DEM state file has trailing bytes (corrupt?)");
   if (initialized) {
     // Mix and select the kernel again; keep the saved time step, list and energy scale.

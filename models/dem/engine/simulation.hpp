@@ -18,9 +18,11 @@
 #include <string>
 #include <vector>
 
+#include "models/dem/contact/lubricating_layer.hpp"
 #include "models/dem/contact/mixing.hpp"
 #include "models/dem/contact/registry.hpp"
 #include "models/dem/engine/particles.hpp"
+#include "models/dem/engine/wall_layer.hpp"
 #include "models/dem/engine/walls.hpp"
 
 namespace pumpsim::dem {
@@ -38,6 +40,13 @@ struct MaterialSet {
 
   std::vector<InteractionCoefficients> pair_table;       // phases x phases
   std::vector<InteractionCoefficients> wall_pair_table;  // phases x walls
+
+  // The lubricating layer per (phase, wall material) (contact/lubricating_layer.hpp,
+  // engine/wall_layer.hpp); empty or all off: Coulomb friction at every wall, as without it.
+  // Where a layer is on and its class does not reach through, the wall pair's friction is off.
+  void set_wall_layer(int phase, int wall_material, const LubricatingLayerLaw& law);
+  std::vector<LubricatingLayerLaw> wall_layer_table;  // phases x walls
+  double layer_patch_m = kDefaultLayerPatch_m;        // wall patch size of the layer
 };
 
 struct SimulationConfig {
@@ -126,6 +135,17 @@ class Simulation {
   // Which compiled variant the batched laws run here ("x86-64-v4", "x86-64-v3", "baseline"), or
   // "scalar" when the laws are not batched.
   const char* pair_kernel_variant() const;
+
+  // The lubricating layer's last step (all zero without a layer), and its force on the particles
+  // by wall (empty without a layer).
+  LayerStepRecord layer_record() const;
+  std::vector<Vec3> layer_force_by_wall() const;
+  // Energy audit: while on, the contact laws run in their scalar loops (the same forces to
+  // round-off) and contact_power_W() is the power of every contact force and rolling torque on the
+  // relative motion at its contact, summed over pairs and wall contacts (W, <= 0 when contacts
+  // dissipate; it also holds the rate of change of the elastic energy they store).
+  void set_energy_audit(bool on);
+  double contact_power_W() const;
 
   // Diagnostics.
   double kinetic_energy_J() const;      // translational + rotational

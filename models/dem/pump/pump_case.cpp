@@ -160,6 +160,12 @@ class PumpObserver : public Observer {
   PumpObserver(const PumpCaseSpec& spec, const PipePath& path, std::int64_t interval)
       : spec_(spec), path_(path), interval_(interval) {}
   void on_step(const Simulation& sim) override {
+    // Energies, every step (the powers of the step just made, times its length).
+    const Wall& piston = sim.walls()[kWallPiston];
+    const double dt = sim.time_step_s();
+    energy_.piston_work_J += -dot(piston.force, piston.velocity) * dt;
+    energy_.layer_dissipation_J += sim.layer_record().power_W * dt;
+    energy_.contact_work_J += sim.contact_power_W() * dt;
     if (sim.step_count() % interval_ == 0) sample(sim);
   }
   std::vector<PumpSample> samples;
@@ -168,10 +174,12 @@ class PumpObserver : public Observer {
   void save(StateWriter& w) const {
     w.vec(samples);
     w.pod(stages);
+    w.pod(energy_);
   }
   void load(StateReader& r) {
     r.vec(samples);
     r.into(stages);
+    r.into(energy_);
   }
 
   void sample(const Simulation& sim) {
@@ -186,6 +194,24 @@ class PumpObserver : public Observer {
     s.piston_pressure_Pa = -dot(piston.force, piston.axis) / area;
     s.piston_axial_force_N = -piston.force.x;
     s.pipe_axial_force_N = sim.walls()[kWallHorizontal].force.x;
+    const LayerStepRecord layer = sim.layer_record();
+    const std::vector<Vec3> layer_force = sim.layer_force_by_wall();
+    if (!layer_force.empty()) s.layer_axial_force_N = -layer_force[kWallHorizontal].x;  // the wall's share
+    s.layer_yield_force_N = layer.yield_force_N;
+    s.layer_viscous_force_N = layer.viscous_force_N;
+    s.layer_band_particles = static_cast<long>(layer.band_particles);
+    s.layer_reach_through = static_cast<long>(layer.reach_through);
+    s.layer_wetted_area_m2 = layer.wetted_area_m2;
+    s.piston_work_J = energy_.piston_work_J;
+    s.layer_dissipation_J = energy_.layer_dissipation_J;
+    s.contact_work_J = energy_.contact_work_J;
+    s.kinetic_energy_J = sim.kinetic_energy_J();
+    {
+      const Vec3 g = sim.config().gravity_m_s2;
+      double pe = 0;
+      for (size_t i = 0; i < p.size(); ++i) pe -= p.mass[i] * dot(g, p.position[i]);
+      s.potential_energy_J = pe;
+    }
     std::vector<double> arc(p.size());
     const double radius = 0.5 * path_.diameter_m;
     for (size_t i = 0; i < p.size(); ++i) {
@@ -208,6 +234,13 @@ class PumpObserver : public Observer {
     st.samples[k] += 1;
     for (int c = 0; c < 5; ++c) st.contacts[k][c] += static_cast<double>(s.contacts[c]);
     st.cap_wall_force_share[k] += s.cap_wall_force_share;
+    st.layer_share_of_wall_axial_force[k] +=
+        std::fabs(s.pipe_axial_force_N) > 0 ? s.layer_axial_force_N / s.pipe_axial_force_N : 0.0;
+    st.layer_yield_force_N[k] += s.layer_yield_force_N;
+    st.layer_viscous_force_N[k] += s.layer_viscous_force_N;
+    st.layer_band_particles[k] += static_cast<double>(s.layer_band_particles);
+    st.layer_reach_through[k] += static_cast<double>(s.layer_reach_through);
+    st.layer_wetted_area_m2[k] += s.layer_wetted_area_m2;
     // Axial velocity across the pipe: particles in a straight part, by radial bin.
     std::array<double, 5> sum{}, n{};
     for (size_t i = 0; i < p.size(); ++i) {
@@ -241,7 +274,7 @@ class PumpObserver : public Observer {
         if (!g.candidate || g.overlap <= 0) continue;
         const bool cap = p.phase[i] == kPhaseCap;
         ++s.contacts[cap ? kCapPipe : kMpPipe];
-        const PairParameters& pp = sim.wall_pair_parameters(p.phase[i], 0);
+        const PairParameters& pp = sim.wall_pair_parameters(p.phase[i], sim.walls()[w].material);
         const double a = jkr_contact_radius(pp.effective_youngs_Pa, p.radius[i], pp.surface_energy_J_m2, g.overlap);
         const double f = std::fabs(
             jkr_force_from_contact_radius(pp.effective_youngs_Pa, p.radius[i], pp.surface_energy_J_m2, a));
@@ -252,9 +285,13 @@ class PumpObserver : public Observer {
     s.cap_wall_force_share = all_force > 0 ? cap_force / all_force : 0.0;
   }
 
+  struct Energies {
+    double piston_work_J = 0, layer_dissipation_J = 0, contact_work_J = 0;
+  };
   const PumpCaseSpec& spec_;
   const PipePath& path_;
   std::int64_t interval_;
+  Energies energy_;
 };
 
 // What a failed run leaves and says: the last state and the samples so far (under names that
@@ -298,12 +335,17 @@ std::string report_failure(const PumpCaseSpec& spec, const PipePath& path, const
 std::string pump_samples_csv(const std::vector<PumpSample>& samples) {
   std::string csv =
       "time_s,piston_travel_m,piston_pressure_Pa,piston_axial_force_N,horizontal_pipe_axial_force_N,front_m,tail_m,stage,"
-      "CAP_CAP,CAP_pipe,CAP_MP,MP_pipe,MP_MP,cap_wall_force_share,particles_outside,max_overlap_fraction\n";
+      "CAP_CAP,CAP_pipe,CAP_MP,MP_pipe,MP_MP,cap_wall_force_share,particles_outside,max_overlap_fraction,"
+      "layer_axial_force_N,layer_yield_force_N,layer_viscous_force_N,layer_band_particles,layer_reach_through,"
+      "layer_wetted_area_m2\n";
   for (const auto& s : samples)
-    csv += fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{},{},{},{:.4f},{},{:.4g}\n", s.time_s,
-                       s.piston_travel_m, s.piston_pressure_Pa, s.piston_axial_force_N, s.pipe_axial_force_N,
+    csv += fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{},{},{},{},{:.4f},{},{:.4g},{:.6g},{:.6g},"
+                       "{:.6g},{},{},{:.6g}\n",
+                       s.time_s, s.piston_travel_m, s.piston_pressure_Pa, s.piston_axial_force_N, s.pipe_axial_force_N,
                        s.front_m, s.tail_m, s.stage, s.contacts[0], s.contacts[1], s.contacts[2], s.contacts[3],
-                       s.contacts[4], s.cap_wall_force_share, s.particles_outside, s.max_overlap_fraction);
+                       s.contacts[4], s.cap_wall_force_share, s.particles_outside, s.max_overlap_fraction,
+                       s.layer_axial_force_N, s.layer_yield_force_N, s.layer_viscous_force_N, s.layer_band_particles,
+                       s.layer_reach_through, s.layer_wetted_area_m2);
   return csv;
 }
 
@@ -328,12 +370,26 @@ PumpResult run_pump_case(const PumpCaseSpec& spec, RunControl& control) {
   materials.phases = {with(paper_glass(), g_scale, setup.ept.cap_density_kg_m3),
                       with(mp_glass, g_scale, setup.ept.mp_density_kg_m3)};
   materials.walls = {with(paper_steel(), g_scale, paper_steel().density_kg_m3)};
+  // With the layer the pipe walls are a material of their own (1), so the piston (0) keeps its
+  // Coulomb friction; without it every wall is material 0, as the paper has it.
+  const PipeLayerSpec& layer = spec.setup.layer;
+  const int pipe_material = layer.enabled ? 1 : 0;
+  if (layer.enabled) materials.walls.push_back(materials.walls[0]);
   const auto& c = setup.contacts;
   materials.set_pair(kPhaseCap, kPhaseCap, c[PairType::CapCap]);
   materials.set_pair(kPhaseCap, kPhaseMp, c[PairType::MpCap]);
   materials.set_pair(kPhaseMp, kPhaseMp, c[PairType::MpMp]);
-  materials.set_wall_pair(kPhaseCap, 0, c[PairType::CapWall]);
-  materials.set_wall_pair(kPhaseMp, 0, c[PairType::MpWall]);
+  for (int m = 0; m <= pipe_material; ++m) {
+    materials.set_wall_pair(kPhaseCap, m, c[PairType::CapWall]);
+    materials.set_wall_pair(kPhaseMp, m, c[PairType::MpWall]);
+  }
+  if (layer.enabled) {
+    materials.set_wall_layer(kPhaseCap, 0, LubricatingLayerLaw{});
+    materials.set_wall_layer(kPhaseMp, 0, LubricatingLayerLaw{});
+    materials.set_wall_layer(kPhaseCap, pipe_material, pipe_layer_law(layer, setup.rheology, true));
+    materials.set_wall_layer(kPhaseMp, pipe_material, pipe_layer_law(layer, setup.rheology, false));
+    materials.layer_patch_m = layer.patch_m;
+  }
   ContactModel model;
   model.normal = NormalLaw::Jkr;  // Hertz-Mindlin with JKR cohesion (section 3.1)
   model.rolling = RollingLaw::Cdt;
@@ -344,10 +400,11 @@ PumpResult run_pump_case(const PumpCaseSpec& spec, RunControl& control) {
   config.max_overlap_fraction = spec.max_overlap_fraction;
   Simulation sim(std::move(materials), model, config);
   const double radius = 0.5 * path.diameter_m;
-  sim.add_wall(make_cylinder("horizontal pipe", 0, {0, 0, 0}, {1, 0, 0}, radius, path.horizontal_length_m));
-  sim.add_wall(make_torus("bend", 0, path.bend_centre(), {0, -1, 0}, {0, 0, -1}, path.bend_radius_m, radius,
-                          0.5 * units::pi));
-  sim.add_wall(make_cylinder("vertical pipe", 0, path.vertical_start(), {0, 0, 1}, radius, path.vertical_length_m));
+  sim.add_wall(make_cylinder("horizontal pipe", pipe_material, {0, 0, 0}, {1, 0, 0}, radius, path.horizontal_length_m));
+  sim.add_wall(make_torus("bend", pipe_material, path.bend_centre(), {0, -1, 0}, {0, 0, -1}, path.bend_radius_m,
+                          radius, 0.5 * units::pi));
+  sim.add_wall(make_cylinder("vertical pipe", pipe_material, path.vertical_start(), {0, 0, 1}, radius,
+                             path.vertical_length_m));
   const double s0 = spec.setup.piston_start_m, v = spec.setup.piston_speed_m_s;
   Wall piston = make_disc("piston", 0, path.point(s0), path.tangent(s0), radius);
   const double ramp = spec.piston_ramp_s;
@@ -358,6 +415,7 @@ PumpResult run_pump_case(const PumpCaseSpec& spec, RunControl& control) {
   sim.add_wall(piston, piston_motion);
   for (const auto& p : setup.plug.particles)
     sim.add_particle(p.position, {}, p.radius_m, p.kind == ParticleKind::CAP ? kPhaseCap : kPhaseMp);
+  sim.set_energy_audit(spec.energy_audit);
   sim.initialize();
   check_time_step(sim);
 
@@ -409,7 +467,10 @@ PumpResult run_pump_case(const PumpCaseSpec& spec, RunControl& control) {
   r.particle_steps_per_s = static_cast<double>(r.particles) * static_cast<double>(r.steps) / std::max(r.wall_time_s, 1e-9);
   r.particles_final = sim.particles().size();
   r.samples = std::move(observer.samples);
-  for (const auto& sm : r.samples) r.max_overlap_fraction = std::max(r.max_overlap_fraction, sm.max_overlap_fraction);
+  for (const auto& sm : r.samples) {
+    r.max_overlap_fraction = std::max(r.max_overlap_fraction, sm.max_overlap_fraction);
+    if (sm.piston_pressure_Pa > r.peak_pressure_Pa) r.peak_pressure_Pa = sm.piston_pressure_Pa, r.peak_time_s = sm.time_s;
+  }
   r.stages = observer.stages;
   auto& st = r.stages;
   for (int k = 0; k < 3; ++k) {
@@ -421,6 +482,29 @@ PumpResult run_pump_case(const PumpCaseSpec& spec, RunControl& control) {
     st.pressure_Pa[k] /= st.samples[k];
     for (int c2 = 0; c2 < 5; ++c2) st.contacts[k][c2] /= st.samples[k];
     st.cap_wall_force_share[k] /= st.samples[k];
+    for (auto* a : {&st.layer_share_of_wall_axial_force, &st.layer_yield_force_N, &st.layer_viscous_force_N,
+                    &st.layer_band_particles, &st.layer_reach_through, &st.layer_wetted_area_m2})
+      (*a)[k] /= st.samples[k];
+  }
+  if (spec.energy_audit) {  // over the horizontal stage: its first to its last sample
+    const PumpSample* first = nullptr;
+    const PumpSample* last = nullptr;
+    for (const auto& sm : r.samples)
+      if (sm.stage == 0) {
+        if (first == nullptr) first = &sm;
+        last = &sm;
+      }
+    if (first != nullptr && last != first) {
+      auto& a = r.energy_audit;
+      a.piston_work_J = last->piston_work_J - first->piston_work_J;
+      a.layer_dissipation_J = last->layer_dissipation_J - first->layer_dissipation_J;
+      a.contact_dissipation_J = -(last->contact_work_J - first->contact_work_J);
+      a.kinetic_change_J = last->kinetic_energy_J - first->kinetic_energy_J;
+      a.potential_change_J = last->potential_energy_J - first->potential_energy_J;
+      a.closure = (a.layer_dissipation_J + a.contact_dissipation_J + a.kinetic_change_J + a.potential_change_J) /
+                      a.piston_work_J -
+                  1.0;
+    }
   }
   r.horizontal_loss_Pa_per_m = st.pressure_Pa[0] / spec.setup.plug_length_m;
   for (int c2 = 0; c2 < 5; ++c2)
@@ -487,6 +571,39 @@ std::string pump_summary_json(const PumpCaseSpec& spec, const PumpResult& r) {
     share[names[k]] = r.stages.cap_wall_force_share[k];
     samples[names[k]] = r.stages.samples[k];
   }
+  json layer_stage;
+  for (int k = 0; k < 3; ++k) {
+    if (r.stages.samples[k] <= 0) {
+      layer_stage[names[k]] = nullptr;
+      continue;
+    }
+    layer_stage[names[k]] = {{"share_of_pipe_axial_force", r.stages.layer_share_of_wall_axial_force[k]},
+                             {"yield_force_N", r.stages.layer_yield_force_N[k]},
+                             {"viscous_force_N", r.stages.layer_viscous_force_N[k]},
+                             {"band_particles", r.stages.layer_band_particles[k]},
+                             {"reach_through_particles", r.stages.layer_reach_through[k]},
+                             {"wetted_area_m2", r.stages.layer_wetted_area_m2[k]}};
+  }
+  const PipeLayerSpec& ls = spec.setup.layer;
+  json wall_law = {{"law", ls.enabled ? "lubricating layer" : "Coulomb friction"}};
+  if (ls.enabled)
+    wall_law.update({{"thickness_m", ls.thickness_m},
+                     {"patch_m", ls.patch_m},
+                     {"regularisation_speed_m_s", ls.regularisation_speed_m_s},
+                     {"cap_reach_through", ls.cap_reach_through},
+                     {"reach_through_gap_fraction", ls.reach_through_gap_fraction},
+                     {"bulk_yield_factor", ls.bulk_yield_factor},
+                     {"by_stage", layer_stage}});
+  const auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  const auto& ea = r.energy_audit;
+  json audit = spec.energy_audit ? json{{"stage", "horizontal"},
+                                        {"piston_work_J", num(ea.piston_work_J)},
+                                        {"layer_dissipation_J", num(ea.layer_dissipation_J)},
+                                        {"contact_dissipation_J", num(ea.contact_dissipation_J)},
+                                        {"kinetic_energy_change_J", num(ea.kinetic_change_J)},
+                                        {"potential_energy_change_J", num(ea.potential_change_J)},
+                                        {"closure", num(ea.closure)}}
+                                 : json(nullptr);
   json rise;
   for (int p = 0; p < 5; ++p)
     rise[contact_pair_name(p)] = std::isfinite(r.bend_rise_percent[p]) ? json(r.bend_rise_percent[p]) : json(nullptr);
@@ -505,6 +622,9 @@ std::string pump_summary_json(const PumpCaseSpec& spec, const PumpResult& r) {
       {"velocity_profile_axial_over_piston_speed",
        {{"radial_bins_r_over_R", {0.1, 0.3, 0.5, 0.7, 0.9}}, {"by_stage", profile}}},
       {"wall_normal_force_share_CAP", share},
+      {"wall_law", wall_law},
+      {"peak_pressure", {{"pressure_MPa", units::pa_to_mpa(r.peak_pressure_Pa)}, {"time_s", r.peak_time_s}}},
+      {"energy_audit", audit},
       {"particles", r.particles},
       {"particles_final", r.particles_final},
       {"steps", r.steps},

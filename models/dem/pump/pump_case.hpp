@@ -12,6 +12,7 @@
 // once the tail has left it.
 #pragma once
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -56,6 +57,10 @@ struct PumpCaseSpec {
   double rayleigh_safety = 0.2;
   // The engine's overlap guard: stop when an overlap passes this fraction of a radius.
   double max_overlap_fraction = 0.2;
+  // Energy audit (piston work against the layer's and the contacts' dissipation and the change
+  // of kinetic and potential energy, summary.json "energy_audit"): the contact laws then run in
+  // their scalar loops (the same forces to round-off, slower).
+  bool energy_audit = false;
 };
 PumpCaseSpec default_pump_case();  // B1, 0.53 m/s, piston 1.865 m along (front 0.4 m before the bend)
 
@@ -69,6 +74,12 @@ struct StageMeans {
                                                             // part (NaN: none in the stage)
   std::array<std::array<double, 5>, 3> velocity_profile_particles{};  // particle samples behind it
   std::array<double, 3> cap_wall_force_share{};  // of the wall normal force on CAP
+  // The lubricating layer (zero without one), by stage: its share of the pipe walls' axial force
+  // (horizontal pipe; the rest is Coulomb friction of the contacts), its yield and viscous parts
+  // (N), the particles in its band, those reaching through it, the wetted wall area (m^2).
+  std::array<double, 3> layer_share_of_wall_axial_force{};
+  std::array<double, 3> layer_yield_force_N{}, layer_viscous_force_N{};
+  std::array<double, 3> layer_band_particles{}, layer_reach_through{}, layer_wetted_area_m2{};
 };
 
 // Contact numbers by pair type, in the paper's naming (Figures 20-22).
@@ -86,6 +97,17 @@ struct PumpSample {
   long particles_outside = 0;           // centres beyond the pipe wall (should stay 0)
   double cap_wall_force_share = 0;
   double max_overlap_fraction = 0;      // the engine's largest overlap / radius, last step
+  // The lubricating layer (zero without one): its axial force on the horizontal pipe (N), its
+  // yield and viscous parts over all pipe walls (N), particles in its band and reaching through,
+  // wetted area (m^2).
+  double layer_axial_force_N = 0, layer_yield_force_N = 0, layer_viscous_force_N = 0;
+  long layer_band_particles = 0, layer_reach_through = 0;
+  double layer_wetted_area_m2 = 0;
+  // Energies since t = 0 (J): the piston's work on the particles, the layer's dissipation, the
+  // work of the contact forces on the relative motion at the contacts (energy audit only, else
+  // 0), the particles' kinetic and potential energy now.
+  double piston_work_J = 0, layer_dissipation_J = 0, contact_work_J = 0, kinetic_energy_J = 0,
+         potential_energy_J = 0;
 };
 
 struct PumpResult {
@@ -100,6 +122,14 @@ struct PumpResult {
   double max_overlap_fraction = 0;  // largest over the samples
   double front_at_bend_s = 0, tail_leaves_bend_s = 0;
   std::string reduction;
+  double peak_pressure_Pa = 0, peak_time_s = 0;  // the largest piston pressure sampled (the break-out)
+  // The energy audit over the horizontal stage (its first to its last sample; with
+  // PumpCaseSpec::energy_audit): W_piston = D_layer + D_contacts + dKE + dPE, the closure is the
+  // right side over the left minus 1. NaN without an audit or a horizontal stage.
+  struct EnergyAudit {
+    double piston_work_J = NAN, layer_dissipation_J = NAN, contact_dissipation_J = NAN, kinetic_change_J = NAN,
+           potential_change_J = NAN, closure = NAN;
+  } energy_audit;
 };
 
 // Runs the case (progress on stderr) and, with out_dir, writes pressure.csv (with the contact

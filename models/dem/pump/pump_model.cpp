@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "models/dem/mix/contact_parameters.hpp"
+#include "models/dem/engine/limits.hpp"
 #include "models/dem/engine/simulation.hpp"
 #include "models/dem/pump/pipe_path.hpp"
 #include "src/core/errors.hpp"
@@ -42,7 +43,8 @@ std::unique_ptr<DemPressureModel> DemPressureModel::make_with_cache(const ModelO
                                                          std::shared_ptr<const DemResultCache> cache) {
   require_known_options(kModel, options,
                         {"mp_diameter_m", "shear_modulus_scale", "seed", "threads", "end_time_s", "startup_s",
-                         "plug_length_m", "cached_only"});
+                         "plug_length_m", "cached_only", "wall_layer", "layer_thickness_m", "layer_patch_m",
+                         "cap_reach_through", "bulk_yield_factor", "rayleigh_safety"});
   PumpCaseSpec base = default_pump_case();
   DemReduction& r = base.setup.reduction;
   r.shear_modulus_scale = kHorizontalStageShearModulusScale;  // the model runs the horizontal stage only
@@ -56,6 +58,13 @@ std::unique_ptr<DemPressureModel> DemPressureModel::make_with_cache(const ModelO
   // A shorter plug keeps its front where the default plug's front is (before the bend).
   base.setup.piston_start_m = std::max(0.0, base.setup.piston_start_m + base.setup.plug_length_m - plug);
   base.setup.plug_length_m = plug;
+  PipeLayerSpec& layer = base.setup.layer;
+  layer.enabled = checked(options, "wall_layer", layer.enabled ? 1 : 0, 0, 1, true) > 0;
+  layer.thickness_m = checked(options, "layer_thickness_m", layer.thickness_m, 1e-5, 0.05);
+  layer.patch_m = checked(options, "layer_patch_m", layer.patch_m, 1e-3, 0.2);
+  layer.cap_reach_through = checked(options, "cap_reach_through", layer.cap_reach_through ? 1 : 0, 0, 1, true) > 0;
+  layer.bulk_yield_factor = checked(options, "bulk_yield_factor", layer.bulk_yield_factor, 0, 1000);
+  base.rayleigh_safety = checked(options, "rayleigh_safety", base.rayleigh_safety, 0.01, kMaxTimeStepRayleighFraction);
   std::optional<double> end;
   if (options.count("end_time_s")) end = checked(options, "end_time_s", 0, 1e-6, 100);
   base.vtk_snapshots = 0;

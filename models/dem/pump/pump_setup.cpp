@@ -1,5 +1,7 @@
 #include "models/dem/pump/pump_setup.hpp"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "models/dem/engine/limits.hpp"
@@ -9,6 +11,26 @@
 #include "src/io/tables.hpp"
 
 namespace pumpsim::dem {
+
+LubricatingLayerLaw pipe_layer_law(const PipeLayerSpec& spec, const Rheology& rheology, bool coarse_aggregate) {
+  if (!(spec.thickness_m > 0) || !(spec.patch_m > 0) || !(spec.regularisation_speed_m_s >= 0) ||
+      !(spec.bulk_yield_factor >= 0) || !(spec.reach_through_gap_fraction >= 0) || !std::isfinite(spec.bulk_yield_factor))
+    throw UsageError(fmt::format("the lubricating layer needs a thickness and a patch size > 0 m and a regularisation "
+                                 "speed, a bulk-yield factor and a reach-through fraction >= 0 (got e = {:g} m, "
+                                 "patch {:g} m, u_eps {:g} m/s, c = {:g}, fraction {:g})",
+                                 spec.thickness_m, spec.patch_m, spec.regularisation_speed_m_s, spec.bulk_yield_factor,
+                                 spec.reach_through_gap_fraction));
+  if (!(rheology.tau0_ll_Pa >= 0) || !(rheology.mu_ll_Pas > 0))
+    throw UsageError(fmt::format("the lubricating layer needs the mix's tribometer values (tau0_ll_Pa >= 0, mu_ll_Pas "
+                                 "> 0; got {:g} Pa, {:g} Pa.s)",
+                                 rheology.tau0_ll_Pa, rheology.mu_ll_Pas));
+  LubricatingLayerLaw law =
+      kaplan_layer(rheology.tau0_ll_Pa + spec.bulk_yield_factor * rheology.tau0_Pa, rheology.mu_ll_Pas, spec.thickness_m);
+  law.regularisation_speed_m_s = spec.regularisation_speed_m_s;
+  law.reach_through = coarse_aggregate && spec.cap_reach_through;
+  law.reach_through_gap_fraction = spec.reach_through_gap_fraction;
+  return law;
+}
 
 PumpSetup make_pump_setup(const PumpSetupSpec& spec) {
   PumpSetup s;
@@ -20,6 +42,8 @@ PumpSetup make_pump_setup(const PumpSetupSpec& spec) {
         "the plug ({:.3f} m from a piston at {:.3f} m) must lie in the {:.2f} m horizontal pipe",
         spec.plug_length_m, spec.piston_start_m, s.path.horizontal_length_m));
   const MixInputs in = load_mix_inputs(spec.mix_id);
+  s.rheology = in.mix.rheology;
+  if (spec.layer.enabled) (void)pipe_layer_law(spec.layer, s.rheology, false);  // refuses bad values up front
   s.ept = excess_paste_of(in, spec.zeta);
   s.classes = particle_classes(s.ept, spec.reduction.mp_diameter_m);
   const double radius = 0.5 * s.path.diameter_m;

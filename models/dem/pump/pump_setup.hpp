@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "models/dem/cases/reduction.hpp"
+#include "models/dem/contact/lubricating_layer.hpp"
+#include "src/core/mix.hpp"
 #include "models/dem/mix/contact_parameters.hpp"
 #include "models/dem/mix/excess_paste.hpp"
 #include "models/dem/mix/particles.hpp"
@@ -14,6 +16,27 @@
 #include "models/dem/pump/plug.hpp"
 
 namespace pumpsim::dem {
+
+// The pipe wall's law (models/dem/engine/wall_layer.hpp; docs/dem-pump.md): off, Coulomb
+// friction at the wall (the paper's); on, the lubricating layer of the mix's tribometer values
+// (data/mixes.csv tau0_ll_Pa, mu_ll_Pas) in a band of thickness e replaces it, the normal
+// repulsion and adhesion kept. The piston keeps Coulomb friction either way.
+struct PipeLayerSpec {
+  bool enabled = false;
+  double thickness_m = kDefaultLayerThickness_m;  // e, the same 3 mm as `kaplan` (an assumption there)
+  double patch_m = kDefaultLayerPatch_m;          // wall patch (an assumption: lubricating_layer.hpp)
+  double regularisation_speed_m_s = kDefaultLayerRegularisationSpeed_m_s;
+  // Coarse aggregate reaching through the layer keeps Coulomb friction where it touches the wall
+  // (gap below reach_through_gap_fraction x e); off: the layer replaces it for both classes.
+  bool cap_reach_through = false;
+  double reach_through_gap_fraction = 0;
+  // The closed loop's second effect on the DEM (docs/dem-pump.md): a wall stress c x tau0 of the
+  // bulk added to the layer's yield stress (the `yield_wall_stress` effect of `pumpsim diagnose`);
+  // 0: off. c is fitted once to the pumping test, never per row or mix.
+  double bulk_yield_factor = 0;
+};
+// The layer law of one particle class for a mix's rheology (eta = mu_LL / e; c tau0 added).
+LubricatingLayerLaw pipe_layer_law(const PipeLayerSpec& spec, const Rheology& rheology, bool coarse_aggregate);
 
 struct PumpSetupSpec {
   std::string mix_id = "B1";
@@ -26,6 +49,7 @@ struct PumpSetupSpec {
   // Factor on the MP-wall and CAP-wall surface energies of data/contact_parameters.csv (1: the
   // table's; 0: no adhesion at the wall), for the sensitivity to wall adhesion (README dem-pump).
   double wall_surface_energy_scale = 1.0;
+  PipeLayerSpec layer;  // the pipe wall's law (above)
 };
 
 struct PumpSetup {
@@ -35,6 +59,7 @@ struct PumpSetup {
   std::vector<ParticleClass> classes;
   Plug plug;  // positions in the pipe frame (x along the horizontal pipe, piston face at x = start)
   MixContactParameters contacts;
+  Rheology rheology;  // the mix's (Table 6): the layer's constants
   // Time the plug's front reaches the bend and the tail leaves it, from the geometry (the
   // paper's 4.27 s and 7.08 s for the full case at 0.53 m/s).
   double front_at_bend_s = 0, tail_leaves_bend_s = 0;

@@ -1,0 +1,186 @@
+// The lubricating-layer wall law (contact/lubricating_layer.hpp, engine/wall_layer.hpp) against
+// closed forms: Kaplan's interface law, the patches' areas, a sphere sliding along a pipe wall
+// (it carries its ring's area times tau_w(u)), the ring's hand-off between patches, a sphere that
+// rolls without slipping (no force), the wall's reaction, and the Coulomb control (a layer that is
+// off changes nothing).
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "models/dem/engine/simulation.hpp"
+#include "src/core/units.hpp"
+
+using namespace pumpsim::dem;
+using pumpsim::units::pi;
+
+namespace {
+constexpr double kPipeRadius = 0.05, kPipeLength = 0.064, kPatch = 0.016;
+// A heavy sphere (its velocity does not change over a step), no gravity, a short pipe of 4 rings.
+struct OneSphere {
+  Simulation sim;
+  LubricatingLayerLaw law;
+  explicit OneSphere(const LubricatingLayerLaw& l, bool layer = true) : sim(make(l, layer)), law(l) {}
+  static Simulation make(const LubricatingLayerLaw& l, bool layer) {
+    MaterialSet m;
+    m.phases = {{"heavy glass", 1e9, 1e8, 0.25}};
+    m.walls = {{"steel", 7800, 2e9, 0.3}};
+    m.set_pair(0, 0, {0.5, 0.3, 0.0, 0.0, 0.0});
+    m.set_wall_pair(0, 0, {0.5, 0.3, 0.0, 0.0, 0.0});
+    if (layer) m.set_wall_layer(0, 0, l);
+    m.layer_patch_m = kPatch;
+    SimulationConfig c;
+    c.gravity_m_s2 = {0, 0, 0};
+    c.time_step_s = 1e-6;
+    Simulation s(std::move(m), ContactModel{}, c);
+    s.add_wall(make_cylinder("pipe", 0, {0, 0, 0}, {1, 0, 0}, kPipeRadius, kPipeLength));
+    return s;
+  }
+};
+LubricatingLayerLaw b1_layer() { return kaplan_layer(12.2, 2.2, 0.003); }  // B1's tribometer values, e = 3 mm
+}  // namespace
+
+TEST_CASE("Layer law: Kaplan's interface law tau0_LL + (mu_LL / e) u, regularised at rest", "[dem][layer]") {
+  const LubricatingLayerLaw law = b1_layer();
+  CHECK(law.viscous_constant_Pa_s_m == Approx(2.2 / 0.003));
+  // At the test's 0.5305 m/s (15 m3/h in 100 mm): 12.2 + 733.3 x 0.5305 = 401.2 Pa (NOTES.md).
+  const double u = 15.0 / 3600 / (pi * 0.05 * 0.05);
+  CHECK(layer_wall_stress_Pa(law, u) == Approx(12.2 * u / std::sqrt(u * u + 1e-4) + 2.2 / 0.003 * u).epsilon(1e-14));
+  CHECK(layer_wall_stress_Pa(law, u) == Approx(401.2).epsilon(1e-3));
+  CHECK(layer_wall_stress_Pa(law, 0.0) == 0.0);
+  CHECK(layer_yield_stress_Pa(law, 0.01) == Approx(12.2 / std::sqrt(2.0)));  // at u = u_eps
+  CHECK(layer_yield_stress_Pa(law, 10.0) == Approx(12.2).epsilon(1e-5));
+}
+
+TEST_CASE("Layer patches: the areas sum to the wall's, the torus's extrados larger", "[dem][layer]") {
+  std::vector<Wall> walls = {make_cylinder("pipe", 0, {0, 0, 0}, {1, 0, 0}, 0.05, 1.0),
+                             make_torus("bend", 0, {0, 0, 1}, {0, -1, 0}, {0, 0, -1}, 0.35, 0.05, 0.5 * pi)};
+  std::vector<LubricatingLayerLaw> table = {b1_layer()};
+  WallLayer layer;
+  layer.build(walls, table, 1, 1, kPatch);
+  REQUIRE(layer.active());
+  double cylinder = 0, torus = 0;
+  const int around_c = layer.patches_per_ring(0), around_t = layer.patches_per_ring(1);
+  CHECK(around_c == static_cast<int>(std::lround(2 * pi * 0.05 / kPatch)));
+  const int rings_c = static_cast<int>(std::ceil(1.0 / kPatch - 1e-9));
+  const int rings_t = static_cast<int>(std::lround(0.35 * 0.5 * pi / kPatch));
+  for (int k = 0; k < rings_c * around_c; ++k) cylinder += layer.patch_area_m2(0, k);
+  const int first_t = rings_c * around_c;
+  for (int k = first_t; k < first_t + rings_t * around_t; ++k) torus += layer.patch_area_m2(1, k);
+  CHECK(cylinder == Approx(2 * pi * 0.05 * 1.0).epsilon(1e-12));
+  CHECK(torus == Approx(0.5 * pi * 2 * pi * 0.05 * 0.35).epsilon(1e-12));  // sweep x 2 pi r R_b (Pappus)
+  // A point at the extrados (psi = 0) and at the intrados (psi = pi) of the bend's first ring.
+  const Vec3 c = walls[1].origin, start = walls[1].reference;  // the ring at phi = 0 points to -z
+  const Vec3 outer = c + start * (0.35 + 0.049), inner = c + start * (0.35 - 0.049);
+  const int k_out = layer.patch_of(walls, 1, outer), k_in = layer.patch_of(walls, 1, inner);
+  CHECK(layer.patch_area_m2(1, k_out) > layer.patch_area_m2(1, k_in));
+  CHECK(layer.patch_area_m2(1, k_out) / layer.patch_area_m2(1, k_in) ==
+        Approx((0.35 + 0.05 * std::cos(pi / around_t)) / (0.35 - 0.05 * std::cos(pi / around_t))).epsilon(0.01));
+}
+
+TEST_CASE("Layer: a sphere sliding along a pipe wall feels its ring's area times tau_w(u)", "[dem][layer]") {
+  const LubricatingLayerLaw law = b1_layer();
+  OneSphere one(law);
+  Simulation& sim = one.sim;
+  const double r = 0.004, gap = 0.001, u = 0.53;
+  // Near the bottom of the wall, in the second ring, sliding along the axis.
+  sim.add_particle({0.024, 0, -(kPipeRadius - r - gap)}, {u, 0, 0}, r, 0);
+  sim.initialize();
+  sim.step();
+  const Vec3 f = sim.particles().force[0];
+  const double ring_area = 2 * pi * kPipeRadius * kPatch;  // one particle: its patch takes the ring's area
+  const double expected = ring_area * layer_wall_stress_Pa(law, u);
+  CHECK(-f.x == Approx(expected).epsilon(0.01));
+  CHECK(-f.x == Approx(expected).epsilon(1e-6));  // the closed form, to round-off
+  CHECK(std::fabs(f.y) < 1e-9 * expected);
+  CHECK(std::fabs(f.z) < 1e-9 * expected);
+  // The force acts at the sphere's point nearest the wall: a torque r n x f about the centre.
+  const Vec3 t = sim.particles().torque[0];
+  CHECK(t.y == Approx(r * expected).epsilon(1e-6));  // (0, 0, -r) x (-F, 0, 0) = (0, F r, 0)
+  // The wall receives the opposite.
+  CHECK(sim.walls()[0].force.x == Approx(expected).epsilon(1e-6));
+  const LayerStepRecord rec = sim.layer_record();
+  CHECK(rec.band_particles == 1);
+  CHECK(rec.occupied_rings == 1);
+  CHECK(rec.wetted_area_m2 == Approx(ring_area).epsilon(1e-12));
+  CHECK(rec.power_W == Approx(expected * u).epsilon(1e-6));
+  CHECK(rec.yield_force_N + rec.viscous_force_N == Approx(expected).epsilon(1e-6));
+}
+
+TEST_CASE("Layer: outside the band, nothing; rolling without slip, nothing", "[dem][layer]") {
+  const LubricatingLayerLaw law = b1_layer();
+  const double r = 0.004, u = 0.53;
+  {
+    OneSphere one(law);
+    one.sim.add_particle({0.024, 0, -(kPipeRadius - r - 1.5 * law.thickness_m)}, {u, 0, 0}, r, 0);
+    one.sim.initialize();
+    one.sim.step();
+    CHECK(norm(one.sim.particles().force[0]) == 0.0);
+  }
+  {
+    // The point nearest the wall (the bottom) at rest: v + omega x (-r n) = 0 with n = +z (wall to centre).
+    OneSphere one(law);
+    const double gap = 0.001;
+    one.sim.add_particle({0.024, 0, -(kPipeRadius - r - gap)}, {u, 0, 0}, r, 0);
+    one.sim.particles().angular_velocity[0] = {0, u / r, 0};  // omega x (0, 0, -r) = (-u, 0, 0)
+    one.sim.initialize();
+    one.sim.step();
+    CHECK(norm(one.sim.particles().force[0]) < 1e-9);
+  }
+}
+
+TEST_CASE("Layer: a ring's area is shared by its occupied patches, an empty ring carries nothing", "[dem][layer]") {
+  const LubricatingLayerLaw law = b1_layer();
+  OneSphere one(law);
+  Simulation& sim = one.sim;
+  const double r = 0.004, gap = 0.001, u = 0.53, d = kPipeRadius - r - gap;
+  sim.add_particle({0.024, 0, -d}, {u, 0, 0}, r, 0);      // bottom of ring 1
+  sim.add_particle({0.024, 0, d}, {u, 0, 0}, r, 0);       // top of ring 1 (another patch)
+  sim.add_particle({0.024, 0, -d + 2.5 * r}, {u, 0, 0}, r, 0);  // far from the wall: no share
+  sim.initialize();
+  sim.step();
+  const auto& f = sim.particles().force;
+  const double ring = 2 * pi * kPipeRadius * kPatch * layer_wall_stress_Pa(law, u);
+  CHECK(-(f[0].x + f[1].x) == Approx(ring).epsilon(1e-6));
+  CHECK(f[0].x == Approx(f[1].x).epsilon(1e-9));
+  CHECK(norm(f[2]) == 0.0);
+  const LayerStepRecord rec = sim.layer_record();
+  CHECK(rec.occupied_patches == 2);
+  CHECK(rec.occupied_rings == 1);  // rings 0, 2 and 3 hold no particle: no force there
+}
+
+TEST_CASE("Layer: where it is on, the wall's Coulomb friction is off; off, nothing changes", "[dem][layer]") {
+  LubricatingLayerLaw law = b1_layer();
+  {
+    OneSphere one(law);
+    one.sim.add_particle({0.024, 0, -(kPipeRadius - 0.0039)}, {}, 0.004, 0);
+    one.sim.initialize();
+    CHECK(one.sim.wall_pair_parameters(0, 0).friction == 0.0);
+  }
+  {
+    law.reach_through = true;  // aggregate reaching through keeps its friction
+    OneSphere one(law);
+    one.sim.add_particle({0.024, 0, -(kPipeRadius - 0.0039)}, {}, 0.004, 0);
+    one.sim.initialize();
+    CHECK(one.sim.wall_pair_parameters(0, 0).friction == Approx(0.3));
+    one.sim.particles().velocity[0] = {0.53, 0, 0};
+    one.sim.step();
+    CHECK(one.sim.layer_record().reach_through == 1);
+    CHECK(one.sim.layer_record().band_particles == 0);
+  }
+  // The control: a table whose entries are off gives the run without a table, bit for bit.
+  const auto run = [](bool table) {
+    OneSphere one(LubricatingLayerLaw{}, table);
+    const double d = kPipeRadius - 0.0038;  // touching the wall
+    for (int k = 0; k < 6; ++k)
+      one.sim.add_particle({0.01 + 0.009 * k, d * std::sin(0.05 * k), -d * std::cos(0.05 * k)}, {0.3, 0.01 * k, -0.05},
+                           0.004, 0);
+    one.sim.initialize();
+    one.sim.run(200);
+    return one.sim.particles().position;
+  };
+  const auto a = run(false), b = run(true);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    CHECK(a[i].x == b[i].x);
+    CHECK(a[i].y == b[i].y);
+    CHECK(a[i].z == b[i].z);
+  }
+}
