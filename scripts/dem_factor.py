@@ -3,7 +3,7 @@
 it ranks the rows: reads DEM results (default: the bundled data/dem/pump_results/*.json) and the
 measured rows (data/pumping_test.csv); prints per row the DEM / measured ratio, Pearson's r, and
 the MAPE of the DEM divided by one factor fitted on all rows (in fit) and on the other mixes only
-(leave one mix out, the honest figure). README section dem-model.
+(leave one mix out, the honest figure). docs/dem-model.md.
 
 usage: scripts/dem_factor.py [RESULTS_DIR]
 """

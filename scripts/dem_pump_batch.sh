@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The nine-mix DEM batch (issue 5; README section dem-model): the `dem` model beside kaplan, jgj and
+# The nine-mix DEM batch (docs/dem-model.md): the `dem` model beside kaplan, jgj and
 # the paper's Table 7 rows, over the 18 measured rows (nine mixes x 15 and 20 m3/h, i.e. piston
 # speeds 0.531 and 0.707 m/s in the 100 mm pipe):
 #
@@ -12,7 +12,7 @@
 # report is written only when all 18 rows have a result. `pumpsim dem cache --list` shows what is
 # cached.
 #
-# Cost: one row is several CPU-minutes or more (README section dem-model has the measured figure).
+# Cost: one row is several CPU-minutes or more (docs/dem-model.md has the measured figure).
 # Rows run OMP_NUM_THREADS at a time (default 2, on a 2-core machine: at most 2 rows at once, each
 # on one engine thread), under `nice -n 5`.
 #
@@ -53,7 +53,7 @@ if [[ $status == 0 && $bundle == 1 ]]; then
   if [[ $status == 0 ]]; then
     commit="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
     if ! git diff --quiet HEAD -- models src 2>/dev/null; then commit="$commit with uncommitted changes in models/ or src/"; fi
-    printf 'Computed by pumpsim (not paper data): scripts/dem_pump_batch.sh --bundle, %s UTC, build of commit %s.\nOne file per row of data/pumping_test.csv: the pump summary of the dem model at its defaults and the cache key in clear (README section dem-model).\n' \
+    printf 'Computed by pumpsim (not paper data): scripts/dem_pump_batch.sh --bundle, %s UTC, build of commit %s.\nOne file per row of data/pumping_test.csv: the pump summary of the dem model at its defaults and the cache key in clear (docs/dem-model.md).\n' \
       "$(date -u '+%Y-%m-%d %H:%M')" "$commit" > data/dem/pump_results/PROVENANCE.txt
   fi
 fi

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds pumpsim's libFuzzer targets (clang, -fsanitize=fuzzer,address,undefined) and runs each for a
-# set time, seeded from data/. Not part of the test suite (see README, section reliability).
+# set time, seeded from data/. Not part of the test suite (see docs/reliability.md).
 #
 #   scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]      default: 300 s each, all targets
 #   targets: measurements mixes circuit number

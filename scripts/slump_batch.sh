@@ -2,7 +2,7 @@
 # The slump test in the DEM for the nine mixes of Hao et al. (2021), one after the other, and the
 # comparison with the measured slump and slump-flow (Table 5) and the paper's DEM (Table 8):
 #   out/slump/<mix>/summary.json, history.csv, profile.svg/png, vtk/   per mix
-#   out/slump/slump_table.csv (schema: README section dem-slump), slump_table.md
+#   out/slump/slump_table.csv (schema: docs/dem-slump.md), slump_table.md
 # At the shared default reduction (models/dem/cases/reduction.hpp); extra arguments go to every
 # run, e.g. to finish an interrupted batch into the same table:
 #   scripts/slump_batch.sh --mix C2,C3 --merge-table

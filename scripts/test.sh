@@ -5,7 +5,7 @@
 #   3. builds it again with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/, gcc, -O1,
 #      assertions on) and runs the whole test suite under them: any report fails;
 #   4. runs the whole test suite on the Release build.
-# Any failing step stops the script with a non-zero exit. README, section reliability.
+# Any failing step stops the script with a non-zero exit. docs/reliability.md.
 #
 # PUMPSIM_SKIP_SANITIZE=1 skips step 3 and PUMPSIM_SKIP_STATIC=1 step 2 (for quick local runs;
 # CI runs everything).
@@ -21,8 +21,8 @@ TIMEFORMAT="test.sh: the step above took %R s wall, %U s user + %S s sys CPU"
 # core idle at each library boundary; with Ninja only the links wait.
 generator() { if [[ ! -f "$1/CMakeCache.txt" ]] && command -v ninja >/dev/null; then echo "-GNinja"; fi; }
 # ctest runs two tests at once on the two cores, so a test with two OpenMP threads shares a core:
-# libgomp's default spinning at barriers then burns the CPU the other thread needs (README,
-# section dem-engine: 51 s of CPU instead of 6 s). Threads that wait sleep instead; the results
+# libgomp's default spinning at barriers then burns the CPU the other thread needs (docs/benchmarks.md,
+# the wait policy: 51 s of CPU instead of 6 s). Threads that wait sleep instead; the results
 # are the same bits.
 export OMP_WAIT_POLICY=passive
 

@@ -1,5 +1,5 @@
 # Piston pressure on the sliding plateau (0.3-0.4 s) against the plug length, reduced pump DEM,
-# B1 at 0.53 m/s (README section dem-pump). Data: out/s5/L*/pressure.csv of the runs listed there;
+# B1 at 0.53 m/s (docs/dem-pump.md). Data: out/s5/L*/pressure.csv of the runs listed there;
 # 0.935 m: the mean of four runs (seeds 1-3, and seed 1 after a round-off change), +- one sd.
 # gnuplot bench/figures/dem_pump_plug_length.gp  ->  bench/figures/dem_pump_plug_length.png
 set terminal pngcairo size 820,560 font ",11"

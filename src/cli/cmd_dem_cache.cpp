@@ -65,7 +65,7 @@ int cmd_dem_cache(const Args& args) {
                   "rows and contact parameters, the piston speed, the reduction, the plug and span settings, the\n"
                   "cache schema), holding the pump summary JSON and the key in clear. A changed input is a new\n"
                   "file; a file that does not match its key or does not parse is reported and recomputed.\n"
-                  "Folder: --dir, else $PUMPSIM_CACHE_DIR, else out/cache/dem (README section dem-model). When the\n"
+                  "Folder: --dir, else $PUMPSIM_CACHE_DIR, else out/cache/dem (docs/dem-model.md). When the\n"
                   "folder has no file for a case, the bundled results (data/dem/pump_results, written by\n"
                   "scripts/dem_pump_batch.sh --bundle) are read; --clear never touches them.",
                   "  pumpsim dem cache --list\n"

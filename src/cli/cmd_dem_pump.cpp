@@ -55,9 +55,9 @@ int cmd_dem_pump(const Args& args) {
                   "contacts by pair type, velocity profiles, CAP share of the wall force). Reductions:\n"
                   "--mp-diameter-mm, --shear-modulus-scale (the whole case's default {scale:g}, which carries the\n"
                   "full plug's bend, about 0.65 MPa; the horizontal stage alone runs at {horizontal:g} in the dem\n"
-                  "model; the slump's {shared:g}), --piston-start-m, --rayleigh-safety (README section dem-pump).\n"
-                  "The defaults (--threads: this machine's {cores} cores) ran the whole B1 case in 17 min on the\n"
-                  "developers' 2 cores (about 20 on 1).\n"
+                  "model; the slump's {shared:g}), --piston-start-m, --rayleigh-safety (docs/dem-pump.md).\n"
+                  "The defaults (--threads: this machine's {cores} cores) run the whole B1 case: a long run,\n"
+                  "minutes; see docs/dem-pump.md.\n"
                   "A run the engine stops (an overlap past --max-overlap-fraction) exits 1 and leaves\n"
                   "vtk/plug_failed.vtk and pressure.partial.csv.",
                   fmt::arg("scale", defaults.setup.reduction.shear_modulus_scale),

@@ -250,10 +250,10 @@ int cmd_dem_slump(const Args& args) {
                   "speed of the particles below --stop-speed-mm-s for 0.1 s once the cone has cleared the concrete).\n"
                   "Reports the slump (drop of the top at the axis) and the slump-flow (mean of the largest spread\n"
                   "diameter and the one perpendicular to it), beside the measured (Table 5) and the paper's DEM (Table 8).\n"
-                  "Reduced as `pumpsim dem pump` is (MP diameter, shear-modulus scale: README sections dem-pump and\n"
-                  "dem-slump).\n\n"
+                  "Reduced as `pumpsim dem pump` is (MP diameter, shear-modulus scale: docs/dem-pump.md and\n"
+                  "docs/dem-slump.md).\n\n"
                   "Writes, per mix: summary.json, history.csv, profile.csv, profile/history/energy plots (.svg, .png, .gp),\n"
-                  "vtk/slump_*.vtk; and DIR/slump_table.csv (the comparison, schema in README) and slump_table.md.",
+                  "vtk/slump_*.vtk; and DIR/slump_table.csv (the comparison, schema in docs/dem-slump.md) and slump_table.md.",
                   "  pumpsim dem slump --mix B1 --out out/slump-B1\n"
                   "  pumpsim dem slump --mix all --out out/slump --threads 2\n"
                   "  pumpsim dem slump --mix B1 --cone-scale 0.4 --out /tmp/slump-small"))

@@ -17,7 +17,7 @@ int cmd_export(const Args& args) {
       "piston.stl, README.txt. Full scale by default (4 mm mortar particles, the glass's real\n"
       "modulus): meant for a cluster, `mpirun -np N liggghts -in in.pump`. Same pipe, plug and\n"
       "contact coefficients (data/contact_parameters.csv) as `pumpsim dem pump`; sjkr cohesion\n"
-      "stands in for JKR (LIGGGHTS 3.8 has none), matched to EDEM's pull-off (README: dem-pump).";
+      "stands in for JKR (LIGGGHTS 3.8 has none), matched to EDEM's pull-off (docs/dem-pump.md).";
   const std::string examples =
       "  pumpsim export liggghts --mix B1 --speed-m-s 0.53 --out out/liggghts-B1\n"
       "  pumpsim export liggghts --mix B1 --speed-m-s 0.53 --out /tmp/small --mp-diameter-mm 10 "

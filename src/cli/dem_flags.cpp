@@ -11,7 +11,7 @@ void add_reduction_options(po::options_description& options, const dem::DemReduc
   const dem::CheckpointOptions c;
   options.add_options()
       ("mp-diameter-mm", po::value<std::string>()->default_value(fmt::format("{:g}", d.mp_diameter_m * 1e3)),
-       "mortar particle diameter, mm (the paper: 4; larger is faster, see README)")
+       "mortar particle diameter, mm (the paper: 4; larger is faster, see docs/dem-pump.md)")
       ("shear-modulus-scale", po::value<std::string>()->default_value(fmt::format("{:g}", d.shear_modulus_scale)),
        "factor on the glass and steel shear moduli (1 = the paper's; smaller allows a larger time step)")
       ("seed", po::value<std::string>()->default_value(std::to_string(d.seed)), "random seed of the particle generator")

@@ -1,4 +1,4 @@
-// Outputs are never half-written (README, reliability): every file goes through write_file_atomic
+// Outputs are never half-written (docs/reliability.md): every file goes through write_file_atomic
 // (temporary name + rename) and gnuplot renders to a temporary name renamed once it succeeded, so
 // a failed or interrupted plot leaves the earlier good image and no temporaries.
 #include <catch2/catch.hpp>

@@ -151,7 +151,7 @@ TEST_CASE("JKR: pulled apart under displacement control, the contact breaks at d
   const double expected = -curve_force(rig.e_star, rig.r, rig.gamma, a_break);
   CHECK(last_force == Approx(expected).epsilon(0.01));
   // In units A^3 = pi gamma R*^2 / E*: delta_c = -1.18643 A^2/R* is met at a = 0.68273 A, where
-  // F = [4/3 (a/A)^3 - 4 (a/A)^1.5] pi gamma R* = -1.83218 pi gamma R* (README, JKR conventions).
+  // F = [4/3 (a/A)^3 - 4 (a/A)^1.5] pi gamma R* = -1.83218 pi gamma R* (docs/dem-engine.md, JKR conventions).
   CHECK(expected / (pi * rig.gamma * rig.r) == Approx(1.83218).epsilon(1e-4));
 }
 

@@ -1,5 +1,5 @@
 // The residual loop: residual -> structure -> candidate effects -> honest selection -> corrected
-// model. The method (README section `diagnose`):
+// model. The method (docs/closed-loop.md):
 //  1. The base model's relative residual (measured - predicted) / measured on every row.
 //  2. Its structure against every numeric column and grouping (structure.hpp).
 //  3. Candidates: every library effect the model responds to, and, for the most telling columns,

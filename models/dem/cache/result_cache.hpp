@@ -1,4 +1,4 @@
-// The cache of DEM results (README section dem-model). A result is stored under a hash of
+// The cache of DEM results (docs/dem-model.md). A result is stored under a hash of
 // everything that determines it, one JSON file per result in a folder (default
 // $PUMPSIM_CACHE_DIR, else out/cache/dem/ under the working directory):
 //

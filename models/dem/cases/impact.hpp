@@ -70,7 +70,7 @@ inline double gross_sliding_recoil(double chi, double psi1) { return psi1 - 4 * 
 // al.) needs V_s >= mu d(delta)/dt / kappa: Psi1 >= 4 chi - 1. The total-spring law of EDEM,
 // LIGGGHTS and pumpsim (F_t = -S_t(a) xi) has F_n / S_t = delta / (1.5 kappa), so it needs
 // V_s >= mu d(delta)/dt / (1.5 kappa); at the end of the contact d(delta)/dt = -V_n1 and the slip
-// has lost 4 chi: Psi1 >= 4 chi - 2/3 (derivation in the README, dem-engine section).
+// has lost 4 chi: Psi1 >= 4 chi - 2/3 (derivation in docs/dem-engine.md, oblique impact).
 inline double maw_gross_sliding_threshold(double chi) { return 4 * chi - 1; }
 inline double total_spring_gross_sliding_threshold(double chi) { return 4 * chi - 2.0 / 3.0; }
 

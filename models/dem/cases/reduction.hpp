@@ -1,7 +1,7 @@
 // How a DEM case of the paper is reduced to run on a small machine. The pumping case
 // (models/dem/pump) and the slump case (models/dem/slump) share these options and defaults; the
 // CLI reads them with the same flags (src/cli/dem_flags.hpp). Each reduction is documented with
-// its effect on the headline numbers in README.md (sensitivity tables).
+// its effect on the headline numbers in docs/dem-pump.md (sensitivity tables).
 #pragma once
 #include <cstdint>
 #include <string>

@@ -109,7 +109,7 @@ template <NormalLaw kNormal, DampingLaw kDamping, TangentialLaw kTangential, Rol
       const double a = jkr_contact_radius<kLanes>(p.jkr, g.r_star, g.cbrt_r_star, d);
       const double f = jkr_force(p.effective_youngs_Pa, g.r_star, p.jkr, a);
       // Friction and rolling limits use the load measured from EDEM's break point, N + 1.5 pi
-      // gamma R*, which is zero where the contact breaks (an assumption of pumpsim, README).
+      // gamma R*, which is zero where the contact breaks (an assumption of pumpsim, docs/dem-engine.md).
       const double offset = jkr_edem_pull_off(g.r_star, p.surface_energy_J_m2);
       if (jkr) touching = jkr_touching, contact_radius = a, elastic = f, load_offset = offset;
     }

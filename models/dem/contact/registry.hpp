@@ -28,7 +28,7 @@ struct LawEntry {
   std::string summary;  // the equation and its source
 };
 
-// Every law, for --help and the README.
+// Every law, for --help and docs/dem-engine.md.
 const std::vector<LawEntry>& contact_law_table();
 
 // Builds a model from keywords (e.g. {"hertz","viscous","mindlin","cdt","sjkr"}); throws

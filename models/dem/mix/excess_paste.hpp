@@ -5,7 +5,7 @@
 // aggregate particle with a layer delta_pex (eq. 8). A coarse-aggregate particle (CAP) of the
 // DEM is an aggregate plus its layer (eq. 11); the mortar particles (MP) take the rest (eq. 12).
 //
-// Labelled assumptions (see README section dem-pump):
+// Labelled assumptions (see docs/dem-pump.md):
 //  - V_t normalisation: Table 4's masses over the densities give more than 1 m^3 of absolute
 //    volume for every mix (B1: 1.163 m^3); the phase volumes are scaled to the sum of absolute
 //    volumes (no entrained air), so they are fractions of the concrete's volume.

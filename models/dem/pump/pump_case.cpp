@@ -52,8 +52,8 @@ PumpCaseSpec default_pump_case() {
   // Reduced span: the front starts 0.4 m before the bend (the paper: 2.265 m), so the horizontal
   // stage still has 0.55 s after the 0.2 s start-up.
   s.setup.piston_start_m = 3.2 - 0.935 - 0.4;
-  // Stiffer than the shared default (G x 0.01), an assumption measured in README section
-  // dem-pump: the full 0.935 m plug jams against the piston (the pressure rises at ~1.4 MPa/s
+  // Stiffer than the shared default (G x 0.01), an assumption measured in docs/dem-pump.md:
+  // the full 0.935 m plug jams against the piston (the pressure rises at ~1.4 MPa/s
   // for 0.1 s, no start-up spike) and at G x 0.01 an MP-MP contact 33 mm ahead of the piston
   // passes the 20 % overlap guard at 0.14 MPa; at a given overlap the force scales with E, so
   // G x 0.03 carries three times that, enough for the horizontal stage, and G x 0.1 the bend's

@@ -2,7 +2,7 @@
 // piston through the horizontal pipe, the 90 deg bend and the vertical pipe of
 // data/circuits/dem_pipe.csv, with Hertz-Mindlin + JKR contacts of data/contact_parameters.csv.
 //
-// Reduced on purpose (defaults in DemReduction and here, effects in README section dem-pump):
+// Reduced on purpose (defaults in DemReduction and here, effects in docs/dem-pump.md):
 // larger mortar particles, a softer material (shear modulus scale), and a shorter span (the
 // piston starts `piston_start_m` along the pipe, so the plug is close to the bend).
 //
@@ -30,7 +30,7 @@ double ramped_piston_travel_m(double time_s, double speed_m_s, double ramp_s);
 // Inverse of ramped_piston_travel_m: the time at which the piston has travelled distance_m.
 double time_to_travel_s(double distance_m, double speed_m_s, double ramp_s);
 
-// Pump-specific defaults (labelled assumptions; README section dem-pump gives the measurements):
+// Pump-specific defaults (labelled assumptions; docs/dem-pump.md gives the measurements):
 // a 0.1 s speed ramp, inside the 0.2 s start-up that the stage means exclude.
 constexpr double kDefaultPistonRampS = 0.1;
 // The shear-modulus scale of the whole case (`pumpsim dem pump`, default_pump_case()): G x 0.1,

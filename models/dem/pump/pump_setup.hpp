@@ -24,7 +24,7 @@ struct PumpSetupSpec {
   double solid_fraction = kDefaultPlugSolidFraction;
   std::optional<double> zeta;             // default: Desmond-Weeks of the Table 2 grading
   // Factor on the MP-wall and CAP-wall surface energies of data/contact_parameters.csv (1: the
-  // table's; 0: no adhesion at the wall), for the sensitivity to wall adhesion (README dem-pump).
+  // table's; 0: no adhesion at the wall), for the sensitivity to wall adhesion (docs/dem-pump.md).
   double wall_surface_energy_scale = 1.0;
 };
 

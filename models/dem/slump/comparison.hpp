@@ -3,7 +3,7 @@
 // DEM, with relative errors, and the mix's numeric properties as covariates. One row per
 // (mix, quantity), so that a residual analysis (pumpsim diagnose) can read it as it reads the
 // 18 pumping rows: `measured_mm` against `pumpsim_dem_mm`, grouped by mix, tested against the
-// covariate columns. Schema (README section dem-slump):
+// covariate columns. Schema (docs/dem-slump.md):
 //   mix_id, quantity (slump | slump_flow), measured_mm, paper_dem_mm, pumpsim_dem_mm,
 //   pumpsim_error_percent, paper_dem_error_percent, particles, mp_diameter_mm,
 //   shear_modulus_scale, seed, cone_scale, flow_stopped (0/1), coarse_aggregate_kg_m3,

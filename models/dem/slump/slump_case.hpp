@@ -36,7 +36,7 @@ struct SlumpSpec {
   DemReduction reduction;
   SlumpCone cone;                // GB/T 50080: 100 / 200 / 300 mm
   double lift_speed_m_s = 0.06;  // section 2.2.1
-  // Filling (assumed, README dem-slump): particles generated at this solid fraction in the cone
+  // Filling (assumed, docs/dem-slump.md): particles generated at this solid fraction in the cone
   // continued upwards by `fill_height_factor` (a collar on the rim), settled with the cone fixed,
   // then those with their centre above the rim struck off, as the standard strikes off the top.
   double fill_solid_fraction = 0.55;
