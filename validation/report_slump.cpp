@@ -35,7 +35,7 @@ std::string slump_section_markdown(const SlumpSection& s) {
   md += fmt::format(
       "The paper's check of its contact parameters (sections 3.4.1, 4.1): the slump test in the DEM against the "
       "measured slump and slump-flow (Table 5), beside the paper's own DEM (Table 8, **the paper's numbers**). "
-      "pumpsim's DEM is `pumpsim dem slump` (README section dem-slump), read from `{}` ({} mixes). Slumps and "
+      "pumpsim's DEM is `pumpsim dem slump` (docs/dem-slump.md), read from `{}` ({} mixes). Slumps and "
       "spreads in mm; errors (DEM - measured) / measured.\n\n",
       s.file, mixes.size());
   md += dem::comparison_markdown(s.rows);

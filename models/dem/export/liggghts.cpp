@@ -269,7 +269,7 @@ LiggghtsExportResult export_liggghts(const LiggghtsExportSpec& spec) {
       "figure for LIGGGHTS with cohesion), that is {hours:.1f} core-hours.\n\n"
       "Output: thermo columns v_piston_pressure_Pa (the pumping pressure), f_piston[1..3] and\n"
       "f_pipe[1..3] (forces, N); post/dump*.txt (positions, velocities, radii).\n\n"
-      "Assumptions (see the pumpsim README, section dem-pump): sjkr cohesion in place of JKR,\n"
+      "Assumptions (see pumpsim's docs/dem-pump.md): sjkr cohesion in place of JKR,\n"
       "its energy density matched to EDEM's JKR pull-off at the zero-load contact radius;\n"
       "contact coefficients of data/contact_parameters.csv (restitution assumed: Figure 12 is not\n"
       "in the paper's text); plug packed at solid fraction {sf:.2f} by pumpsim's generator.\n",

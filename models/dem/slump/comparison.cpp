@@ -76,7 +76,7 @@ std::string optional_number(const std::optional<double>& v, int decimals) {
 std::string comparison_csv(const std::vector<SlumpComparisonRow>& rows) {
   std::string out =
       "# Slump test: measured (Table 5), the paper's DEM (Table 8) and pumpsim's DEM (pumpsim dem slump), one row per\n"
-      "# mix and quantity; errors are (DEM - measured) / measured. Schema: README section dem-slump.\n"
+      "# mix and quantity; errors are (DEM - measured) / measured. Schema: docs/dem-slump.md.\n"
       "mix_id,quantity,measured_mm,paper_dem_mm,pumpsim_dem_mm,pumpsim_error_percent,paper_dem_error_percent,"
       "particles,mp_diameter_mm,shear_modulus_scale,seed,cone_scale,flow_stopped,coarse_aggregate_kg_m3,binder_kg_m3,"
       "water_kg_m3,w_c,surface_energy_J_m2,source\n";
