@@ -57,20 +57,24 @@ int cmd_dem_pump(const Args& args) {
                   "through a horizontal pipe, a 90 deg bend of radius 0.35 m and a vertical pipe (100 mm).\n"
                   "Writes pressure.csv and pressure.png (Figure 18), contacts.png (Figures 20-22), vtk/ and\n"
                   "summary.json (stage means found from where the plug is, horizontal loss per metre,\n"
-                  "contacts by pair type, velocity profiles, CAP share of the wall force). Reductions:\n"
-                  "--mp-diameter-mm, --shear-modulus-scale (the whole case's default {scale:g}, which carries the\n"
-                  "full plug's bend, about 0.65 MPa; the horizontal stage alone runs at {horizontal:g} in the dem\n"
-                  "model; the slump's {shared:g}), --piston-start-m, --rayleigh-safety (docs/dem-pump.md).\n"
+                  "contacts by pair type, velocity profiles, CAP share of the wall force, the layer's share of\n"
+                  "the wall force). The pipe wall's law (--wall-law): the lubricating layer of the mix's\n"
+                  "tribometer values (default), tau_w = tau0_LL + (mu_LL / e) u, carried by the particles in a\n"
+                  "band e at the wall, or Coulomb friction (the paper's; its plug jams: add\n"
+                  "--shear-modulus-scale {coulomb_h:g} for the horizontal stage, {coulomb_w:g} for the bend).\n"
+                  "Reductions: --mp-diameter-mm, --shear-modulus-scale (default {scale:g}), --piston-start-m,\n"
+                  "--rayleigh-safety (docs/dem-pump.md).\n"
                   "The defaults (--threads: this machine's {cores} cores) run the whole B1 case: a long run,\n"
                   "minutes; see docs/dem-pump.md.\n"
                   "A run the engine stops (an overlap past --max-overlap-fraction) exits 1 and leaves\n"
                   "vtk/plug_failed.vtk and pressure.partial.csv.",
                   fmt::arg("scale", defaults.setup.reduction.shear_modulus_scale),
-                  fmt::arg("horizontal", dem::kHorizontalStageShearModulusScale),
-                  fmt::arg("cores", defaults.setup.reduction.threads),
-                  fmt::arg("shared", dem::DemReduction{}.shear_modulus_scale)),
+                  fmt::arg("coulomb_h", dem::kCoulombHorizontalShearModulusScale),
+                  fmt::arg("coulomb_w", dem::kCoulombWholeCaseShearModulusScale),
+                  fmt::arg("cores", defaults.setup.reduction.threads)),
                   "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --out out/dem-pump-B1\n"
-                  "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --end-time-s 0.6 --shear-modulus-scale 0.03 --out out/dem-pump-B1-h\n"
+                  "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --end-time-s 0.6 --out out/dem-pump-B1-h\n"
+                  "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --end-time-s 0.6 --wall-law coulomb --shear-modulus-scale 0.03 --out out/dem-pump-B1-coulomb\n"
                   "  pumpsim dem pump --mix B1 --speed-m-s 0.53 --out /tmp/p --plug-length-m 0.15 "
                   "--piston-start-m 2.9 --end-time-s 0.2"))
     return kExitOk;

@@ -19,7 +19,9 @@ constexpr double kShortRampS = 0.02;
 const PumpResult& short_run() {
   static const PumpResult result = [] {
     PumpCaseSpec spec = default_pump_case();
-    spec.setup.reduction.shear_modulus_scale = kHorizontalStageShearModulusScale;  // a short plug: G x 0.03 carries it
+    // The Coulomb wall (the paper's): the control beside the layer's case (test_pump_layer.cpp).
+    spec.setup.layer.enabled = false;
+    spec.setup.reduction.shear_modulus_scale = kCoulombHorizontalShearModulusScale;  // a short plug: G x 0.03 carries it
     spec.setup.plug_length_m = 0.1;
     spec.setup.piston_start_m = 3.0;  // front at 3.1 m: reaches the bend at 0.1 / 0.53 = 0.189 s
     spec.startup_s = 0.05;
@@ -101,7 +103,8 @@ TEST_CASE("Pump case: one short horizontal run, checked end to end", "[dem_pump]
   }
   SECTION("summary.json has the fields the issue asks for") {
     PumpCaseSpec spec = default_pump_case();
-    spec.setup.reduction.shear_modulus_scale = kHorizontalStageShearModulusScale;  // as short_run()
+    spec.setup.layer.enabled = false;
+    spec.setup.reduction.shear_modulus_scale = kCoulombHorizontalShearModulusScale;  // as short_run()
     spec.setup.plug_length_m = 0.1;
     spec.setup.piston_start_m = 3.0;
     const auto j = nlohmann::json::parse(pump_summary_json(spec, short_run()));

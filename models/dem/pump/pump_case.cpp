@@ -59,6 +59,10 @@ PumpCaseSpec default_pump_case() {
   // G x 0.03 carries three times that, enough for the horizontal stage, and G x 0.1 the bend's
   // 0.65 MPa (largest overlap 13.6-15.5 %; at G x 0.03 it would be about 35 %).
   s.setup.reduction.shear_modulus_scale = kPumpShearModulusScale;
+  // The pipe wall's law: the lubricating layer (docs/dem-pump.md: the Coulomb wall's plug is a
+  // Janssen plug, its loss grows exponentially with its length; the layer's is linear, as the
+  // test's).
+  s.setup.layer.enabled = true;
   // With it 35 % of the Rayleigh step (EDEM's guidance: 20-40 %): 1.40e-5 s at G x 0.1, 2.55e-5 s
   // at G x 0.03 (the shared default's 2.5e-5 s: 0.35 / sqrt(3) = 0.2 x 1.01).
   s.rayleigh_safety = kPumpRayleighSafety;

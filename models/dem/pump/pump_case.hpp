@@ -34,13 +34,20 @@ double time_to_travel_s(double distance_m, double speed_m_s, double ramp_s);
 // Pump-specific defaults (labelled assumptions; docs/dem-pump.md gives the measurements):
 // a 0.1 s speed ramp, inside the 0.2 s start-up that the stage means exclude.
 constexpr double kDefaultPistonRampS = 0.1;
-// The shear-modulus scale of the whole case (`pumpsim dem pump`, default_pump_case()): G x 0.1,
-// which carries the full plug's bend (about 0.65 MPa); the horizontal stage alone (the `dem`
-// model and its nine-mix batch) runs at G x 0.03, inside the run-to-run noise of it for that
-// stage and 1.8 x fewer steps; both instead of the shared G x 0.01 (DemReduction), with 35 % of
-// the Rayleigh time step: why in default_pump_case().
-constexpr double kPumpShearModulusScale = 0.1;
-constexpr double kHorizontalStageShearModulusScale = 0.03;
+// The shear-modulus scale of the whole case (`pumpsim dem pump`, default_pump_case()) and of the
+// horizontal stage alone (the `dem` model and its batch): G x 0.01, the shared reduction's, with the
+// lubricating layer at the wall (the default since the layer: docs/dem-pump.md). The layer's
+// wall stress does not grow with the plug's axial stress, so the full plug slides at a few
+// hundredths of a MPa (B1: 0.012 MPa, largest overlap 6.5 %) and its loss per metre is within 2 %
+// of G x 0.03's (0.01267 vs 0.01243 MPa/m). With Coulomb friction at the wall (--wall-law coulomb,
+// the paper's) the plug jams: it needs G x 0.03 for the horizontal stage and G x 0.1 for the bend.
+// 35 % of the Rayleigh time step with it (below).
+constexpr double kPumpShearModulusScale = 0.01;
+constexpr double kHorizontalStageShearModulusScale = 0.01;
+// The Coulomb wall's moduli, measured (docs/dem-pump.md): G x 0.03 carries the horizontal stage,
+// G x 0.1 the bend.
+constexpr double kCoulombHorizontalShearModulusScale = 0.03;
+constexpr double kCoulombWholeCaseShearModulusScale = 0.1;
 constexpr double kPumpRayleighSafety = 0.35;
 
 struct PumpCaseSpec {

@@ -39,7 +39,7 @@ inline constexpr double kHorizontalWindow_s = 0.4;
 // ("retried_at_stiffer_modulus", the reduction it ran at). At the horizontal stage's G x 0.03 the
 // break-out peak at 0.71 m/s overlaps 17-20 %; the whole case's G x 0.1 moves the horizontal
 // pressure within the run-to-run noise (docs/dem-pump.md).
-inline constexpr double kRetryShearModulusScale = kPumpShearModulusScale;
+inline constexpr double kRetryShearModulusScale = kCoulombHorizontalShearModulusScale;
 
 // The piston speed that carries flow Q through a full pipe of diameter D: U = Q / (pi D^2 / 4).
 double piston_speed_for_flow(double flow_m3_s, double diameter_m);
