@@ -113,17 +113,51 @@ TEST_CASE("DEM model: the piston speed of a flow is Q / (pi D^2 / 4)", "[dem_pum
   CHECK(*spec.end_time_s <= time_to_travel_s(gap, spec.setup.piston_speed_m_s, spec.piston_ramp_s) + 1e-12);
 }
 
-TEST_CASE("DEM model: a bend, a rising section, a 125 mm pipe and a case without a mix are refused", "[dem_pump][dem_model]") {
+TEST_CASE("DEM model: a circuit's bends and rise come from the whole case's stage means", "[dem_pump][dem_model]") {
+  // Cached results made by hand (the model reads its numbers from them, nothing is run): the
+  // horizontal run's loss per metre, and the whole case's three stage means.
+  const auto cache = std::make_shared<DemResultCache>(scratch("whole").string(), "");
+  const auto model = DemPressureModel::make_with_cache({{"cached_only", 1}}, cache);
+  Case c = row("B1-15").to_case();
+  PipeSection bend;
+  bend.kind = SectionKind::Bend;
+  bend.label = "90 deg bend";
+  bend.length_m = 0.5498;
+  bend.bend_angle_rad = 0.5 * units::pi;
+  bend.bend_radius_m = 0.35;
+  bend.rise_m = 0.35;
+  bend.diameter_m = 0.1;
+  PipeSection riser = c.circuit.sections.front();
+  riser.label = "vertical pipe";
+  riser.length_m = 3;
+  riser.rise_m = 3;
+  c.circuit.sections.push_back(bend);
+  c.circuit.sections.push_back(riser);
+  const PumpCaseSpec horizontal = model->spec_for_case(c);
+  // Without the whole case cached, cached_only refuses, naming it.
+  cache->store(dem_cache_key(horizontal), R"({"horizontal_loss_MPa_per_m": 0.0125, "stage_samples": {"horizontal": 100, "bend": 0, "vertical": 0}, "stage_mean_pressure_MPa": {"horizontal": 0.0117, "bend": null, "vertical": null}})");
+  CHECK_THROWS_WITH(model->predict(c), Contains("the whole case"));
+  const PumpCaseSpec whole = model->whole_case_spec(horizontal.setup.mix_id, horizontal.setup.piston_speed_m_s);
+  CHECK_FALSE(whole.end_time_s);
+  cache->store(dem_cache_key(whole), R"({"horizontal_loss_MPa_per_m": 0.0124, "stage_samples": {"horizontal": 100, "bend": 100, "vertical": 10}, "stage_mean_pressure_MPa": {"horizontal": 0.0116, "bend": 0.0416, "vertical": 0.0516}})");
+  const PressureBreakdown b = model->predict(c);
+  REQUIRE(b.sections.size() == 3);
+  const double L = horizontal.setup.plug_length_m;
+  // Straight friction from the horizontal run's loss per metre along every section.
+  CHECK(b.sections[0].friction_Pa == Approx(12500 * c.circuit.sections[0].length_m));
+  CHECK(b.sections[1].friction_Pa == Approx(12500 * 0.5498));
+  // The bend: (P_bend - P_horizontal) per 90 deg; its rise and the riser's: (P_vertical - P_horizontal) / L.
+  CHECK(b.sections[1].bend_Pa == Approx(41600 - 11600));
+  CHECK(b.sections[1].lift_Pa == Approx((51600 - 11600) / L * 0.35));
+  CHECK(b.sections[2].bend_Pa == 0);
+  CHECK(b.sections[2].lift_Pa == Approx((51600 - 11600) / L * 3));
+  CHECK(b.total_pressure_Pa == Approx(12500 * (c.circuit.sections[0].length_m + 0.5498 + 3) + 30000 +
+                                      (51600 - 11600) / L * 3.35));
+}
+
+TEST_CASE("DEM model: a 125 mm pipe and a case without a mix are refused", "[dem_pump][dem_model]") {
   const auto model =
       DemPressureModel::make_with_cache({}, std::make_shared<DemResultCache>(scratch("refuse").string(), ""));
-  MeasuredCase bend = row("B1-15");
-  bend.section = MeasuredSection::Bend;
-  bend.bend_radius_m = 0.35;
-  CHECK_THROWS_WITH(model->predict(bend.to_case()), Contains("is a bend") && Contains("horizontal straight"));
-  CHECK_THROWS_AS(model->predict(bend.to_case()), InfeasibleError);
-  MeasuredCase vertical = row("B1-15");
-  vertical.section = MeasuredSection::Vertical;
-  CHECK_THROWS_WITH(model->predict(vertical.to_case()), Contains("rises 1 m"));
   MeasuredCase wide = row("B1-15");
   wide.diameter_m = 0.125;
   CHECK_THROWS_WITH(model->predict(wide.to_case()), Contains("125 mm") && Contains("the DEM pipe is 100 mm"));
@@ -368,7 +402,7 @@ TEST_CASE("DEM cache: --bundle from a cache without every row is refused, exit 4
   fs::remove_all(dir);
 }
 
-TEST_CASE("DEM model: a run the overlap guard stops is retried once at G x 0.1, and the result says so",
+TEST_CASE("DEM model: a run the overlap guard stops is retried once at G x 0.03, and the result says so",
           "[dem_pump][dem_model]") {
   const fs::path dir = scratch("retry");
   ModelOptions options = tiny_options();
@@ -378,17 +412,17 @@ TEST_CASE("DEM model: a run the overlap guard stops is retried once at G x 0.1, 
   const PressureBreakdown b = model->predict(c);
   CHECK(std::isfinite(b.sections[0].pressure_loss_Pa_per_m));
   CHECK(b.sections[0].pressure_loss_Pa_per_m > 0);
-  CHECK_THAT(b.sections[0].notes.front(), Contains("G x 0.1") && Contains("retried"));
+  CHECK_THAT(b.sections[0].notes.front(), Contains("G x 0.03") && Contains("retried"));
   const auto entries = model->cache().list();
   REQUIRE(entries.size() == 1);
   const auto& j = entries[0].summary;
   REQUIRE(j.contains("retried_at_stiffer_modulus"));
   CHECK_THAT(j["retried_at_stiffer_modulus"]["first_reduction"].get<std::string>(), Contains("G x 1e-05"));
   CHECK_THAT(j["retried_at_stiffer_modulus"]["first_run_stopped"].get<std::string>(), Contains("overlap"));
-  CHECK_THAT(j["reduction"].get<std::string>(), Contains("G x 0.1"));
+  CHECK_THAT(j["reduction"].get<std::string>(), Contains("G x 0.03"));
   // The key is the one asked for: the same model finds it again without running.
   CHECK(model->cache().find(model->cache_key(c)).hit);
-  // At or above G x 0.1 there is no retry: the guard's stop is the answer (not tested here: it
+  // At or above G x 0.03 there is no retry: the guard's stop is the answer (not tested here: it
   // would need a load that breaks G x 0.1 on a tiny plug).
   fs::remove_all(dir);
 }

@@ -108,15 +108,6 @@ PumpCaseSpec DemPressureModel::spec_for_case(const Case& c) const {
   if (c.circuit.sections.empty()) throw UsageError(fmt::format("{}: the circuit has no sections", where));
   const PipePath path = paper_pipe_path();
   for (const auto& s : c.circuit.sections) {
-    if (s.is_bend())
-      throw InfeasibleError(fmt::format(
-          "{}: section '{}' is a bend; the dem model predicts only horizontal straight pipe (its loss per metre "
-          "is the horizontal stage of the reduced pump case); the bend stage is in `pumpsim dem pump`",
-          where, s.label));
-    if (s.rise_m != 0)
-      throw InfeasibleError(fmt::format(
-          "{}: section '{}' rises {:g} m; the dem model predicts only horizontal straight pipe (the vertical stage "
-          "is in `pumpsim dem pump`)", where, s.label, s.rise_m));
     if (std::fabs(s.diameter_m - path.diameter_m) > 1e-6)
       throw InfeasibleError(fmt::format(
           "{}: section '{}' is {:g} mm; the DEM pipe is {:g} mm (data/circuits/dem_pipe.csv), the only diameter "
@@ -143,33 +134,41 @@ PumpCaseSpec DemPressureModel::spec_for_case(const Case& c) const {
 
 DemCacheKey DemPressureModel::cache_key(const Case& c) const { return dem_cache_key(spec_for_case(c)); }
 
-PressureBreakdown DemPressureModel::predict(const Case& c) const {
-  const std::string where = fmt::format("model 'dem', case '{}'", c.id);
-  const PumpCaseSpec spec = spec_for_case(c);
+PumpCaseSpec DemPressureModel::whole_case_spec(const std::string& mix_id, double piston_speed_m_s) const {
+  PumpCaseSpec spec = base_;
+  spec.setup.mix_id = mix_id;
+  spec.setup.piston_speed_m_s = piston_speed_m_s;
+  spec.end_time_s.reset();  // tail out of the bend plus the vertical run
+  spec.progress_label = fmt::format("dem whole case ({} {:.3f} m/s)", mix_id, piston_speed_m_s);
+  return spec;
+}
+
+DemResultCache::Outcome DemPressureModel::run_or_cached(const PumpCaseSpec& spec, const std::string& where) const {
+  const DemCacheKey key = dem_cache_key(spec);
   const std::string& mix = spec.setup.mix_id;
   const double speed = spec.setup.piston_speed_m_s;
-  const DemCacheKey key = dem_cache_key(spec);
   if (cached_only_ && !cache_->find(key).hit)
     throw InfeasibleError(fmt::format(
-        "{}: no cached or bundled DEM result for mix {} at {:.4f} m/s with this reduction (cached_only=1: not "
+        "{}: no cached or bundled DEM result for mix {} at {:.4f} m/s with this reduction{} (cached_only=1: not "
         "run; {} and {} hold none for it, so the data or the reduction changed since they were made): run "
         "scripts/dem_pump_batch.sh (minutes per row), or leave dem out (--models kaplan,jgj)",
-        where, mix, speed, cache_->dir(), cache_->bundled_dir().empty() ? "no bundled folder" : cache_->bundled_dir()));
-  const DemResultCache::Outcome got = cache_->get_or_compute(key, [&spec, &where] {
+        where, mix, speed, spec.end_time_s ? "" : " (the whole case, for the circuit's bends and rise)", cache_->dir(),
+        cache_->bundled_dir().empty() ? "no bundled folder" : cache_->bundled_dir()));
+  return cache_->get_or_compute(key, [&spec, &where] {
     const auto run = [](const PumpCaseSpec& run_spec) {
       const PumpResult r = run_pump_case(run_spec);
       if (!(r.stages.samples[0] > 0))
         throw std::runtime_error(fmt::format(
             "model 'dem': the run of mix {} at {:.3f} m/s ended at {:.3f} s without a horizontal-stage sample "
             "(the front reached the bend during the start-up?)", run_spec.setup.mix_id,
-            run_spec.setup.piston_speed_m_s, *run_spec.end_time_s));
+            run_spec.setup.piston_speed_m_s, r.samples.empty() ? 0.0 : r.samples.back().time_s));
       return pump_summary_json(run_spec, r);
     };
     try {
       return run(spec);
     } catch (const InstabilityError& e) {
-      // The overlap guard stops a soft plug at its break-out peak (0.71 m/s, B1 and the C mixes):
-      // one retry at the stiffer modulus (kRetryShearModulusScale), recorded in the result.
+      // The overlap guard stops a soft plug at its break-out peak: one retry at the stiffer modulus
+      // (kRetryShearModulusScale), recorded in the result.
       if (spec.setup.reduction.shear_modulus_scale >= kRetryShearModulusScale) throw;
       PumpCaseSpec stiffer = spec;
       stiffer.setup.reduction.shear_modulus_scale = kRetryShearModulusScale;
@@ -183,12 +182,46 @@ PressureBreakdown DemPressureModel::predict(const Case& c) const {
       return j.dump();
     }
   });
+}
 
+namespace {
+// A stage mean of a whole-case summary (Pa); refuses a stage the run did not reach.
+double stage_mean_Pa(const CachedDemResult& r, const char* stage, const std::string& where) {
+  const auto& st = r.summary.at("stage_mean_pressure_MPa");
+  if (!st.contains(stage) || !st[stage].is_number())
+    throw InfeasibleError(fmt::format("{}: the whole DEM case ({}) has no {} stage: its bend and rise cannot be "
+                                      "taken from it", where, r.path, stage));
+  return units::mpa_to_pa(st[stage].get<double>());
+}
+}  // namespace
+
+PressureBreakdown DemPressureModel::predict(const Case& c) const {
+  const std::string where = fmt::format("model 'dem', case '{}'", c.id);
+  const PumpCaseSpec spec = spec_for_case(c);
+  const std::string& mix = spec.setup.mix_id;
+  const double speed = spec.setup.piston_speed_m_s;
+  const DemResultCache::Outcome got = run_or_cached(spec, where);
   PressureBreakdown out;
   out.model = name();
   if (!got.problem.empty()) {
     out.warnings.push_back(got.problem);
     std::fprintf(stderr, "%s: %s\n", where.c_str(), got.problem.c_str());
+  }
+  // Bends and rise from the whole case, when the circuit has them.
+  bool needs_whole = false;
+  for (const auto& s : c.circuit.sections) needs_whole = needs_whole || s.is_bend() || s.rise_m != 0;
+  double bend_Pa_per_rad = 0, rise_Pa_per_m = 0;
+  std::string whole_note;
+  if (needs_whole) {
+    const DemResultCache::Outcome whole = run_or_cached(whole_case_spec(mix, speed), where);
+    if (!whole.problem.empty()) out.warnings.push_back(whole.problem);
+    const double h = stage_mean_Pa(whole.result, "horizontal", where), b = stage_mean_Pa(whole.result, "bend", where),
+                 v = stage_mean_Pa(whole.result, "vertical", where);
+    bend_Pa_per_rad = (b - h) / (0.5 * units::pi);
+    rise_Pa_per_m = (v - h) / spec.setup.plug_length_m;
+    whole_note = fmt::format("whole case: horizontal {:.4f}, bend {:.4f}, vertical {:.4f} MPa; {} {}",
+                             units::pa_to_mpa(h), units::pa_to_mpa(b), units::pa_to_mpa(v),
+                             whole.hit ? "cached" : "computed, cached as", whole.result.path);
   }
   const double loss = got.result.horizontal_loss_Pa_per_m;
   for (const auto& s : c.circuit.sections) {
@@ -198,6 +231,8 @@ PressureBreakdown DemPressureModel::predict(const Case& c) const {
     r.length_m = s.length_m;
     r.rise_m = s.rise_m;
     r.friction_Pa = loss * s.length_m;
+    if (s.is_bend()) r.bend_Pa = bend_Pa_per_rad * s.bend_angle_rad;
+    r.lift_Pa = rise_Pa_per_m * s.rise_m;
     r.velocity_m_s = speed;
     r.wall_shear_stress_Pa = 0.5 * s.radius_m() * loss;  // force balance on a straight plug
     const auto& summary = got.result.summary;
@@ -207,6 +242,18 @@ PressureBreakdown DemPressureModel::predict(const Case& c) const {
                                   spec.setup.plug_length_m, speed, reduction,
                                   retried ? " (retried: the requested modulus broke the overlap guard)" : "",
                                   *spec.end_time_s, got.hit ? "cached" : "computed, cached as", got.result.path));
+    if (s.is_bend())
+      r.notes.push_back(fmt::format("dem: bend excess {:.4g} MPa per 90 deg from the whole case's bend stage (its bend: "
+                                    "radius 0.35 m; this one {:g} m is not resolved); {}",
+                                    units::pa_to_mpa(bend_Pa_per_rad * 0.5 * units::pi), s.bend_radius_m, whole_note));
+    if (s.rise_m != 0)
+      r.notes.push_back(fmt::format("dem: rise {:.4g} MPa/m from the whole case's vertical stage over the plug length{}; {}",
+                                    units::pa_to_mpa(rise_Pa_per_m),
+                                    c.concrete.density_kg_m3
+                                        ? fmt::format(" (rho g of the concrete: {:.4g} MPa/m)",
+                                                      units::pa_to_mpa(*c.concrete.density_kg_m3 * 9.81))
+                                        : std::string(),
+                                    whole_note));
     out.sections.push_back(std::move(r));
   }
   out.finalize();

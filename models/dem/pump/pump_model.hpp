@@ -6,10 +6,18 @@
 // a horizontal window (kHorizontalWindow_s), or earlier when the front reaches the bend; the loss
 // is the horizontal stage's mean piston pressure over the plug length, times the section length.
 //
-// Refused (InfeasibleError, saying why): bends and sections that rise (the DEM's bend and
-// vertical stages are not a loss per metre of a section: `pumpsim dem pump` runs them), pipe
-// diameters other than the DEM pipe's (data/circuits/dem_pipe.csv), a case without a mix id, and
-// mixes without rows in data/contact_parameters.csv.
+// Bends and rises (whole circuits): when a circuit has a bend or a section that rises, the model
+// also runs (or finds cached) the whole case of the mix at that speed, horizontal -> 90 deg bend ->
+// vertical (default_pump_case()'s span, the model's reduction), and takes from its stage means
+//   a bend's excess:   (P_bend - P_horizontal) / (pi / 2) per radian of the bend's angle,
+//   a rise's excess:   (P_vertical - P_horizontal) / L_plug per metre of rise (the plug's weight
+//                      and whatever the vertical pipe adds to the friction),
+// on top of the straight loss per metre along the section's length. One DEM bend (radius 0.35 m)
+// stands for every bend radius: the radius is not resolved (stated in each bend's note).
+//
+// Refused (InfeasibleError, saying why): pipe diameters other than the DEM pipe's
+// (data/circuits/dem_pipe.csv), a case without a mix id, and mixes without rows in
+// data/contact_parameters.csv; with cached_only, a case whose runs are not cached.
 //
 // ModelOptions (numbers, SI): mp_diameter_m, shear_modulus_scale, seed, threads (the reduction;
 // defaults those of default_pump_case(), i.e. DemReduction unless the pump case sets its own),
@@ -62,6 +70,8 @@ class DemPressureModel : public PressureModel {
   // The pump case for a whole Case (its refusals as predict's), and its cache key.
   PumpCaseSpec spec_for_case(const Case& c) const;
   DemCacheKey cache_key(const Case& c) const;
+  // The whole case (horizontal, bend, vertical) this model runs for a circuit with bends or a rise.
+  PumpCaseSpec whole_case_spec(const std::string& mix_id, double piston_speed_m_s) const;
   const DemResultCache& cache() const { return *cache_; }
 
  private:
@@ -69,6 +79,8 @@ class DemPressureModel : public PressureModel {
   std::optional<double> end_time_s_;
   std::shared_ptr<const DemResultCache> cache_;
   bool cached_only_ = false;  // option cached_only=1: a missing result is refused, not run
+  // The cached result of `spec`, or its run (with the one retry at a stiffer modulus), stored.
+  DemResultCache::Outcome run_or_cached(const PumpCaseSpec& spec, const std::string& where) const;
 };
 
 }  // namespace pumpsim::dem
