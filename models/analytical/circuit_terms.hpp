@@ -28,6 +28,31 @@ inline constexpr double kEquivalentLengthR05_m = 12.0;
 inline constexpr double kEquivalentLengthR10_m = 9.0;
 double bend_equivalent_length_m(double bend_angle_rad, double bend_radius_m);
 
+// Fittings. Each rule is a labelled assumption taken from the conversion tables of JGJ/T 10 as
+// they are commonly quoted (the paper prints neither table; /work/shared notes list the pressure
+// table). Where the code gives an equivalent horizontal length, that length is used, so that the
+// fitting's loss scales with the concrete and the model like the pipe's; where it gives only a
+// pressure, that pressure is used.
+//
+// Rubber end hose: the code's table of horizontal conversion lengths counts a 5 to 8 m rubber hose
+// as 20 m of horizontal pipe. Assumed: 20 m for 5-8 m, in proportion below 5 m (4 L) and above
+// 8 m (2.5 L), the two ends of the code's row; the hose at its own diameter. (The code's pressure
+// table gives 0.20 MPa per 3.5 m hose instead, a fixed figure that ignores the concrete.)
+inline constexpr double kHoseEquivalentLength_m = 20.0;
+inline constexpr double kHoseShortest_m = 5.0, kHoseLongest_m = 8.0;
+double hose_equivalent_length_m(double hose_length_m);
+
+// Reducer (taper pipe): the code's conversion table gives 4 m for 175 -> 150 mm, 8 m for 150 ->
+// 125 mm and 16 m for 125 -> 100 mm of horizontal pipe (per piece). The one smooth law through the
+// three rows, the loss per mm of taper doubling every 25 mm narrower, is
+//   L_eq = 32 m x [2^((100 - d_out)/25) - 2^((100 - d_in)/25)], diameters in mm;
+// it gives the table's rows exactly and any other pair by the same law (assumed). The equivalent
+// length is of pipe at the outlet (smaller) diameter (assumed: the code does not say which).
+double reducer_equivalent_length_m(double inlet_diameter_m, double outlet_diameter_m);
+
+// Valve: the code's pressure table gives 0.80 MPa per shut-off valve, fixed (no equivalent length).
+inline constexpr double kValveLoss_Pa = 0.80e6;
+
 // Hydrostatic lift of a section rising by rise_m: rho g h, Pa (negative going down).
 inline double lift_pressure_Pa(double density_kg_m3, double rise_m) {
   return density_kg_m3 * units::gravity_m_s2 * rise_m;

@@ -72,6 +72,7 @@ PressureBreakdown FrictionModel::predict(const Case& c) const {
     if (section.is_bend()) {
       if (circuit_.bend_method == circuit_terms::BendMethod::ConversionTable) {
         r.bend_Pa = circuit_terms::bend_loss_conversion_table_Pa(section.bend_angle_rad);
+        r.fixed_extra = true;
       } else {
         const double equivalent =
             circuit_terms::bend_equivalent_length_m(section.bend_angle_rad, section.bend_radius_m);
@@ -79,6 +80,23 @@ PressureBreakdown FrictionModel::predict(const Case& c) const {
         r.bend_Pa = std::max(0.0, equivalent - section.length_m) * loss.loss_Pa_per_m;
       }
       r.notes.push_back(fmt::format("bend term: {}", circuit_terms::to_string(circuit_.bend_method)));
+    } else if (section.kind == SectionKind::Hose) {
+      const double equivalent = circuit_terms::hose_equivalent_length_m(section.length_m);
+      r.fitting_Pa = std::max(0.0, equivalent - section.length_m) * loss.loss_Pa_per_m;
+      r.notes.push_back(fmt::format("rubber hose: counts as {:.1f} m of pipe (JGJ/T 10 conversion table: 20 m "
+                                    "per 5-8 m hose; assumed)", equivalent));
+    } else if (section.kind == SectionKind::Reducer) {
+      const double equivalent =
+          circuit_terms::reducer_equivalent_length_m(section.diameter_in_m, section.diameter_m);
+      r.fitting_Pa = std::max(0.0, equivalent - section.length_m) * loss.loss_Pa_per_m;
+      r.notes.push_back(fmt::format("reducer {:.0f} -> {:.0f} mm: counts as {:.1f} m of {:.0f} mm pipe (JGJ/T 10 "
+                                    "conversion table, 16 / 8 / 4 m per 25 mm step; assumed)",
+                                    units::m_to_mm(section.diameter_in_m), units::m_to_mm(section.diameter_m),
+                                    equivalent, units::m_to_mm(section.diameter_m)));
+    } else if (section.kind == SectionKind::Valve) {
+      r.fitting_Pa = circuit_terms::kValveLoss_Pa;
+      r.fixed_extra = true;
+      r.notes.push_back("valve: 0.80 MPa (JGJ/T 10 pressure table, per shut-off valve; assumed)");
     }
     r.regime = loss.regime;
     r.velocity_m_s = loss.velocity_m_s;

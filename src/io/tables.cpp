@@ -204,12 +204,15 @@ static Circuit circuit_from_table(CsvTable table) {
   schema.key_columns = {"section_id"};
   schema.columns = {
       text_column("section_id"),
-      choice_column("kind", {"straight", "bend"}),
-      number_column("length_m", "centreline length, m", 0, true, 1e5),
+      choice_column("kind", {"straight", "bend", "hose", "reducer", "valve"}),
+      // Blank for a bend: its centreline arc, radius x angle.
+      optional_column(number_column("length_m", "centreline length, m", 0, true, 1e5)),
       optional_column(number_column("bend_angle_deg", "bend angle, degrees", 0, true, 360)),
       optional_column(number_column("bend_radius_m", "centreline bend radius, m", 0, true, 1e3)),
       number_column("rise_m", "height gained along the section, m", -1e4, false, 1e4),
       number_column("diameter_mm", "inner diameter, mm", 1, false, 2000),  // 1 mm floor as above
+      // Reducers only: the inlet (larger) diameter; diameter_mm is the outlet.
+      optional_column(number_column("diameter_in_mm", "inlet inner diameter of a reducer, mm", 1, false, 2000)),
       text_column("label", false),
       text_column("source"),
   };
@@ -220,8 +223,13 @@ static Circuit circuit_from_table(CsvTable table) {
   std::vector<Diagnostic> errors;
   for (const auto& row : t.rows()) {
     PipeSection s;
-    s.kind = t.text(row, "kind") == "bend" ? SectionKind::Bend : SectionKind::Straight;
-    s.length_m = t.required_number(row, "length_m");
+    const std::string kind = t.text(row, "kind");
+    s.kind = kind == "bend"      ? SectionKind::Bend
+             : kind == "hose"    ? SectionKind::Hose
+             : kind == "reducer" ? SectionKind::Reducer
+             : kind == "valve"   ? SectionKind::Valve
+                                 : SectionKind::Straight;
+    const auto length = t.number(row, "length_m");
     s.rise_m = t.required_number(row, "rise_m");
     s.diameter_m = units::mm_to_m(t.required_number(row, "diameter_mm"));
     s.label = t.text(row, "label");
@@ -229,7 +237,28 @@ static Circuit circuit_from_table(CsvTable table) {
     const auto cell = [&](const char* column) -> const CsvField& {
       return row.fields[t.raw().index(column)];
     };
-    if (std::abs(s.rise_m) > s.length_m * (1 + 1e-9) + 1e-12)
+    const auto inlet = t.number(row, "diameter_in_mm");
+    if (s.kind == SectionKind::Reducer) {
+      if (!inlet) {
+        errors.push_back({path, row.line, 0, "a reducer needs 'diameter_in_mm', its inlet (larger) diameter"});
+        continue;
+      }
+      s.diameter_in_m = units::mm_to_m(*inlet);
+      if (!(s.diameter_in_m > s.diameter_m))
+        errors.push_back({path, cell("diameter_in_mm").line, cell("diameter_in_mm").column,
+                          fmt::format("a reducer's inlet diameter_in_mm = {} must be larger than its outlet "
+                                      "diameter_mm = {}", *inlet, units::m_to_mm(s.diameter_m))});
+    } else if (inlet) {
+      errors.push_back({path, cell("diameter_in_mm").line, cell("diameter_in_mm").column,
+                        "diameter_in_mm is for reducers only: leave it blank"});
+    }
+    if (!length && !s.is_bend()) {
+      errors.push_back({path, row.line, 0,
+                        fmt::format("a {} needs 'length_m' (only a bend's may be left blank: radius x angle)", kind)});
+      continue;
+    }
+    s.length_m = length.value_or(0.0);
+    if (length && std::abs(s.rise_m) > s.length_m * (1 + 1e-9) + 1e-12)
       errors.push_back({path, cell("rise_m").line, cell("rise_m").column,
                         fmt::format("rise_m = {} is larger than the section's length {} m", s.rise_m,
                                     s.length_m)});
@@ -244,7 +273,12 @@ static Circuit circuit_from_table(CsvTable table) {
       s.bend_angle_rad = units::deg_to_rad(*angle);
       s.bend_radius_m = *radius;
       const double arc = s.bend_angle_rad * s.bend_radius_m;
-      if (std::abs(arc - s.length_m) > 0.01 * arc)
+      if (!length) {
+        s.length_m = arc;
+        if (std::abs(s.rise_m) > s.length_m * (1 + 1e-9) + 1e-12)
+          errors.push_back({path, cell("rise_m").line, cell("rise_m").column,
+                            fmt::format("rise_m = {} is larger than the bend's arc {:.4f} m", s.rise_m, arc)});
+      } else if (std::abs(arc - s.length_m) > 0.01 * arc)
         errors.push_back({path, cell("length_m").line, cell("length_m").column,
                           fmt::format("a bend's length_m must be its centreline arc, radius x angle "
                                       "= {:.4f} m; got {} m",
