@@ -13,21 +13,82 @@ namespace pumpsim {
 
 namespace {
 
-// The corrected model keeps the file's name as its own, so reports say where it came from.
+// The corrected model keeps the file's name as its own, so reports say where it came from. Every
+// prediction outside the recorded domain carries a warning naming the input and its range.
 class SavedCorrectedModel : public PressureModel {
  public:
-  SavedCorrectedModel(std::string path, std::shared_ptr<const PressureModel> model)
-      : path_(std::move(path)), model_(std::move(model)) {}
+  SavedCorrectedModel(CorrectedModelInfo info, nlohmann::json json, std::shared_ptr<const PressureModel> model)
+      : info_(std::move(info)), json_(std::move(json)), model_(std::move(model)) {}
   std::string name() const override { return model_->name(); }
-  std::string summary() const override { return fmt::format("{} (saved in {})", model_->summary(), path_); }
-  PressureBreakdown predict(const Case& c) const override { return model_->predict(c); }
+  std::string summary() const override {
+    return fmt::format("{} (saved in {})", model_->summary(), info_.path);
+  }
+  PressureBreakdown predict(const Case& c) const override {
+    PressureBreakdown b = model_->predict(c);
+    if (!info_.domain) {
+      b.warnings.push_back(fmt::format("{} records no domain (the inputs it was fitted on): how far it "
+                                       "extrapolates is unknown; rewrite it with `pumpsim diagnose`", info_.path));
+    } else {
+      for (const auto& v : domain_violations(*info_.domain, c))
+        b.warnings.push_back("outside the domain: " + v.message);
+    }
+    return b;
+  }
+  const CorrectedModelInfo& info() const { return info_; }
+  const nlohmann::json& json() const { return json_; }
 
  private:
-  std::string path_;
+  CorrectedModelInfo info_;
+  nlohmann::json json_;
   std::shared_ptr<const PressureModel> model_;
 };
 
+std::unique_ptr<PressureModel> build(const std::string& path, const nlohmann::json& j, const ModelRegistry& registry);
+
 }  // namespace
+
+nlohmann::ordered_json domain_json(const Domain& domain) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const auto& [name, r] : domain) j[name] = {{"min", r.min}, {"max", r.max}, {"unit", r.unit}};
+  return j;
+}
+
+nlohmann::ordered_json parameter_covariance_json(const std::vector<EffectParameter>& parameters,
+                                                 const FitResult& fit, int rows) {
+  nlohmann::ordered_json j;
+  const std::size_t p = parameters.size();
+  j["parameters"] = nlohmann::ordered_json::array();
+  for (const auto& spec : parameters) j["parameters"].push_back(spec.name);
+  j["space"] = "fit coordinates: value / scale, log(value / scale) or logit(value), by each parameter's transform";
+  j["coordinates"] = fit.coordinates;
+  nlohmann::ordered_json m = nlohmann::ordered_json::array();
+  for (std::size_t a = 0; a < p; ++a) {
+    nlohmann::ordered_json row = nlohmann::ordered_json::array();
+    for (std::size_t b = 0; b < p; ++b)
+      row.push_back(a * p + b < fit.coordinate_covariance.size() ? fit.coordinate_covariance[a * p + b] : 0.0);
+    m.push_back(row);
+  }
+  j["matrix"] = m;
+  j["dof"] = rows - static_cast<int>(p);
+  return j;
+}
+
+const CorrectedModelInfo* corrected_model_info(const PressureModel& model) {
+  const auto* saved = dynamic_cast<const SavedCorrectedModel*>(&model);
+  return saved ? &saved->info() : nullptr;
+}
+
+std::unique_ptr<PressureModel> with_parameter_values(const PressureModel& model, const std::vector<double>& values,
+                                                     const ModelRegistry& registry) {
+  const auto* saved = dynamic_cast<const SavedCorrectedModel*>(&model);
+  if (!saved || values.size() != saved->info().parameters.size())
+    throw std::invalid_argument("with_parameter_values: not a corrected model, or the wrong number of values");
+  nlohmann::json j = saved->json();
+  const CorrectedModelInfo& info = saved->info();
+  for (std::size_t k = 0; k < values.size(); ++k)
+    j["effects"][info.parameter_effect[k]]["parameters"][info.parameters[k].name] = values[k];
+  return build(saved->info().path, j, registry);
+}
 
 std::string corrected_model_json(const std::string& base_model, const std::vector<SavedEffect>& effects,
                                  const std::string& extra_json_object) {
@@ -66,6 +127,12 @@ std::unique_ptr<PressureModel> load_corrected_model(const std::string& path, con
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(path, 0, 0, fmt::format("not valid JSON: {}", e.what()));
   }
+  return build(path, j, registry);
+}
+
+namespace {
+
+std::unique_ptr<PressureModel> build(const std::string& path, const nlohmann::json& j, const ModelRegistry& registry) {
   const auto fail = [&](const std::string& what) {
     throw InputError(path, 0, 0, fmt::format("not a pumpsim corrected model: {}", what));
   };
@@ -73,6 +140,8 @@ std::unique_ptr<PressureModel> load_corrected_model(const std::string& path, con
   if (j["pumpsim_corrected_model"] != 1) fail("unknown format version (expected 1)");
   if (!j.contains("base_model") || !j["base_model"].is_string()) fail("key 'base_model' (a model name) missing");
   if (!j.contains("effects") || !j["effects"].is_array()) fail("key 'effects' (a list) missing");
+  CorrectedModelInfo info;
+  info.path = path;
   ModelOptions options;
   if (j.contains("base_options")) {
     if (!j["base_options"].is_object()) fail("'base_options' must be an object of numbers");
@@ -114,10 +183,58 @@ std::unique_ptr<PressureModel> load_corrected_model(const std::string& path, con
     if (item["parameters"].size() != values.size())
       where(fmt::format("{} parameters given, effect '{}' takes {}", item["parameters"].size(), effect->kind(),
                         values.size()));
+    for (const auto& spec : effect->parameters()) {
+      info.parameters.push_back(spec);
+      info.parameter_effect.push_back(static_cast<std::size_t>(index - 1));
+    }
+    info.values.insert(info.values.end(), values.begin(), values.end());
     model = std::make_shared<EffectModel>(model, effect, std::move(values));
   }
-  return std::make_unique<SavedCorrectedModel>(path, model);
+  if (j.contains("domain")) {
+    if (!j["domain"].is_object()) fail("'domain' must be an object of {min, max, unit}");
+    Domain domain;
+    for (auto it = j["domain"].begin(); it != j["domain"].end(); ++it) {
+      const auto& r = it.value();
+      if (!r.is_object() || !r.contains("min") || !r.contains("max") || !r["min"].is_number() || !r["max"].is_number())
+        fail(fmt::format("domain '{}' needs numbers 'min' and 'max'", it.key()));
+      domain[it.key()] = {r["min"].get<double>(), r["max"].get<double>(),
+                          r.contains("unit") && r["unit"].is_string() ? r["unit"].get<std::string>() : ""};
+    }
+    info.domain = domain;
+  }
+  if (j.contains("parameter_covariance")) {
+    const auto& pc = j["parameter_covariance"];
+    const std::size_t p = info.parameters.size();
+    const bool ok = pc.is_object() && pc.contains("coordinates") && pc["coordinates"].is_array() &&
+                    pc["coordinates"].size() == p && pc.contains("matrix") && pc["matrix"].is_array() &&
+                    pc["matrix"].size() == p;
+    if (!ok) fail(fmt::format("'parameter_covariance' needs 'coordinates' ({} numbers) and a {} x {} 'matrix'", p, p, p));
+    for (const auto& v : pc["coordinates"]) {
+      if (!v.is_number()) fail("'parameter_covariance': coordinates must be numbers");
+      info.coordinates.push_back(v.get<double>());
+    }
+    for (const auto& row : pc["matrix"]) {
+      if (!row.is_array() || row.size() != p) fail("'parameter_covariance': each matrix row needs one number per parameter");
+      for (const auto& v : row) {
+        if (!v.is_number()) fail("'parameter_covariance': matrix entries must be numbers");
+        info.covariance.push_back(v.get<double>());
+      }
+    }
+    info.dof = pc.contains("dof") && pc["dof"].is_number() ? pc["dof"].get<int>() : 0;
+  }
+  const auto number = [&](const char* key) -> std::optional<double> {
+    if (j.contains(key) && j[key].is_number()) return j[key].get<double>();
+    return std::nullopt;
+  };
+  info.mape_percent = number("mape_percent_after");
+  info.cv_mape_percent = number("cv_mape_percent_after");
+  if (j.contains("fitted_on") && j["fitted_on"].is_string()) info.fitted_on = j["fitted_on"].get<std::string>();
+  return std::make_unique<SavedCorrectedModel>(std::move(info), j, model);
 }
+
+}  // namespace
+
+
 
 void register_corrected_model_resolver(ModelRegistry& registry) {
   registry.add_resolver([&registry](const std::string& name) -> std::unique_ptr<PressureModel> {

@@ -266,6 +266,7 @@ Diagnosis diagnose(const std::shared_ptr<const PressureModel>& base, const std::
   d.model = base->name();
   d.rows = rows.size();
   d.data_file = rows.front().file;
+  d.domain = fitted_domain(rows);
   std::vector<Case> cases;
   cases.reserve(rows.size());
   for (const auto& r : rows) {

@@ -24,6 +24,7 @@
 #include "validation/diagnose/dem_evidence.hpp"
 #include "validation/diagnose/fit.hpp"
 #include "validation/diagnose/structure.hpp"
+#include "validation/domain.hpp"
 #include "validation/metrics.hpp"
 #include "validation/report_slump.hpp"
 
@@ -86,6 +87,7 @@ struct Diagnosis {
   std::shared_ptr<const PressureModel> corrected;  // the base model when no effect is supported
   // The DEM slump rows (--slump-table), analysed apart: a slump is not a pressure loss.
   std::optional<SlumpResidualAnalysis> slump;
+  Domain domain;  // the range of every model input over the rows (written to corrected_model.json)
 };
 
 Diagnosis diagnose(const std::shared_ptr<const PressureModel>& base, const std::vector<MeasuredCase>& rows,

@@ -203,6 +203,9 @@ FitResult fit_candidate(const std::shared_ptr<const PressureModel>& base, const 
   const double dof = static_cast<double>(n - p);
   const double s2 = best.ssr / dof;
   const double t = stats::t_quantile(0.975, static_cast<int>(n - p));
+  out.coordinates = best.coordinates;
+  out.coordinate_covariance = best.covariance;
+  for (double& v : out.coordinate_covariance) v *= s2;
   for (std::size_t j = 0; j < p; ++j) {
     const EffectParameter& spec = ctx.specs[j];
     const double coordinate = best.coordinates[j];

@@ -38,6 +38,9 @@ struct FitResult {
   bool ok = false;                 // finite, at least one step possible
   std::vector<double> values;      // best parameter values
   std::vector<ParameterEstimate> estimates;
+  // Covariance of the fit coordinates (to_fit_coordinate), s^2 (J^T J)^-1 with s^2 = ssr / (n - p),
+  // p x p row-major; with `coordinates`, what a prediction band samples the parameters from.
+  std::vector<double> coordinates, coordinate_covariance;
   double ssr = 0;                  // sum of squared log residuals at the optimum
   int rows = 0;
   int iterations = 0;

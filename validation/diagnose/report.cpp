@@ -9,11 +9,37 @@
 #include "src/io/output.hpp"
 #include "src/io/plot.hpp"
 #include "validation/diagnose/corrected_model.hpp"
+#include "validation/html_report.hpp"
 #include "validation/stats.hpp"
 
 namespace pumpsim {
 
 std::string unit_suffix(const std::string& unit) { return unit.empty() || unit == "1" ? "" : " " + unit; }
+
+namespace {
+// A data column's name in words with its unit, for an axis (the column name where none is known).
+std::string column_label(const std::string& column) {
+  static const std::vector<std::pair<std::string, std::string>> words = {
+      {"flow_m3h", "pumping flow rate, m3/h"},
+      {"velocity_m_s", "mean velocity in the pipe, m/s"},
+      {"diameter_mm", "inner pipe diameter, mm"},
+      {"tau0_Pa", "yield stress of the bulk concrete, Pa"},
+      {"mu_Pas", "plastic viscosity of the bulk concrete, Pa.s"},
+      {"tau0_ll_Pa", "yield stress of the lubricating layer, Pa"},
+      {"mu_ll_Pas", "plastic viscosity of the lubricating layer, Pa.s"},
+      {"slump_mm", "slump, mm"},
+      {"density_kg_m3", "fresh density, kg/m3"},
+      {"e_ll_mm", "lubricating-layer thickness, mm"},
+      {"piston_speed_m_s", "piston speed, m/s"},
+      {"coarse_aggregate_kg_m3", "coarse aggregate content, kg/m3"},
+      {"binder_kg_m3", "binder content, kg/m3"},
+      {"water_kg_m3", "water content, kg/m3"},
+      {"surface_energy_J_m2", "surface energy, J/m2"}};
+  for (const auto& [name, label] : words)
+    if (name == column) return label;
+  return column;
+}
+}  // namespace
 
 namespace {
 
@@ -150,6 +176,10 @@ std::string diagnosis_corrected_model_json(const Diagnosis& d) {
                 {"cv_mape_percent_before", number_or_null(d.before_cv_mape_percent)},
                 {"cv_mape_percent_after", number_or_null(d.after_cv_mape_percent)},
                 {"use", "pumpsim predict --model <this file> ... ; pumpsim validate --models <this file>"}};
+  extra["domain"] = domain_json(d.domain);
+  if (!d.final_fit.coordinate_covariance.empty())
+    extra["parameter_covariance"] = parameter_covariance_json(d.chosen_candidate.parameters(), d.final_fit,
+                                                              static_cast<int>(d.rows));
   return corrected_model_json(d.model, effects, extra.dump());
 }
 
@@ -322,7 +352,7 @@ std::vector<std::string> write_diagnosis(const Diagnosis& d, const std::string& 
   for (const DataColumn* column : plotted_columns(d)) {
     PlotSpec spec;
     spec.title = fmt::format("Residual of {} against {}", d.model, column->name);
-    spec.x_label = column->name;
+    spec.x_label = column_label(column->name);
     spec.y_label = "(measured - predicted) / measured, %";
     std::vector<double> x;
     for (std::size_t i = 0; i < d.rows; i += step) x.push_back(column->values[i]);
@@ -335,9 +365,11 @@ std::vector<std::string> write_diagnosis(const Diagnosis& d, const std::string& 
   {
     PlotSpec spec;
     spec.title = fmt::format("Measured against predicted, {} before and after", d.model);
-    spec.x_label = "predicted loss, MPa/m";
-    spec.y_label = "measured loss, MPa/m";
+    spec.x_label = "predicted pressure loss per metre of pipe, MPa/m";
+    spec.y_label = "measured pressure loss per metre of pipe, MPa/m";
     spec.parity_line = true;
+    spec.log_x = spec.log_y = true;  // before and after differ by a factor of 3: both readable
+    spec.key_position = "outside bottom center";
     std::vector<double> m, b, a;
     for (std::size_t i = 0; i < d.rows; i += step) {
       m.push_back(units::pa_to_mpa(d.measured_Pa_per_m[i]));
@@ -357,6 +389,7 @@ std::vector<std::string> write_diagnosis(const Diagnosis& d, const std::string& 
   put("rows.csv", diagnosis_rows_csv(d));
   put("corrected_model.json", diagnosis_corrected_model_json(d));
   put("diagnosis.md", diagnosis_markdown(d, plots));
+  put("report.html", markdown_to_html(diagnosis_markdown(d, plots), fmt::format("Diagnosis of {}", d.model), dir));
   for (const auto& p : plots) written.push_back(join_path(dir, p + ".png"));
   return written;
 }
