@@ -1,5 +1,6 @@
 #include "models/analytical/kaplan_model.hpp"
 
+#include <cmath>
 #include <fmt/format.h>
 
 #include "models/analytical/kaplan_eq13.hpp"
@@ -44,6 +45,10 @@ StraightLoss KaplanModel::straight_loss(const Concrete& concrete, double diamete
   const double k = concrete.filling_coefficient.value_or(filling_coefficient_);
   check_layer("model 'kaplan'", e, k);
   const Rheology& r = concrete.rheology;
+  if (std::isnan(r.tau0_Pa) || std::isnan(r.mu_Pas) || std::isnan(r.tau0_ll_Pa) || std::isnan(r.mu_ll_Pas))
+    throw UsageError("model 'kaplan' needs the concrete's rheology: the yield stress tau0 and plastic viscosity mu "
+                     "of the bulk and tau0_LL, mu_LL of the lubricating layer (this concrete has none; a slump "
+                     "alone is enough for jgj)");
   if (!(r.mu_Pas > 0) || !(r.mu_ll_Pas > 0) || r.tau0_Pa < 0 || r.tau0_ll_Pa < 0)
     throw UsageError(fmt::format("model 'kaplan': the rheology needs mu > 0, mu_LL > 0, tau0 >= 0, "
                                  "tau0_LL >= 0; got mu = {} Pa.s, mu_LL = {} Pa.s, tau0 = {} Pa, "

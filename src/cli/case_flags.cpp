@@ -1,6 +1,8 @@
 #include "src/cli/case_flags.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -8,6 +10,7 @@
 #include "src/core/errors.hpp"
 #include "src/core/mix_density.hpp"
 #include "src/core/units.hpp"
+#include "validation/band.hpp"
 #include "src/io/number.hpp"
 #include "src/io/tables.hpp"
 
@@ -69,7 +72,8 @@ void add_case_flags(po::options_description& options, CaseFlagSet set) {
     if (!pipeline && !f.sweepable) continue;
     const std::string help =
         f.unit.empty() ? f.meaning : fmt::format("{}, {}", f.meaning, f.unit);
-    options.add_options()(f.name.c_str(), po::value<std::string>()->value_name("NUM"), help.c_str());
+    options.add_options()(f.name.c_str(), po::value<std::string>()->value_name(f.unit.empty() ? "NUM" : f.unit),
+                          help.c_str());
   }
   if (pipeline)
     options.add_options()("circuit", po::value<std::string>()->value_name("FILE"),
@@ -105,8 +109,26 @@ CaseInputs case_inputs_from(const po::variables_map& vm, CaseFlagSet set) {
     throw UsageError(fmt::format("--{} gives a table for a mix; pick the mix with --mix",
                                  vm.count("mixes") ? "mixes" : "materials"));
   }
-  for (const auto& f : numeric_flags())
-    if (vm.count(f.name)) f.set(in, quantity(vm, f.name, f.unit, f.min, f.max));
+  for (const auto& f : numeric_flags()) {
+    if (!vm.count(f.name)) continue;
+    const std::string text = vm[f.name].as<std::string>();
+    const auto pm = text.find("+-");
+    if (pm == std::string::npos) {
+      f.set(in, quantity(vm, f.name, f.unit, f.min, f.max));
+      continue;
+    }
+    const double mean = parse_flag_value(f.name, text.substr(0, pm), f.unit, f.min, f.max);
+    const double sd = parse_flag_value(f.name + " (the +- standard deviation)", text.substr(pm + 2), f.unit, 0, f.max);
+    f.set(in, mean);
+    if (sd > 0) in.uncertain[f.name] = {mean, sd};
+  }
+  if (!in.mix_id.empty())
+    for (const char* name : {"tau0-pa", "mu-pas", "tau0-ll-pa", "mu-ll-pas", "slump-mm"})
+      if (vm.count(name)) in.mix_overridden.push_back(std::string("--") + name);
+  if (in.density_from_mix && !in.mix_overridden.empty())
+    in.warnings.push_back(fmt::format(
+        "the density {:.0f} kg/m3 is mix {}'s, but {} changed the concrete: give --density-kg-m3 for this concrete",
+        *in.density_kg_m3, in.mix_id, fmt::join(in.mix_overridden, ", ")));
   if (vm.count("circuit")) {
     if (vm.count("diameter-mm") || vm.count("length-m"))
       throw UsageError("give either --circuit or --diameter-mm/--length-m, not both");
@@ -121,27 +143,49 @@ Case make_case(const CaseInputs& in) {
   if (!in.mu_Pas) missing.push_back("--mu-pas");
   if (!in.tau0_ll_Pa) missing.push_back("--tau0-ll-pa");
   if (!in.mu_ll_Pas) missing.push_back("--mu-ll-pas");
-  if (!missing.empty())
-    throw UsageError(fmt::format("the concrete is incomplete: give --mix ID, or all four rheology "
-                                 "flags (missing: {})", fmt::join(missing, ", ")));
+  const bool slump_only = missing.size() == 4 && in.slump_m;
+  if (!missing.empty() && !slump_only)
+    throw UsageError(fmt::format("the concrete is incomplete: give --mix ID, all four rheology flags "
+                                 "(missing: {}) for kaplan, or --slump-mm alone for jgj", fmt::join(missing, ", ")));
   if (!(in.flow_m3_s > 0)) throw UsageError("--flow-m3h is required");
   Case c;
   c.id = in.mix_id.empty() ? "flags" : in.mix_id;
   c.concrete.mix_id = in.mix_id;
-  c.concrete.rheology = {*in.tau0_Pa, *in.mu_Pas, *in.tau0_ll_Pa, *in.mu_ll_Pas};
+  if (!in.circuit_file.empty())
+    c.circuit = load_circuit(in.circuit_file);
+  else if (!in.diameter_m)
+    throw UsageError("the pipe is missing: give --circuit FILE, or --diameter-mm (and --length-m)");
+  apply_inputs(c, in);
+  return c;
+}
+
+void apply_inputs(Case& c, const CaseInputs& in) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  c.concrete.rheology = {in.tau0_Pa.value_or(nan), in.mu_Pas.value_or(nan), in.tau0_ll_Pa.value_or(nan),
+                         in.mu_ll_Pas.value_or(nan)};
   c.concrete.slump_m = in.slump_m;
   c.concrete.density_kg_m3 = in.density_kg_m3;
   c.concrete.layer_thickness_m = in.layer_thickness_m;
   c.concrete.filling_coefficient = in.filling_coefficient;
   c.operating.flow_m3_s = in.flow_m3_s;
-  if (!in.circuit_file.empty()) {
-    c.circuit = load_circuit(in.circuit_file);
-  } else {
-    if (!in.diameter_m)
-      throw UsageError("the pipe is missing: give --circuit FILE, or --diameter-mm (and --length-m)");
+  if (in.circuit_file.empty() && in.diameter_m)
     c.circuit = Circuit::single_straight(*in.diameter_m, in.length_m, 0.0, "straight pipe");
+}
+
+bool has_uncertainty(const CaseInputs& in) { return !in.uncertain.empty() || in.rheology_sd_percent.has_value(); }
+
+CaseInputs draw_inputs(const CaseInputs& in, std::mt19937_64& rng) {
+  CaseInputs out = in;
+  for (const auto& [name, mean_sd] : in.uncertain) {
+    const NumericFlag& f = numeric_flag(name);
+    f.set(out, draw_truncated_normal(rng, mean_sd.first, mean_sd.second, f.min, f.max));
   }
-  return c;
+  if (in.rheology_sd_percent) {
+    const double sd = *in.rheology_sd_percent / 100.0;
+    for (std::optional<double>* v : {&out.tau0_Pa, &out.mu_Pas, &out.tau0_ll_Pa, &out.mu_ll_Pas, &out.slump_m})
+      if (*v) **v *= draw_truncated_normal(rng, 1.0, sd, 0.01, 10.0);
+  }
+  return out;
 }
 
 ModelOptions model_options_from(const po::variables_map& vm) {
@@ -187,9 +231,16 @@ std::string describe(const CaseInputs& in, const Case& c) {
   std::string concrete = in.mix_id.empty() ? std::string("rheology from flags")
                                            : fmt::format("mix {} ({})", in.mix_id, in.mix_source);
   const auto& r = c.concrete.rheology;
-  std::string text = fmt::format(
-      "{}: tau0 = {} Pa, mu = {} Pa.s, tau0_LL = {} Pa, mu_LL = {} Pa.s", concrete, r.tau0_Pa,
-      r.mu_Pas, r.tau0_ll_Pa, r.mu_ll_Pas);
+  if (in.mix_id.empty() && std::isnan(r.tau0_Pa)) concrete = "concrete given by its slump only";
+  std::string text = std::isnan(r.tau0_Pa)
+                         ? concrete + ": no rheology (kaplan needs tau0, mu, tau0_LL, mu_LL)"
+                         : fmt::format("{}: tau0 = {} Pa, mu = {} Pa.s, tau0_LL = {} Pa, mu_LL = {} Pa.s",
+                                       concrete, r.tau0_Pa, r.mu_Pas, r.tau0_ll_Pa, r.mu_ll_Pas);
+  for (const auto& [name, mean_sd] : in.uncertain)
+    text += fmt::format("; --{} {} +- {} {} (one standard deviation)", name, mean_sd.first, mean_sd.second,
+                        numeric_flag(name).unit);
+  if (in.rheology_sd_percent)
+    text += fmt::format("; rheology and slump +- {} % (one standard deviation)", *in.rheology_sd_percent);
   if (c.concrete.slump_m) text += fmt::format(", slump {} mm", units::m_to_mm(*c.concrete.slump_m));
   if (c.concrete.density_kg_m3)
     text += fmt::format(", density {:.1f} kg/m3{}", *c.concrete.density_kg_m3,

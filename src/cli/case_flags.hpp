@@ -5,6 +5,8 @@
 #pragma once
 #include <map>
 #include <optional>
+#include <random>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,14 @@ struct CaseInputs {
   std::optional<double> diameter_m;
   double length_m = 1.0;
   std::string circuit_file;     // "" for a single straight section
+  // Uncertainty given as VALUE+-SD on a numeric flag (flag name -> mean and standard deviation,
+  // in the flag's unit), and --rheology-sd-percent (one standard deviation, percent of each of
+  // tau0, mu, tau0_LL, mu_LL and the slump).
+  std::map<std::string, std::pair<double, double>> uncertain;
+  std::optional<double> rheology_sd_percent;
+  // Rheology or slump flags given with --mix: the mix's density is then another concrete's.
+  std::vector<std::string> mix_overridden;
+  std::vector<std::string> warnings;  // about the inputs (density), printed with every model
 };
 
 // A numeric flag: its name (also its unit's carrier), unit, range, and where it lands in CaseInputs.
@@ -47,8 +57,18 @@ void add_case_flags(po::options_description& options, CaseFlagSet set);
 // Reads them (the mix table is loaded when --mix is given). Flags override the mix's values. With
 // CaseFlagSet::Pipeline the mix's density is computed (mix_density.hpp) unless --density-kg-m3.
 CaseInputs case_inputs_from(const po::variables_map& vm, CaseFlagSet set);
-// The request: checks that the rheology is complete and loads the circuit file. Throws UsageError.
+// The request: checks that the concrete is given (all four rheology values, or a slump alone for
+// jgj: the rheology is then NaN and kaplan refuses it) and loads the circuit file. Throws UsageError.
+// A numeric flag's value may be VALUE+-SD (a standard deviation, in the flag's unit).
 Case make_case(const CaseInputs& inputs);
+// Sets the case's concrete, flow and (without a circuit file) its straight pipe from the inputs; the
+// circuit file is not read again (what a band's draws use).
+void apply_inputs(Case& c, const CaseInputs& inputs);
+// Whether the inputs carry any uncertainty (+-, or --rheology-sd-percent).
+bool has_uncertainty(const CaseInputs& inputs);
+// One draw of the inputs: every uncertain flag from a normal (mean, sd) inside the flag's range,
+// and the rheology and slump scaled by a normal factor 1 +- percent / 100 (each its own).
+CaseInputs draw_inputs(const CaseInputs& inputs, std::mt19937_64& rng);
 // Model options implied by the flags (--bends equivalent-length).
 ModelOptions model_options_from(const po::variables_map& vm);
 // The repeatable --model-option MODEL.KEY=VALUE (e.g. dem.shear_modulus_scale=0.1; keys and values
