@@ -5,6 +5,7 @@
 
 #include "src/cli/case_flags.hpp"
 #include "src/cli/cli.hpp"
+#include "src/cli/dem_gate.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
 #include "src/io/number.hpp"
@@ -25,13 +26,17 @@ int cmd_sweep(const Args& args) {
       "number of values, evenly spaced (2 to 1000)")(
       "models", po::value<std::string>()->default_value("all")->value_name("LIST"),
       "models, comma-separated, or 'all'")(
+      "run-dem", "let the dem model start DEM runs (minutes each); without it dem uses cached or bundled results only")(
       "out", po::value<std::string>()->value_name("DIR"), "also write DIR/sweep.csv and DIR/sweep.svg/.png");
+  add_model_option_flag(options);
   po::variables_map vm;
   if (!parse_args(args, options, vm, "pumpsim sweep --vary INPUT --from A --to B [options]",
                   "Varies one numeric input over a range and prints every model's pressure loss per metre of\n"
                   "straight horizontal pipe (and kaplan's regime) at each value. The other inputs are set as for\n"
                   "`pumpsim predict` (a --mix, or rheology flags); the pipe defaults to 100 mm and the flow to 15\n"
-                  "m3/h. Exit codes: 0 done, 1 run failed, 2 bad command line, 3 bad input file (nothing written).",
+                  "m3/h. A model option is given as --model-option MODEL.KEY=VALUE. dem starts no DEM run without\n"
+                  "--run-dem (it says how many and how long). Exit codes: 0 done, 1 run failed, 2 bad command line,\n"
+                  "3 bad input file (nothing written), 4 refused before running (DEM runs without --run-dem).",
                   "  pumpsim sweep --mix B1 --vary flow-m3h --from 5 --to 40 --steps 8 --models all\n"
                   "  pumpsim sweep --mix C1 --vary e-mm --from 0.2 --to 5 --steps 25 --models kaplan "
                   "--out out/sweep-e"))
@@ -59,8 +64,18 @@ int cmd_sweep(const Args& args) {
   if (!base.diameter_m) base.diameter_m = units::mm_to_m(100.0);
   if (!(base.flow_m3_s > 0)) base.flow_m3_s = units::m3h_to_m3s(15.0);
   const auto names = model_list(vm["models"].as<std::string>());
+  auto options_by_model = model_options_by_model(vm, names);
+  {
+    std::vector<Case> cases;
+    for (int i = 0; i < steps; ++i) {
+      CaseInputs in = base;
+      flag.set(in, from + (to - from) * i / (steps - 1));
+      cases.push_back(make_case(in));
+    }
+    gate_dem_runs(names, options_by_model, cases, vm.count("run-dem") > 0, "sweep");
+  }
   std::vector<std::unique_ptr<PressureModel>> models;
-  for (const auto& name : names) models.push_back(ModelRegistry::global().make(name));
+  for (const auto& name : names) models.push_back(ModelRegistry::global().make(name, options_by_model[name]));
 
   // Every point of every model first; nothing is printed or written if one fails.
   std::vector<double> values;
@@ -119,9 +134,9 @@ int cmd_sweep(const Args& args) {
     if (flag.name != "diameter-mm") fixed += fmt::format(", {:g} mm pipe", units::m_to_mm(*base.diameter_m));
     if (flag.name != "flow-m3h") fixed += fmt::format(", {:g} m3/h", units::m3s_to_m3h(base.flow_m3_s));
     spec.title = fmt::format("Loss per metre of straight pipe against {} ({})", flag.name, fixed);
-    spec.x_label = flag.name;  // the flag's name carries its unit
+    spec.x_label = flag.unit.empty() ? flag.meaning : fmt::format("{}, {}", flag.meaning, flag.unit);
     spec.key_position = "outside right top";
-    spec.y_label = "loss per metre (MPa/m)";
+    spec.y_label = "pressure loss per metre of straight horizontal pipe, MPa/m";
     spec.y_min = 0.0;
     const int points[] = {7, 5, 9, 11, 13, 15};
     for (size_t m = 0; m < models.size(); ++m) {

@@ -8,6 +8,7 @@
 
 #include "src/cli/case_flags.hpp"
 #include "src/cli/cli.hpp"
+#include "src/cli/dem_gate.hpp"
 #include "src/core/errors.hpp"
 #include "src/io/tables.hpp"
 #include "validation/report.hpp"
@@ -27,10 +28,12 @@ int cmd_validate(const Args& args) {
       "materials", po::value<std::string>()->value_name("FILE"),
       "material table for those densities (default: the bundled data/materials.csv)")(
       "models", po::value<std::string>()->default_value("all")->value_name("LIST"),
-      "models, comma-separated, or 'all' (every registered model)")(
+      "models, comma-separated, or 'all' (every registered model but dem, whose rows are DEM runs: name it, "
+      "e.g. kaplan,jgj,dem)")(
       "slump-table", po::value<std::string>()->value_name("FILE"),
       "slump comparison table of `pumpsim dem slump` shown in a section \"Slump test (DEM)\" (default: the "
       "bundled data/dem/slump_table.csv with the bundled data file, none with other data; 'none' to leave it out)")(
+      "run-dem", "let the dem model start DEM runs for rows without a cached or bundled result (minutes each)")(
       "out", po::value<std::string>()->value_name("DIR"), "output folder (required)");
   add_model_option_flag(options);
   po::variables_map vm;
@@ -41,8 +44,9 @@ int cmd_validate(const Args& args) {
                   "\"Slump test (DEM)\" from a slump table (--slump-table; the bundled data/dem/slump_table.csv). The paper's\n"
                   "own Table 7 rows are shown as references, labelled as the paper's numbers. Every input is\n"
                   "checked and every prediction made before anything is written: on a bad input the command exits\n"
-                  "non-zero and writes nothing. Exit codes: 0 done, 1 run failed, 2 bad command line, 3 bad input\n"
-                  "file (nothing written).",
+                  "non-zero and writes nothing; a row a model refuses (no slump for jgj) is reported as refused for that\n"
+                  "model. dem starts no DEM run without --run-dem. Exit codes: 0 done, 1 run failed, 2 bad command line,\n"
+                  "3 bad input file (nothing written), 4 refused before running (DEM runs without --run-dem).",
                   "  pumpsim validate --out out/report\n"
                   "  pumpsim validate --data mydata.csv --models kaplan --out out/mine\n"
                   "  pumpsim validate --models kaplan,jgj --references none --out out/models-only\n"
@@ -63,6 +67,11 @@ int cmd_validate(const Args& args) {
 
   const std::vector<std::string> names = model_list(vm["models"].as<std::string>());
   auto options_by_model = model_options_by_model(vm, names);
+  if (std::find(names.begin(), names.end(), "dem") != names.end()) {
+    std::vector<Case> cases;
+    for (const auto& row : load_measurements(data_file)) cases.push_back(row.to_case());
+    gate_dem_runs(names, options_by_model, cases, vm.count("run-dem") > 0, "validate");
+  }
   std::vector<std::unique_ptr<PressureModel>> models;
   std::vector<const PressureModel*> pointers;
   for (const auto& name : names) {
