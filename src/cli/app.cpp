@@ -1,9 +1,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <iostream>
 #include <mutex>
 #include <sstream>
+#include <tuple>
 
 #include "models/analytical/register.hpp"
 #include "models/dem/register.hpp"
@@ -54,12 +56,13 @@ static void print_main_help() {
       "pumpsim: the pressure needed to pump fresh concrete through a pipe, predicted by an\n"
       "analytical model (Kaplan's lubricating layer, eq. 13; the Chinese pumping code JGJ/T 10)\n"
       "and a reduced DEM, and checked against measured data.\n\n"
-      "usage: pumpsim <command> [options]     pumpsim <command> --help\n\ncommands:\n";
+      "usage: pumpsim <command> [options]     pumpsim <command> --help     pumpsim --version\n\ncommands:\n";
   for (const auto& c : commands()) text += fmt::format("  {:<10} {}\n", c.name, c.summary);
   text +=
       "\nexamples:\n"
       "  pumpsim predict --mix B1 --flow-m3h 15 --diameter-mm 100 --length-m 50\n"
       "  pumpsim validate --out out/report\n"
+      "\n  --version  print the version\n  --help     this text\n"
       "\nUnits: SI inside; every flag and CSV column names its unit (--flow-m3h, diameter_mm).\n"
       "Exit codes: 0 success, 1 run failed, 2 bad command line, 3 bad input file,\n"
       "            4 request refused before running (limits), 5 DEM run stopped by a signal\n"
@@ -113,14 +116,89 @@ int run(int argc, const char* const* argv) {
   return run(words);
 }
 
+namespace {
+
+// Levenshtein distance, for "did you mean".
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// The flags of `options` closest to `word` (a prefix of a flag, or within a third of its length).
+std::vector<std::string> similar_flags(const po::options_description& options, std::string word) {
+  while (!word.empty() && word.front() == '-') word.erase(word.begin());
+  if (const auto eq = word.find('='); eq != std::string::npos) word.resize(eq);
+  // Ranked by distance, then by how close in length (--model: --models before --model-option).
+  std::vector<std::tuple<std::size_t, std::size_t, std::string>> scored;
+  for (const auto& o : options.options()) {
+    const std::string name = o->long_name();
+    if (name.empty()) continue;
+    const std::size_t d = name.rfind(word, 0) == 0 || word.rfind(name, 0) == 0 ? 0 : edit_distance(word, name);
+    const std::size_t length_gap = name.size() > word.size() ? name.size() - word.size() : word.size() - name.size();
+    if (d <= std::max<std::size_t>(2, name.size() / 3)) scored.emplace_back(d, length_gap, name);
+  }
+  std::sort(scored.begin(), scored.end());
+  std::vector<std::string> out;
+  for (const auto& entry : scored)
+    if (out.size() < 3) out.push_back("--" + std::get<2>(entry));
+  return out;
+}
+
+// The placeholder of a flag whose value has no name of its own ("arg"): the unit its name ends
+// in (--radius-m -> m, --density-kg-m3 -> kg/m3), else VALUE.
+std::string placeholder_for(const std::string& flag) {
+  static const std::vector<std::pair<std::string, std::string>> suffixes = {
+      {"-kg-m3", "kg/m3"}, {"-m-s", "m/s"}, {"-m3h", "m3/h"}, {"-mm", "mm"}, {"-mpa", "MPa"}, {"-pas", "Pa.s"},
+      {"-pa", "Pa"},       {"-deg", "deg"}, {"-s", "s"},      {"-m", "m"},   {"-j-m2", "J/m2"}};
+  for (const auto& [suffix, unit] : suffixes)
+    if (flag.size() > suffix.size() && flag.compare(flag.size() - suffix.size(), suffix.size(), suffix) == 0)
+      return unit;
+  if (flag == "out") return "DIR";
+  for (const char* word : {"data", "table", "summary", "file", "mixes", "materials", "grading"})
+    if (flag.find(word) != std::string::npos) return "FILE";
+  if (flag == "model" || flag == "mix") return "NAME";
+  if (flag == "models" || flag == "effects") return "LIST";
+  return "VALUE";
+}
+
+void name_placeholders(const po::options_description& options) {
+  for (const auto& o : options.options()) {
+    auto* typed = dynamic_cast<po::typed_value<std::string>*>(const_cast<po::value_semantic*>(o->semantic().get()));
+    if (typed && typed->name().rfind("arg", 0) == 0) typed->value_name(placeholder_for(o->long_name()));
+  }
+}
+
+}  // namespace
+
 bool parse_args(const Args& args, const po::options_description& options, po::variables_map& vm,
                 std::string_view usage, std::string_view description, std::string_view examples,
                 const po::positional_options_description* positional) {
   po::options_description all(options);
   all.add_options()("help,h", "show this help");
-  auto parser = po::command_line_parser(args).options(all);
+  name_placeholders(all);
+  // No guessing: Boost would accept a prefix of a flag (--flow for --flow-m3h) without a word.
+  auto parser = po::command_line_parser(args).options(all).style(po::command_line_style::default_style &
+                                                                  ~po::command_line_style::allow_guessing);
   if (positional) parser.positional(*positional);
-  const po::parsed_options parsed = parser.run();
+  po::parsed_options parsed(&all);
+  try {
+    parsed = parser.run();
+  } catch (const po::unknown_option& e) {
+    const auto similar = similar_flags(all, e.get_option_name());
+    throw UsageError(fmt::format("unknown flag '{}'{}", e.get_option_name(),
+                                 similar.empty() ? std::string()
+                                                 : fmt::format("; did you mean {}?", fmt::join(similar, " or "))));
+  }
   // Without a positional description Boost drops a stray word ("--flow-m3h 15 m3/h"): refuse it.
   for (const auto& o : parsed.options)
     if (!positional && o.position_key >= 0)

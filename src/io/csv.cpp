@@ -126,6 +126,10 @@ CsvTable parse_csv(std::string_view text, const std::string& file) {
     const int record_line = line;
     auto fields = split_record(text, pos, line, file);
     if (!have_header) {
+      if (fields.size() == 1 && fields.front().text.find(';') != std::string::npos)
+        throw InputError(file, record_line, 0,
+                         "the header holds ';' and no ',': a ';'-separated table (a spreadsheet's export with a "
+                         "decimal comma?); pumpsim reads ','-separated CSV with '.' as the decimal mark");
       table.header = std::move(fields);
       table.header_line = record_line;
       have_header = true;
@@ -133,8 +137,12 @@ CsvTable parse_csv(std::string_view text, const std::string& file) {
     }
     if (fields.size() != table.header.size())
       throw InputError(file, record_line, 0,
-                       fmt::format("expected {} fields as in the header (line {}), found {}",
-                                   table.header.size(), table.header_line, fields.size()));
+                       fmt::format("expected {} fields as in the header (line {}), found {}{}",
+                                   table.header.size(), table.header_line, fields.size(),
+                                   fields.size() > table.header.size()
+                                       ? " (a decimal comma, e.g. 0,5? pumpsim reads '.' as the decimal mark and "
+                                         "',' as the separator)"
+                                       : ""));
     table.rows.push_back(CsvRow{record_line, std::move(fields)});
   }
   if (!have_header) throw InputError(file, 0, 0, "the file is empty (expected a header line)");
@@ -245,9 +253,12 @@ CheckedTable check_table(CsvTable table, const TableSchema& schema) {
         const bool high = value && *value > spec->max;
         if (!value || low || high)
           add(cell.line, cell.column,
-              fmt::format("column '{}'{}: expected {}, got '{}'", name,
+              fmt::format("column '{}'{}: expected {}, got '{}'{}", name,
                           spec->meaning.empty() ? "" : fmt::format(" ({})", spec->meaning),
-                          describe_range(*spec), cell.text));
+                          describe_range(*spec), cell.text,
+                          !value && cell.text.find(',') != std::string::npos
+                              ? " (a decimal comma? pumpsim reads '.' as the decimal mark)"
+                              : ""));
       } else if (spec->type == ColumnType::Choice) {
         if (std::find(spec->choices.begin(), spec->choices.end(), cell.text) == spec->choices.end())
           add(cell.line, cell.column,
