@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <map>
 #include <set>
 
@@ -18,6 +19,7 @@
 #include "src/io/output.hpp"
 #include "src/io/plot.hpp"
 #include "validation/evaluate.hpp"
+#include "validation/html_report.hpp"
 
 namespace pumpsim {
 
@@ -252,16 +254,37 @@ ValidationReport build_validation_report(const std::string& data_file, std::vect
   for (const PressureModel* model : models) {
     const auto start = std::chrono::steady_clock::now();
     if (progress) progress(fmt::format("model {}: {} rows ...", model->name(), report.rows.size()));
-    std::vector<double> losses;
-    try {
-      losses = predict_losses(*model, report.rows);
-    } catch (const std::exception&) {
-      throw_row_failure(*model, report.rows);
-    }
     PredictionColumn c;
     c.name = model->name();
     c.description = model->summary();
-    for (double v : losses) c.predicted_Pa_per_m.emplace_back(v);
+    try {
+      for (double v : predict_losses(*model, report.rows)) c.predicted_Pa_per_m.emplace_back(v);
+    } catch (const std::exception&) {
+      // Row by row: a row the model refuses (UsageError, InfeasibleError: e.g. no slump for jgj) is
+      // reported as refused for that model; any other failure stops the report at its row.
+      std::vector<std::string> refused;
+      std::string first_reason;
+      for (const auto& row : report.rows) {
+        try {
+          c.predicted_Pa_per_m.emplace_back(model->predict(row.to_case()).sections.front().pressure_loss_Pa_per_m);
+        } catch (const UsageError& e) {
+          c.predicted_Pa_per_m.emplace_back(std::nullopt);
+          refused.push_back(row.test_id);
+          if (first_reason.empty()) first_reason = e.what();
+        } catch (const InfeasibleError& e) {
+          c.predicted_Pa_per_m.emplace_back(std::nullopt);
+          refused.push_back(row.test_id);
+          if (first_reason.empty()) first_reason = e.what();
+        } catch (const std::exception&) {
+          throw_row_failure(*model, report.rows);
+        }
+      }
+      report.notes.push_back(fmt::format("model `{}` refused {} of {} rows ({}): {}; its metrics are over the rest",
+                                         c.name, refused.size(), report.rows.size(), fmt::join(refused, ", "),
+                                         first_reason));
+      if (progress) progress(report.notes.back());
+      if (refused.size() == report.rows.size()) continue;
+    }
     fill_metrics(c, report.rows);
     if (progress)
       progress(fmt::format("model {}: done in {:.2f} s, MAPE {:.2f} %", c.name,
@@ -468,10 +491,13 @@ std::vector<std::string> write_validation_report(const ValidationReport& report,
 
   PlotSpec parity;
   parity.title = "Pressure loss per metre: predicted against measured";
-  parity.x_label = "measured loss (MPa/m)";
-  parity.y_label = "predicted loss (MPa/m)";
+  parity.x_label = "measured pressure loss per metre of pipe, MPa/m";
+  parity.y_label = "predicted pressure loss per metre of pipe, MPa/m";
   parity.parity_line = true;
-  parity.x_min = parity.y_min = 0.0;
+  // Log axes: the models span a factor of 30 (jgj and kaplan far below, dem above), and on a linear
+  // axis the low ones were a smear along the bottom; on log axes every model is readable and a
+  // constant factor is a constant offset from the parity line.
+  parity.log_x = parity.log_y = true;
   // Outside: inside, the opaque key hid the paper's largest calculated values (0.19 MPa/m).
   parity.key_position = "outside right top";
   parity.width_px = 1150;
@@ -495,8 +521,8 @@ std::vector<std::string> write_validation_report(const ValidationReport& report,
   for (const auto& [group, indices] : flow_groups(report)) {
     PlotSpec spec;
     spec.title = fmt::format("Mix {}: loss per metre against flow", group);
-    spec.x_label = "flow (m3/h)";
-    spec.y_label = "loss per metre (MPa/m)";
+    spec.x_label = "pumping flow rate, m3/h";
+    spec.y_label = "pressure loss per metre of pipe, MPa/m";
     spec.y_min = 0.0;
     spec.key_position = "outside right top";
     spec.width_px = 1150;
@@ -511,8 +537,7 @@ std::vector<std::string> write_validation_report(const ValidationReport& report,
       measured.x.push_back(units::m3s_to_m3h(report.rows[i].flow_m3_s));
       measured.y.push_back(units::pa_to_mpa(report.rows[i].measured_Pa_per_m));
     }
-    spec.series.push_back(measured);
-    size_t kk = 1;
+    size_t kk = 0;  // the same series index (so colour and point) as in the parity plot
     for (const auto* c : all_columns(report)) {
       PlotSeries s;
       s.title = column_title(*c);
@@ -525,6 +550,7 @@ std::vector<std::string> write_validation_report(const ValidationReport& report,
         }
       spec.series.push_back(std::move(s));
     }
+    spec.series.push_back(measured);
     PlotSeries ceiling;
     ceiling.title = "eq. (13) no-slip ceiling";
     ceiling.style = "lines";
@@ -540,6 +566,7 @@ std::vector<std::string> write_validation_report(const ValidationReport& report,
     written.push_back(base + ".gp");
     if (drawn) written.insert(written.end(), {base + ".svg", base + ".png"});
   }
+  write("report.html", markdown_to_html(report_markdown(report), "pumpsim validation report", folder));
   return written;
 }
 
