@@ -16,41 +16,15 @@
 namespace fs = std::filesystem;
 using Catch::Matchers::Contains;
 
+#include "tests/cli/run_pumpsim.hpp"
+
 namespace {
-struct Run {
-  int exit_code = -1;
-  std::string out;  // stdout and stderr together
-};
-
-Run pumpsim(const std::string& arguments, bool with_stderr = true) {
-  const std::string command =
-      std::string(PUMPSIM_BINARY) + " " + arguments + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  Run r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  REQUIRE(pipe);
-  std::array<char, 4096> buffer{};
-  size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
+using pumpsim_test::pumpsim;
+using pumpsim_test::read_text;
+using pumpsim_test::Run;
+using pumpsim_test::write_text;
 // A fresh scratch folder name (not created) under the system's temporary folder.
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("pumpsim-cli-" + std::to_string(::getpid()) + "-" + name);
-  fs::remove_all(p);
-  return p;
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream f(path);
-  f << text;
-}
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+fs::path scratch(const std::string& name) { return pumpsim_test::scratch("pumpsim-cli-", name); }
 // Copies a text file line by line; `edit` may change a line, or return false to drop it.
 void copy_lines(const fs::path& from, const fs::path& to, const std::function<bool(std::string&)>& edit) {
   std::ifstream in(from);
@@ -90,15 +64,18 @@ TEST_CASE("CLI predict: a circuit with every model and the pump check", "[cli]")
     CHECK(m["sections"].size() == 4);
     CHECK(m["sections"][1]["kind"] == "bend");
     CHECK(m["sections"][1]["bend_Pa"].get<double>() == Approx(0.2e6));  // 180 deg by the table
-    const double lmax = m["pump"]["max_horizontal_length_m"].get<double>();
-    CHECK(lmax == Approx(7e6 / m["pump"]["horizontal_loss_Pa_per_m"].get<double>()));
-    CHECK(m["pump"]["enough"] == (m["total_pressure_Pa"].get<double>() <= 7e6));
+    // The reach: what the pump has left after the circuit, in horizontal pipe of the main diameter.
+    const double extra = m["pump"]["extra_horizontal_length_m"].get<double>();
+    const double total = m["total_pressure_Pa"].get<double>();
+    CHECK(extra == Approx((7e6 - total) / m["pump"]["horizontal_loss_Pa_per_m"].get<double>()));
+    CHECK(m["pump"]["total_length_at_main_diameter_m"].get<double>() == Approx(extra + 59.65 + 1.0996 + 0.5498 + 3));
+    CHECK(m["pump"]["enough"] == (total <= 7e6));
   }
   // The readable table names the regime and the pump's answer.
   const Run table = pumpsim("predict --mix B1 --flow-m3h 15 --circuit data/circuits/pumping_test.csv --pump-max-mpa 7");
   CHECK(table.exit_code == 0);
   CHECK_THAT(table.out, Contains("sheared"));
-  CHECK_THAT(table.out, Contains("longest horizontal 100 mm pipe it could push: 609 m"));
+  CHECK_THAT(table.out, Contains("more of horizontal 100 mm pipe"));
 }
 
 TEST_CASE("CLI predict: bad flags exit 2 with the reason", "[cli]") {
@@ -142,14 +119,11 @@ TEST_CASE("CLI validate: a bad data file exits 3 and leaves no output folder", "
   CHECK_THAT(r.out, Contains("mu_Pas"));
   CHECK_FALSE(fs::exists(out));
 
-  // A row the jgj model cannot predict (no slump) is also refused before anything is written.
+  // A row the jgj model cannot predict (no slump) is reported as refused for jgj; the report is written.
   write_text(bad, kMeasurementHeader + "T1,B1,horizontal,100,15,28,20.1,12.2,2.2,0.0419\n");
   const Run no_slump = pumpsim("validate --data " + bad.string() + " --models kaplan,jgj --out " + out.string());
-  CHECK(no_slump.exit_code == 3);
-  CHECK_THAT(no_slump.out, Contains(bad.string() + ":2: error: model 'jgj' cannot predict row 'T1'"));
-  CHECK_FALSE(fs::exists(out));
-  // With kaplan alone the same file is fine.
-  CHECK(pumpsim("validate --data " + bad.string() + " --models kaplan --out " + out.string()).exit_code == 0);
+  CHECK(no_slump.exit_code == 0);
+  CHECK_THAT(no_slump.out, Contains("model `jgj` refused 1 of 1 rows (T1)"));
   CHECK(fs::exists(out / "report.md"));
   fs::remove_all(out);
   fs::remove(bad);
@@ -257,7 +231,7 @@ TEST_CASE("CLI predict: the lift of --mix B1 uses batch mass / absolute volume, 
   REQUIRE(r.exit_code == 0);
   auto j = nlohmann::json::parse(r.out);
   CHECK(j["sections"][3]["lift_Pa"].get<double>() == Approx(68434.1).epsilon(1e-5));
-  CHECK(j["warnings"].empty());
+  CHECK(j["warnings"].dump().find("density") == std::string::npos);  // no assumed density
   const Run table = pumpsim("predict --mix B1 --flow-m3h 15 --diameter-mm 100");
   CHECK_THAT(table.out, Contains("density 2325.3 kg/m3 (Table 4 batch mass / absolute volume"));
   // --density-kg-m3 replaces it: 2400 x 9.81 x 3 = 70632 Pa
