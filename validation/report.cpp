@@ -537,7 +537,19 @@ std::vector<std::string> write_validation_report(const ValidationReport& report,
       measured.x.push_back(units::m3s_to_m3h(report.rows[i].flow_m3_s));
       measured.y.push_back(units::pa_to_mpa(report.rows[i].measured_Pa_per_m));
     }
-    size_t kk = 0;  // the same series index (so colour and point) as in the parity plot
+    // The ceiling first, as the parity plot's y = x line: then model k is the same series index (so
+    // the same colour and point) in both plots, and the measured points come last.
+    PlotSeries ceiling;
+    ceiling.title = "eq. (13) no-slip ceiling";
+    ceiling.style = "lines";
+    for (size_t i : order) {
+      const auto& row = report.rows[i];
+      ceiling.x.push_back(units::m3s_to_m3h(row.flow_m3_s));
+      ceiling.y.push_back(units::pa_to_mpa(kaplan::no_slip_bingham_ceiling_Pa_per_m(
+          row.rheology.tau0_Pa, row.rheology.mu_Pas, row.mean_velocity_m_s(), 0.5 * row.diameter_m)));
+    }
+    spec.series.push_back(std::move(ceiling));
+    size_t kk = 0;
     for (const auto* c : all_columns(report)) {
       PlotSeries s;
       s.title = column_title(*c);
@@ -551,16 +563,6 @@ std::vector<std::string> write_validation_report(const ValidationReport& report,
       spec.series.push_back(std::move(s));
     }
     spec.series.push_back(measured);
-    PlotSeries ceiling;
-    ceiling.title = "eq. (13) no-slip ceiling";
-    ceiling.style = "lines";
-    for (size_t i : order) {
-      const auto& row = report.rows[i];
-      ceiling.x.push_back(units::m3s_to_m3h(row.flow_m3_s));
-      ceiling.y.push_back(units::pa_to_mpa(kaplan::no_slip_bingham_ceiling_Pa_per_m(
-          row.rheology.tau0_Pa, row.rheology.mu_Pas, row.mean_velocity_m_s(), 0.5 * row.diameter_m)));
-    }
-    spec.series.push_back(std::move(ceiling));
     const std::string base = join_path(folder, "loss_vs_flow_" + safe_file_name(group));
     const bool drawn = render_plot(spec, base);
     written.push_back(base + ".gp");

@@ -102,18 +102,22 @@ TEST_CASE("Report: a reference that matches no row is refused naming the file", 
   }
 }
 
-TEST_CASE("Report: a row a model cannot predict is named by file and line", "[validation]") {
+TEST_CASE("Report: a row a model refuses is reported as refused for that model, the rest still measured",
+          "[validation]") {
   auto rows = load_measurements(data_path("pumping_test.csv"));
-  rows[3].slump_m.reset();  // B1-15, line of the file kept
+  rows[3].slump_m.reset();  // B1-15
   const auto jgj = JgjModel::make({});
-  try {
-    build_validation_report("data.csv", rows, "", {}, {jgj.get()});
-    FAIL("accepted");
-  } catch (const InputError& e) {
-    CHECK(e.diagnostics().front().line == rows[3].line);
-    CHECK_THAT(e.what(), Contains("model 'jgj' cannot predict row 'B1-15'"));
-    CHECK_THAT(e.what(), Contains("needs the slump"));
-  }
+  const ValidationReport report = build_validation_report("data.csv", rows, "", {}, {jgj.get()});
+  REQUIRE(report.models.size() == 1);
+  CHECK(report.models[0].metrics.n == 17);
+  CHECK_FALSE(report.models[0].predicted_Pa_per_m[3].has_value());
+  REQUIRE_FALSE(report.notes.empty());
+  CHECK_THAT(report.notes.back(), Contains("`jgj` refused 1 of 18 rows (B1-15)") && Contains("needs the slump"));
+  // A model that refuses every row is left out of the metrics, and said so.
+  for (auto& r : rows) r.slump_m.reset();
+  const ValidationReport none = build_validation_report("data.csv", rows, "", {}, {jgj.get()});
+  CHECK(none.models.empty());
+  CHECK_THAT(none.notes.back(), Contains("refused 18 of 18 rows"));
 }
 
 TEST_CASE("Report: vertical rows without a density are noted and lift the assumed density", "[validation]") {
