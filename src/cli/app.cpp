@@ -164,6 +164,8 @@ std::string placeholder_for(const std::string& flag) {
     if (flag.size() > suffix.size() && flag.compare(flag.size() - suffix.size(), suffix.size(), suffix) == 0)
       return unit;
   if (flag == "out") return "DIR";
+  if (flag == "param") return "NAME=VALUE";
+  if (flag == "random-covariate") return "NAME=LOW:HIGH";
   for (const char* word : {"data", "table", "summary", "file", "mixes", "materials", "grading"})
     if (flag.find(word) != std::string::npos) return "FILE";
   if (flag == "model" || flag == "mix") return "NAME";
@@ -173,8 +175,13 @@ std::string placeholder_for(const std::string& flag) {
 
 void name_placeholders(const po::options_description& options) {
   for (const auto& o : options.options()) {
-    auto* typed = dynamic_cast<po::typed_value<std::string>*>(const_cast<po::value_semantic*>(o->semantic().get()));
-    if (typed && typed->name().rfind("arg", 0) == 0) typed->value_name(placeholder_for(o->long_name()));
+    auto* semantic = const_cast<po::value_semantic*>(o->semantic().get());
+    if (auto* typed = dynamic_cast<po::typed_value<std::string>*>(semantic);
+        typed && typed->name().rfind("arg", 0) == 0)
+      typed->value_name(placeholder_for(o->long_name()));
+    if (auto* list = dynamic_cast<po::typed_value<std::vector<std::string>>*>(semantic);
+        list && list->name().rfind("arg", 0) == 0)
+      list->value_name(placeholder_for(o->long_name()));
   }
 }
 

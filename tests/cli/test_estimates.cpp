@@ -227,7 +227,8 @@ TEST_CASE("Estimates: the small things of the command line", "[cli]") {
   CHECK_THAT(r.out, Contains("--version"));
   r = pumpsim("predict --help");
   CHECK_THAT(r.out, Contains("4 refused"));
-  for (const char* command : {"predict", "validate", "sweep", "diagnose", "dem impact", "export liggghts", "mix volumes"}) {
+  for (const char* command : {"predict", "validate", "sweep", "diagnose", "synth", "dem impact", "dem pump", "export liggghts",
+                              "mix volumes"}) {
     r = pumpsim(std::string(command) + " --help");
     CHECK(r.out.find(" arg ") == std::string::npos);
     CHECK(r.out.find(" arg (=") == std::string::npos);
