@@ -11,6 +11,7 @@
 #include "src/io/number.hpp"
 #include "src/io/output.hpp"
 #include "src/io/plot.hpp"
+#include "src/io/tables.hpp"
 
 namespace pumpsim::cli {
 
@@ -133,7 +134,8 @@ int cmd_sweep(const Args& args) {
     std::string fixed = base.mix_id.empty() ? std::string("rheology from flags") : "mix " + base.mix_id;
     if (flag.name != "diameter-mm") fixed += fmt::format(", {:g} mm pipe", units::m_to_mm(*base.diameter_m));
     if (flag.name != "flow-m3h") fixed += fmt::format(", {:g} m3/h", units::m3s_to_m3h(base.flow_m3_s));
-    spec.title = fmt::format("Loss per metre of straight pipe against {} ({})", flag.name, fixed);
+    spec.title = fmt::format("Loss per metre of straight pipe against the {} ({})", flag.meaning, fixed);
+    spec.width_px = 1150;
     spec.x_label = flag.unit.empty() ? flag.meaning : fmt::format("{}, {}", flag.meaning, flag.unit);
     spec.key_position = "outside right top";
     spec.y_label = "pressure loss per metre of straight horizontal pipe, MPa/m";
@@ -154,6 +156,20 @@ int cmd_sweep(const Args& args) {
         s.y.push_back(units::pa_to_mpa(loss[m][i]));
       }
       spec.series.push_back(std::move(s));
+    }
+    // The measured points where the bundled data hold them: the same mix in a straight horizontal pipe
+    // of the same diameter, against flow.
+    if (flag.name == "flow-m3h" && !base.mix_id.empty()) {
+      PlotSeries measured;
+      measured.title = fmt::format("measured, mix {} (data/pumping_test.csv)", base.mix_id);
+      measured.point_type = 6;
+      for (const auto& row : load_measurements(data_path("pumping_test.csv")))
+        if (row.mix_id == base.mix_id && row.section == MeasuredSection::Horizontal &&
+            std::abs(row.diameter_m - *base.diameter_m) < 1e-9) {
+          measured.x.push_back(units::m3s_to_m3h(row.flow_m3_s));
+          measured.y.push_back(units::pa_to_mpa(row.measured_Pa_per_m));
+        }
+      if (!measured.x.empty()) spec.series.push_back(std::move(measured));
     }
     render_plot(spec, join_path(out, "sweep"));
     fmt::print("wrote {}/sweep.csv and {}/sweep.svg/.png\n", out, out);

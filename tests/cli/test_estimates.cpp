@@ -213,6 +213,18 @@ TEST_CASE("Estimates: no surprise DEM runs; sweep takes --model-option", "[cli][
   CHECK(r.exit_code == 2);
 }
 
+TEST_CASE("Estimates: a sweep over flow shows the measured points the data hold", "[cli][plot]") {
+  const fs::path out = scratch("sweep");
+  Run r = pumpsim("sweep --mix B1 --vary flow-m3h --from 5 --to 40 --steps 4 --models kaplan,jgj --out " + out.string());
+  REQUIRE(r.exit_code == 0);
+  const std::string gp = read_text(out / "sweep.gp");
+  CHECK_THAT(gp, Contains("measured, mix B1") && Contains("pumping flow rate, m3/h"));
+  CHECK_THAT(gp, Contains("0.0419"));  // B1 at 15 m3/h (Table 7)
+  r = pumpsim("sweep --mix B1 --vary flow-m3h --from 5 --to 40 --steps 4 --models kaplan --diameter-mm 125 --out " +
+              out.string());
+  CHECK(read_text(out / "sweep.gp").find("measured") == std::string::npos);  // no data in a 125 mm pipe
+}
+
 TEST_CASE("Estimates: predict --out writes the circuit chart and the JSON", "[cli][plot]") {
   const fs::path out = scratch("chart");
   const Run r = pumpsim("predict --model jgj --slump-mm 180 --density-kg-m3 2400 " + kSiteJob + " --out " + out.string());
