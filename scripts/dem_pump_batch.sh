@@ -46,7 +46,7 @@ if [[ $bundle == 1 && $# -gt 0 ]]; then
   exit 2
 fi
 status=0
-nice -n 5 "$pumpsim" validate --models kaplan,jgj,dem --out "$out" "$@" || status=$?
+nice -n 5 "$pumpsim" validate --models kaplan,jgj,dem --run-dem --out "$out" "$@" || status=$?
 "$pumpsim" dem cache --list
 if [[ $status == 0 && $bundle == 1 ]]; then
   "$pumpsim" dem cache --bundle || status=$?

@@ -19,12 +19,13 @@ int dem_runs_needed(const ModelOptions& dem_options, const std::vector<Case>& ca
   std::vector<std::string> seen;
   for (const auto& c : cases) {
     try {
-      const dem::DemCacheKey key = dem->cache_key(c);
-      if (dem->cache().find(key).hit) continue;
-      const std::string text = dem->cache().path_of(key);
-      if (std::find(seen.begin(), seen.end(), text) != seen.end()) continue;
-      seen.push_back(text);
-      ++runs;
+      for (const dem::DemCacheKey& key : dem->cache_keys(c)) {  // the horizontal stage, and the whole case
+        if (dem->cache().find(key).hit) continue;
+        const std::string text = dem->cache().path_of(key);
+        if (std::find(seen.begin(), seen.end(), text) != seen.end()) continue;
+        seen.push_back(text);
+        ++runs;
+      }
     } catch (const std::exception&) {
       // refused before any run: no DEM time
     }

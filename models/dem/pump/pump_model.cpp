@@ -134,6 +134,15 @@ PumpCaseSpec DemPressureModel::spec_for_case(const Case& c) const {
 
 DemCacheKey DemPressureModel::cache_key(const Case& c) const { return dem_cache_key(spec_for_case(c)); }
 
+std::vector<DemCacheKey> DemPressureModel::cache_keys(const Case& c) const {
+  const PumpCaseSpec spec = spec_for_case(c);
+  std::vector<DemCacheKey> keys = {dem_cache_key(spec)};
+  bool needs_whole = false;
+  for (const auto& s : c.circuit.sections) needs_whole = needs_whole || s.is_bend() || s.rise_m != 0;
+  if (needs_whole) keys.push_back(dem_cache_key(whole_case_spec(spec.setup.mix_id, spec.setup.piston_speed_m_s)));
+  return keys;
+}
+
 PumpCaseSpec DemPressureModel::whole_case_spec(const std::string& mix_id, double piston_speed_m_s) const {
   PumpCaseSpec spec = base_;
   spec.setup.mix_id = mix_id;

@@ -29,6 +29,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "models/dem/cache/result_cache.hpp"
 #include "models/dem/pump/pump_case.hpp"
@@ -70,6 +71,9 @@ class DemPressureModel : public PressureModel {
   // The pump case for a whole Case (its refusals as predict's), and its cache key.
   PumpCaseSpec spec_for_case(const Case& c) const;
   DemCacheKey cache_key(const Case& c) const;
+  // Every run predict(c) needs: the horizontal stage's, and the whole case's when the circuit has
+  // a bend or a rise.
+  std::vector<DemCacheKey> cache_keys(const Case& c) const;
   // The whole case (horizontal, bend, vertical) this model runs for a circuit with bends or a rise.
   PumpCaseSpec whole_case_spec(const std::string& mix_id, double piston_speed_m_s) const;
   const DemResultCache& cache() const { return *cache_; }
