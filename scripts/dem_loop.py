@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""The closed loop on the DEM (docs/dem-pump.md, "Closing the loop on the DEM"): compares folders of
+DEM pump results (one summary per row of data/pumping_test.csv, e.g. the bundled
+data/dem/pump_results or a cache folder) with the measured rows, and fits the loop's second effect,
+a wall stress c x tau0 added to the layer's yield stress (the DEM's --bulk-yield-factor c), once,
+to the test.
+
+For each folder: MAPE and bias (sign: (DEM - measured) / measured), Pearson r with the test.
+With --fit FOLDER (results of the layer wall, c = 0): c from the DEM's own response. Raising the
+layer's yield stress by c tau0 adds c tau0 A_wet to the force on the plug, A_wet the wetted wall the
+run measured (summary wall_law.by_stage.horizontal.wetted_area_m2), so the loss per metre becomes
+  loss(c) = loss(0) + c tau0 A_wet / (A_pipe L_plug)      (steady sliding: the force balance)
+c minimises the sum of squared relative errors (a closed form); the error leaving one mix out
+refits c on the other eight mixes for each mix. The DEM run at the fitted c (a second folder)
+checks the linear response.
+
+usage: scripts/dem_loop.py [--fit FOLDER] FOLDER...
+"""
+import csv
+import glob
+import json
+import math
+import os
+import sys
+
+root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
+measured = {}
+with open(os.path.join(root, "data", "pumping_test.csv")) as f:
+    for r in csv.DictReader(line for line in f if not line.startswith("#")):
+        measured[(r["mix_id"], float(r["piston_speed_m_s"]))] = (r["test_id"], float(r["measured_MPa_per_m"]),
+                                                                  float(r["tau0_Pa"]))
+
+
+def load(folder):
+    rows = {}
+    for path in sorted(glob.glob(os.path.join(folder, "*.json"))):
+        j = json.load(open(path))
+        if "mix" not in j or "horizontal_loss_MPa_per_m" not in j:
+            continue
+        key_fields = j.get("cache", {}).get("key", {})
+        if key_fields.get("end_time_s", 0) is None:  # a whole case (no end time), not a horizontal-stage row
+            continue
+        key = min((k for k in measured if k[0] == j["mix"]), key=lambda k: abs(k[1] - j["piston_speed_m_s"]),
+                  default=None)
+        if key is None or abs(key[1] - j["piston_speed_m_s"]) > 0.01 * key[1]:
+            continue
+        test_id, loss, tau0 = measured[key]
+        law = j.get("wall_law") or {"law": "Coulomb friction"}
+        stage = (law.get("by_stage") or {}).get("horizontal") or {}
+        rows[test_id] = dict(mix=key[0], measured=loss, tau0=tau0, dem=j["horizontal_loss_MPa_per_m"],
+                             wetted=stage.get("wetted_area_m2"), plug=j["plug_length_m"], law=law["law"],
+                             c=law.get("bulk_yield_factor", 0.0), share=stage.get("share_of_pipe_axial_force"))
+    return rows
+
+
+def stats(pairs):
+    rel = [(d - m) / m for m, d in pairs]
+    mape = 100 * sum(abs(x) for x in rel) / len(rel)
+    bias = 100 * sum(rel) / len(rel)
+    ms, ds = [p[0] for p in pairs], [p[1] for p in pairs]
+    mm, dm = sum(ms) / len(ms), sum(ds) / len(ds)
+    r = sum((a - mm) * (b - dm) for a, b in pairs) / math.sqrt(
+        sum((a - mm) ** 2 for a in ms) * sum((b - dm) ** 2 for b in ds))
+    return mape, bias, r
+
+
+def slope(r):  # d loss / d c, MPa/m per unit c
+    area = math.pi * 0.05 ** 2
+    return r["tau0"] * r["wetted"] / (area * r["plug"]) / 1e6
+
+
+def fit_c(rows):
+    # minimise sum ((loss0 + c s - m) / m)^2: c = sum s (m - loss0) / m^2 / sum s^2 / m^2
+    num = sum(slope(r) * (r["measured"] - r["dem"]) / r["measured"] ** 2 for r in rows)
+    den = sum(slope(r) ** 2 / r["measured"] ** 2 for r in rows)
+    return num / den
+
+
+args = sys.argv[1:]
+fit = None
+if len(args) >= 2 and args[0] == "--fit":
+    fit = args[1]
+    args = args[2:]
+for folder in args + ([fit] if fit else []):
+    rows = load(folder)
+    if not rows:
+        sys.exit(f"{folder}: no DEM results of the measured rows")
+    mape, bias, r = stats([(x["measured"], x["dem"]) for x in rows.values()])
+    laws = sorted({f'{x["law"]}' + (f' + {x["c"]:g} tau0' if x["c"] else "") for x in rows.values()})
+    print(f"{folder}: {len(rows)} rows, {', '.join(laws)}: MAPE {mape:.2f} %, bias {bias:+.2f} %, r = {r:.3f}")
+if fit:
+    rows = load(fit)
+    if any(x["wetted"] is None or x["c"] for x in rows.values()):
+        sys.exit(f"{fit}: --fit needs layer results with c = 0 (their wetted area)")
+    c = fit_c(list(rows.values()))
+    pairs = [(x["measured"], x["dem"] + c * slope(x)) for x in rows.values()]
+    mape, bias, r = stats(pairs)
+    print(f"fitted c = {c:.3f} (one constant, all 18 rows): loss(c) MAPE {mape:.2f} %, bias {bias:+.2f} % (in fit)")
+    errors, cs = [], []
+    for mix in sorted({x["mix"] for x in rows.values()}):
+        ck = fit_c([x for x in rows.values() if x["mix"] != mix])
+        cs.append(ck)
+        errors += [abs(x["dem"] + ck * slope(x) - x["measured"]) / x["measured"] for x in rows.values() if x["mix"] == mix]
+    print(f"leave one mix out: MAPE {100 * sum(errors) / len(errors):.2f} % (c from {min(cs):.3f} to {max(cs):.3f})")
+    print(f"{'row':<7} {'measured':>9} {'layer':>8} {'layer+c':>8}  (MPa/m)")
+    for t in sorted(rows):
+        x = rows[t]
+        print(f"{t:<7} {x['measured']:9.4f} {x['dem']:8.4f} {x['dem'] + c * slope(x):8.4f}")
