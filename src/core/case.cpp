@@ -28,6 +28,7 @@ Case MeasuredCase::to_case() const {
   c.concrete.layer_thickness_m = layer_thickness_m;
   c.operating.flow_m3_s = flow_m3_s;
   c.covariates = covariates;
+  c.labels = labels;
   PipeSection s;
   s.diameter_m = diameter_m;
   s.length_m = 1.0;

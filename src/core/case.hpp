@@ -25,13 +25,15 @@ struct Concrete {
 };
 
 // A prediction request: the concrete, the pipeline, the operating point, and any extra numeric
-// covariates of the data row (models ignore them; effects of validation/ may read them).
+// covariates and text labels of the data row (models ignore them; effects of validation/ may read
+// them).
 struct Case {
   std::string id;
   Concrete concrete;
   Circuit circuit;
   OperatingPoint operating;
   std::map<std::string, double> covariates;
+  std::map<std::string, std::string> labels;  // text columns of the data row (groupings)
 };
 
 // Which kind of pipe a measured loss per metre belongs to.
@@ -53,6 +55,7 @@ struct MeasuredCase {
   std::optional<double> bend_radius_m;   // bend rows: centreline radius
   std::string source;
   std::map<std::string, double> covariates;  // every other numeric column, by its header name
+  std::map<std::string, std::string> labels; // every other text column (a grouping), by its header name
   std::string file;  // where the row came from, for messages
   int line = 0;
 

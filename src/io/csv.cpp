@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "src/core/errors.hpp"
@@ -217,18 +218,49 @@ CheckedTable check_table(CsvTable table, const TableSchema& schema) {
   if (table.rows.empty()) add(0, 0, fmt::format("no data rows: a {} needs at least one", schema.what));
   if (!errors.empty()) throw InputError(errors);
 
+  // Unknown columns none of whose cells is a number are text columns (groupings), when allowed.
+  std::vector<std::string> extra_text;
+  std::map<std::string, int> numbers_in;  // unknown column -> its numeric cells
+  if (schema.extra_text_columns) {
+    for (const auto& name : extra) {
+      const int i = table.index(name);
+      int numbers = 0, texts = 0;
+      for (const auto& row : table.rows) {
+        const auto& cell = row.fields[static_cast<size_t>(i)].text;
+        if (cell.empty()) continue;
+        (parse_number(cell) ? numbers : texts) += 1;
+      }
+      numbers_in[name] = numbers;
+      if (numbers == 0 && texts > 0) extra_text.push_back(name);
+    }
+    extra.erase(std::remove_if(extra.begin(), extra.end(),
+                               [&](const std::string& n) {
+                                 return std::find(extra_text.begin(), extra_text.end(), n) != extra_text.end();
+                               }),
+                extra.end());
+  }
+  const auto is_text_column = [&](const std::string& name) {
+    return std::find(extra_text.begin(), extra_text.end(), name) != extra_text.end();
+  };
+
   // Cells.
   for (const auto& row : table.rows) {
     for (size_t i = 0; i < table.header.size(); ++i) {
       const auto& name = table.header[i].text;
       const auto& cell = row.fields[i];
       const ColumnSpec* spec = find_spec(name);
-      if (!spec) {  // a covariate: numeric or blank
+      if (!spec) {  // a covariate: numeric or blank (or a text column, checked above)
+        if (is_text_column(name)) continue;
         if (!cell.text.empty() && !parse_number(cell.text))
           add(cell.line, cell.column,
-              fmt::format("column '{}' is not in the {} schema, so it is read as a numeric "
-                          "covariate; expected a number or a blank cell, got '{}'",
-                          name, schema.what, cell.text));
+              schema.extra_text_columns
+                  ? fmt::format("column '{}' is not in the {} schema and mixes numbers ({} cells) with text; "
+                                "expected a number in every cell (a numeric covariate) or text in every cell "
+                                "(a grouping), got '{}'",
+                                name, schema.what, numbers_in[name], cell.text)
+                  : fmt::format("column '{}' is not in the {} schema, so it is read as a numeric "
+                                "covariate; expected a number or a blank cell, got '{}'",
+                                name, schema.what, cell.text));
         continue;
       }
       if (cell.text.empty()) {
@@ -282,6 +314,7 @@ CheckedTable check_table(CsvTable table, const TableSchema& schema) {
   CheckedTable checked;
   checked.table_ = std::move(table);
   checked.extra_ = std::move(extra);
+  checked.extra_text_ = std::move(extra_text);
   return checked;
 }
 

@@ -70,6 +70,9 @@ struct TableSchema {
   std::vector<ColumnSpec> columns;
   std::vector<std::string> key_columns;  // together unique per row
   bool extra_numeric_columns = false;    // keep unknown numeric columns (covariates)
+  // With extra_numeric_columns: an unknown column none of whose cells is a number is kept as a
+  // text column (a grouping); a column mixing numbers and text is still refused.
+  bool extra_text_columns = false;
 };
 
 // A table that passed its schema; typed access by column name.
@@ -85,11 +88,14 @@ class CheckedTable {
   std::string text(const CsvRow& row, std::string_view column) const;  // "" when absent
   // Unknown numeric columns kept as covariates (when the schema allows them).
   const std::vector<std::string>& extra_columns() const { return extra_; }
+  // Unknown text columns kept as groupings (when the schema allows them).
+  const std::vector<std::string>& extra_text_columns() const { return extra_text_; }
 
  private:
   friend CheckedTable check_table(CsvTable table, const TableSchema& schema);
   CsvTable table_;
   std::vector<std::string> extra_;
+  std::vector<std::string> extra_text_;
 };
 
 // Checks a parsed table against a schema: required and unknown columns, duplicate headers, cell

@@ -22,6 +22,7 @@ static std::vector<MeasuredCase> measurements_from_table(CsvTable table) {
   TableSchema schema;
   schema.what = "measurement table";
   schema.extra_numeric_columns = true;
+  schema.extra_text_columns = true;  // a text column (pipe_line, operator, pump) is a grouping
   schema.key_columns = {"test_id", "section"};
   schema.columns = {
       text_column("test_id"),
@@ -68,6 +69,7 @@ static std::vector<MeasuredCase> measurements_from_table(CsvTable table) {
     m.source = t.text(row, "source");
     for (const auto& column : t.extra_columns())
       if (auto v = t.number(row, column)) m.covariates[column] = *v;
+    for (const auto& column : t.extra_text_columns()) m.labels[column] = t.text(row, column);
     m.file = path;
     m.line = row.line;
     out.push_back(std::move(m));
