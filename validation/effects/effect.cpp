@@ -26,6 +26,10 @@ double from_fit_coordinate(const EffectParameter& p, double coordinate) {
   return coordinate;
 }
 
+bool within_physical_range(const EffectParameter& p, double value) {
+  return std::isfinite(value) && value >= p.lo && value <= p.hi;
+}
+
 void Effect::modify_case(Case& c, const double* values) const {
   (void)c;
   (void)values;

@@ -6,6 +6,8 @@
 // thinner layer, a stiffer bulk, a pulsed flow) and on the breakdown the base model returns (an
 // extra wall-friction term per section); the breakdown is then re-finalized.
 #pragma once
+#include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -21,6 +23,8 @@ namespace pumpsim {
 // value / scale, so every fitted number is of order one.
 enum class ParameterTransform { Identity, Log, Logit };
 
+// Every parameter declares its physical range [lo, hi] and why: a fit outside it is shown in the
+// report and not kept; a fit at one of its ends is reported "at bound".
 struct EffectParameter {
   std::string name;     // "c", "e_m"
   std::string unit;     // "1", "m", "Pa/m per kg_m3"
@@ -28,7 +32,13 @@ struct EffectParameter {
   double initial = 0;   // where a fit starts (the "no effect" value where there is one)
   double scale = 1;
   ParameterTransform transform = ParameterTransform::Identity;
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  std::string range_reason;  // why the range is what it is
 };
+
+// True when value lies in [p.lo, p.hi].
+bool within_physical_range(const EffectParameter& p, double value);
 
 // value <-> fitted coordinate (value / scale, log(value / scale) or logit(value)).
 double to_fit_coordinate(const EffectParameter& p, double value);
@@ -46,6 +56,9 @@ class Effect {
   virtual std::vector<EffectParameter> parameters() const = 0;
   // The covariate column it reads ("" for none), the model input it acts through ("" for none),
   // and the column's reference value x_ref (its mean in the data it was fitted on).
+  // A grouping effect reads a text column (its name is covariate()) and has one parameter per
+  // fitted level: levels() lists them (empty for every other effect).
+  virtual std::vector<std::string> levels() const { return {}; }
   virtual std::string covariate() const { return ""; }
   virtual std::string target() const { return ""; }
   virtual double covariate_reference() const { return 0.0; }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <limits>
 #include <stdexcept>
 
 #include "models/analytical/circuit_terms.hpp"
@@ -33,10 +34,21 @@ double covariate_of(const Case& c, const std::string& column, const std::string&
   return *v;
 }
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A parameter with its physical range [lo, hi] and the reason for it (assumptions, labelled as such).
 EffectParameter parameter(std::string name, std::string unit, std::string meaning, double initial,
-                          double scale, ParameterTransform transform = ParameterTransform::Identity) {
-  return {std::move(name), std::move(unit), std::move(meaning), initial, scale, transform};
+                          double scale, ParameterTransform transform, double lo, double hi,
+                          std::string reason) {
+  return {std::move(name), std::move(unit), std::move(meaning), initial, scale, transform, lo, hi,
+          std::move(reason)};
 }
+
+// Assumed physical ranges, shared where two effects have the same kind of parameter.
+const char* const kLayerRange =
+    "assumed: a lubricating layer of paste is 0.1 to 20 mm thick (from about a sand grain to a few "
+    "mm; thicker is no longer a layer)";
+const char* const kEmpiricalRange = "an empirical term: no physical range";
 
 // --- the lubricating layer's real thickness --------------------------------------------------
 class LayerThickness : public Effect {
@@ -49,7 +61,7 @@ class LayerThickness : public Effect {
   }
   std::vector<EffectParameter> parameters() const override {
     return {parameter("e_m", "m", "lubricating-layer thickness", KaplanModel::kDefaultLayerThickness_m,
-                      1e-3, ParameterTransform::Log)};
+                      1e-3, ParameterTransform::Log, 1e-4, 0.02, kLayerRange)};
   }
   bool modifies_case() const override { return true; }
   void modify_case(Case& c, const double* v) const override { c.concrete.layer_thickness_m = v[0]; }
@@ -65,7 +77,8 @@ class FillingCoefficient : public Effect {
            "(pi R^2)";
   }
   std::vector<EffectParameter> parameters() const override {
-    return {parameter("k", "1", "pipe-filling coefficient", 0.9, 1.0, ParameterTransform::Logit)};
+    return {parameter("k", "1", "pipe-filling coefficient", 0.9, 1.0, ParameterTransform::Logit, 0.5, 1.0,
+                      "assumed: a pipe less than half full is not pumped as a plug (k <= 1 by definition)")};
   }
   bool modifies_case() const override { return true; }
   void modify_case(Case& c, const double* v) const override { c.concrete.filling_coefficient = v[0]; }
@@ -82,7 +95,10 @@ class YieldWallStress : public Effect {
            "contact stress the Bingham layer law lacks)";
   }
   std::vector<EffectParameter> parameters() const override {
-    return {parameter("c", "1", "wall stress per unit of bulk yield stress", 0.0, 1.0)};
+    return {parameter("c", "1", "wall stress per unit of bulk yield stress", 0.0, 1.0, ParameterTransform::Identity,
+                      0.0, 200.0,
+                      "c >= 0: a friction opposes the flow; the upper end (assumed) only excludes runaway fits: "
+                      "200 tau0 is about 5 x the pumping test's whole wall stress")};
   }
   bool modifies_case() const override { return false; }
   void modify_result(const Case& c, PressureBreakdown& b, const double* v) const override {
@@ -105,7 +121,8 @@ class GravityBottomFriction : public Effect {
   }
   std::vector<EffectParameter> parameters() const override {
     return {parameter("mu_f", "1", "friction coefficient of the settled concrete on the pipe bottom",
-                      0.0, 0.1)};
+                      0.0, 0.1, ParameterTransform::Identity, 0.0, 1.0,
+                      "a Coulomb friction coefficient of concrete on steel lies between 0 and 1")};
   }
   bool modifies_case() const override { return false; }
   void modify_result(const Case& c, PressureBreakdown& b, const double* v) const override {
@@ -130,7 +147,8 @@ class PumpPulsation : public Effect {
   }
   std::vector<EffectParameter> parameters() const override {
     return {parameter("t2_over_t1", "1", "valve-switch time over stroke time", 0.3, 1.0,
-                      ParameterTransform::Log)};
+                      ParameterTransform::Log, 0.0, 1.0,
+                      "the valve switch does not last longer than the stroke (JGJ/T 10 takes 0.3)")};
   }
   bool modifies_case() const override { return true; }
   void modify_case(Case& c, const double* v) const override { c.operating.flow_m3_s *= 1.0 + v[0]; }
@@ -151,7 +169,7 @@ class ForcedPlug : public Effect {
   }
   std::vector<EffectParameter> parameters() const override {
     return {parameter("e_m", "m", "lubricating-layer thickness", KaplanModel::kDefaultLayerThickness_m,
-                      1e-3, ParameterTransform::Log)};
+                      1e-3, ParameterTransform::Log, 1e-4, 0.02, kLayerRange)};
   }
   bool modifies_case() const override { return true; }
   void modify_case(Case& c, const double* v) const override {
@@ -177,9 +195,10 @@ class CovariateLinear : public Effect {
   }
   std::vector<EffectParameter> parameters() const override {
     return {parameter("a", "Pa/m", fmt::format("extra loss at {} = {:.6g}", column_, reference_), 0.0,
-                      1e3),
+                      1e3, ParameterTransform::Identity, -kInf, kInf, kEmpiricalRange),
             parameter("b", fmt::format("Pa/m per unit of {}", column_),
-                      fmt::format("extra loss per unit of {}", column_), 0.0, 1e3 / spread_)};
+                      fmt::format("extra loss per unit of {}", column_), 0.0, 1e3 / spread_,
+                      ParameterTransform::Identity, -kInf, kInf, kEmpiricalRange)};
   }
   std::string covariate() const override { return column_; }
   double covariate_reference() const override { return reference_; }
@@ -216,13 +235,17 @@ class CovariateVia : public Effect {
   std::vector<EffectParameter> parameters() const override {
     const EffectParameter slope = parameter("b", fmt::format("1 per unit of {}", column_),
                                             fmt::format("log-change of {} per unit of {}", target_, column_),
-                                            0.0, 0.3 / spread_);
+                                            0.0, 0.3 / spread_, ParameterTransform::Identity, -kInf, kInf,
+                                            kEmpiricalRange);
     if (target_ == "layer_thickness")
       return {parameter("e0_m", "m", fmt::format("layer thickness at {} = {:.6g}", column_, reference_),
-                        KaplanModel::kDefaultLayerThickness_m, 1e-3, ParameterTransform::Log),
+                        KaplanModel::kDefaultLayerThickness_m, 1e-3, ParameterTransform::Log, 1e-4, 0.02,
+                        kLayerRange),
               slope};
     return {parameter("s", "1", fmt::format("factor on {} at {} = {:.6g}", target_, column_, reference_),
-                      1.0, 1.0, ParameterTransform::Log),
+                      1.0, 1.0, ParameterTransform::Log, 0.01, 100.0,
+                      "assumed: a column changing a model input more than 100-fold at its mean is not a "
+                      "correction of that input"),
             slope};
   }
   std::string covariate() const override { return column_; }
@@ -251,6 +274,97 @@ class CovariateVia : public Effect {
   double reference_, spread_;
 };
 
+// --- a factor per level of a text column on the model's wall friction ---------------------------
+class GroupFactor : public Effect {
+ public:
+  GroupFactor(std::string column, std::vector<std::string> levels)
+      : column_(std::move(column)), levels_(std::move(levels)) {}
+  std::string kind() const override { return "group_factor"; }
+  std::string name() const override { return fmt::format("group_factor[{}]", column_); }
+  std::string equation() const override {
+    return fmt::format("each section's wall friction x f[{}] (the lift is not scaled); a level without a "
+                       "fitted factor: f = 1", column_);
+  }
+  std::string meaning() const override {
+    return fmt::format("the rows grouped by '{}' (a pipe line, a pump, an operator) differ by a factor on the "
+                       "wall stress the model predicts: a rougher or worn line, another layer, another "
+                       "gauge; the weight of a rising column (rho g h) is not theirs to change",
+                       column_);
+  }
+  std::vector<EffectParameter> parameters() const override {
+    std::vector<EffectParameter> out;
+    for (const auto& level : levels_)
+      out.push_back(parameter(fmt::format("f[{}]", level), "1",
+                              fmt::format("factor on the wall stress of the rows with {} = {}", column_, level), 1.0,
+                              1.0, ParameterTransform::Log, 0.2, 5.0,
+                              "assumed: a line, pump or operator changing the wall stress more than 5-fold is "
+                              "another kind of flow, not a grouping"));
+    return out;
+  }
+  std::vector<std::string> levels() const override { return levels_; }
+  std::string covariate() const override { return column_; }
+  bool modifies_case() const override { return false; }
+  void modify_result(const Case& c, PressureBreakdown& b, const double* v) const override {
+    double factor = 1.0;
+    if (auto it = c.labels.find(column_); it != c.labels.end())
+      for (std::size_t i = 0; i < levels_.size(); ++i)
+        if (levels_[i] == it->second) factor = v[i];
+    if (b.sections.size() != c.circuit.sections.size())
+      throw std::logic_error(fmt::format("model '{}' returned {} sections for a circuit of {}", b.model,
+                                         b.sections.size(), c.circuit.sections.size()));
+    for (auto& section : b.sections) section.friction_Pa *= factor;
+  }
+
+ private:
+  std::string column_;
+  std::vector<std::string> levels_;
+};
+
+// --- a shear-thinning (Herschel-Bulkley) lubricating layer --------------------------------------
+class HerschelBulkleyLayer : public Effect {
+ public:
+  explicit HerschelBulkleyLayer(double u0) : u0_(u0 > 0 ? u0 : kDefaultU0_m_s) {}
+  static constexpr double kDefaultU0_m_s = 1.0;
+  std::string kind() const override { return "herschel_bulkley_layer"; }
+  std::string equation() const override {
+    return fmt::format("eta U -> s eta U0 (U / U0)^n, U0 = {:.4g} m/s (the layer's rate term; as a secant "
+                       "mu_LL -> s mu_LL (U / U0)^(n - 1))",
+                       u0_);
+  }
+  std::string meaning() const override {
+    return "the lubricating layer is shear-thinning (n < 1): its stress grows like U^n, not U; s is the "
+           "layer's viscous stress at U0 over the Bingham layer's (exact in the plug regime, where the "
+           "layer carries all the flow; the secant viscosity in eq. (13)'s sheared form)";
+  }
+  std::vector<EffectParameter> parameters() const override {
+    return {parameter("s", "1", fmt::format("layer rate term at U0 = {:.4g} m/s over eta U0", u0_), 1.0, 1.0,
+                      ParameterTransform::Log, 0.01, 100.0,
+                      "assumed: a layer 100 x stiffer or softer than the measured mu_LL at U0 is not that layer"),
+            parameter("n", "1", "flow index of the layer (1: Bingham)", 1.0, 1.0, ParameterTransform::Identity,
+                      0.1, 1.5,
+                      "assumed: pastes are shear-thinning (n < 1) or mildly thickening; outside 0.1-1.5 no paste "
+                      "layer")};
+  }
+  double covariate_reference() const override { return u0_; }
+  bool modifies_case() const override { return true; }
+  void modify_case(Case& c, const double* v) const override {
+    if (c.circuit.sections.empty()) return;
+    const double d = c.circuit.sections.front().diameter_m;
+    for (const auto& s : c.circuit.sections)
+      if (std::fabs(s.diameter_m - d) > 1e-9 * d)
+        throw UsageError(fmt::format("effect '{}' needs one pipe diameter in case '{}' (the layer's velocity "
+                                     "U = Q / (pi R^2 k) is taken once)",
+                                     kind(), c.id));
+    const double k = c.concrete.filling_coefficient.value_or(1.0);
+    const double u = c.operating.flow_m3_s / (units::pi * 0.25 * d * d * k);
+    if (!(u > 0)) return;
+    c.concrete.rheology.mu_ll_Pas *= v[0] * std::pow(u / u0_, v[1] - 1.0);
+  }
+
+ private:
+  double u0_;
+};
+
 }  // namespace
 
 const std::vector<std::string>& covariate_via_targets() {
@@ -263,7 +377,8 @@ const std::vector<EffectInfo>& effect_catalogue() {
   static const std::vector<EffectInfo> catalogue = [] {
     std::vector<EffectInfo> out;
     const auto add = [&](const Effect& e, bool covariate, bool target) {
-      out.push_back({e.kind(), covariate, target, e.equation(), e.meaning(), e.parameters()});
+      out.push_back({e.kind(), covariate, target, e.equation(), e.meaning(), e.parameters(),
+                     !e.levels().empty()});
     };
     add(LayerThickness(), false, false);
     add(FillingCoefficient(), false, false);
@@ -273,6 +388,8 @@ const std::vector<EffectInfo>& effect_catalogue() {
     add(ForcedPlug(), false, false);
     add(CovariateLinear("x", 0.0, 1.0), true, false);
     add(CovariateVia("x", "mu_ll", 0.0, 1.0), true, true);
+    add(GroupFactor("x", {"L"}), true, false);
+    add(HerschelBulkleyLayer(HerschelBulkleyLayer::kDefaultU0_m_s), false, false);
     return out;
   }();
   return catalogue;
@@ -280,7 +397,7 @@ const std::vector<EffectInfo>& effect_catalogue() {
 
 std::shared_ptr<const Effect> make_effect(const std::string& kind, const std::string& covariate,
                                           const std::string& target, double covariate_reference,
-                                          double covariate_spread) {
+                                          double covariate_spread, const std::vector<std::string>& levels) {
   const auto& catalogue = effect_catalogue();
   const auto info = std::find_if(catalogue.begin(), catalogue.end(),
                                  [&](const EffectInfo& e) { return e.kind == kind; });
@@ -301,7 +418,13 @@ std::shared_ptr<const Effect> make_effect(const std::string& kind, const std::st
   } else if (!target.empty()) {
     throw UsageError(fmt::format("effect '{}' acts through no target (got '{}')", kind, target));
   }
+  if (info->needs_levels && levels.empty())
+    throw UsageError(fmt::format("effect '{}' needs the levels of column '{}' (one factor each)", kind, covariate));
+  if (!info->needs_levels && !levels.empty())
+    throw UsageError(fmt::format("effect '{}' takes no levels", kind));
   if (kind == "layer_thickness") return std::make_shared<LayerThickness>();
+  if (kind == "group_factor") return std::make_shared<GroupFactor>(covariate, levels);
+  if (kind == "herschel_bulkley_layer") return std::make_shared<HerschelBulkleyLayer>(covariate_reference);
   if (kind == "filling_coefficient") return std::make_shared<FillingCoefficient>();
   if (kind == "yield_wall_stress") return std::make_shared<YieldWallStress>();
   if (kind == "gravity_bottom_friction") return std::make_shared<GravityBottomFriction>();
