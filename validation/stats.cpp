@@ -24,6 +24,15 @@ double standard_deviation(const std::vector<double>& x) {
   return std::sqrt(ss / static_cast<double>(x.size() - 1));
 }
 
+double median(std::vector<double> x) {
+  if (x.empty()) return 0.0;
+  const std::size_t mid = x.size() / 2;
+  std::nth_element(x.begin(), x.begin() + static_cast<long>(mid), x.end());
+  const double upper = x[mid];
+  if (x.size() % 2 == 1) return upper;
+  return 0.5 * (upper + *std::max_element(x.begin(), x.begin() + static_cast<long>(mid)));
+}
+
 double pearson(const std::vector<double>& x, const std::vector<double>& y) {
   if (x.size() != y.size()) throw std::invalid_argument("pearson: sizes differ");
   const double mx = mean(x), my = mean(y);

@@ -12,6 +12,9 @@ double mean(const std::vector<double>& x);
 // Sample standard deviation (n - 1 in the denominator); 0 for fewer than two values.
 double standard_deviation(const std::vector<double>& x);
 
+// Median (the mean of the two middle values for an even count); 0 for no values.
+double median(std::vector<double> x);
+
 // Pearson correlation of x and y; 0 when either is constant. Throws std::invalid_argument on
 // different sizes.
 double pearson(const std::vector<double>& x, const std::vector<double>& y);

@@ -1,4 +1,5 @@
 // `pumpsim diagnose`: residual -> structure -> missing effect -> corrected model (validation/diagnose).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
@@ -7,6 +8,8 @@
 #include <sstream>
 
 #include "models/dem/cache/result_cache.hpp"
+#include "models/dem/pump/pipe_path.hpp"
+#include "src/core/units.hpp"
 #include "src/cli/cli.hpp"
 #include "src/core/errors.hpp"
 #include "src/io/number.hpp"
@@ -66,6 +69,8 @@ int cmd_diagnose(const Args& args) {
        "also the DEM slump rows of this table (`pumpsim dem slump`, e.g. data/dem/slump_table.csv): their residual "
        "per quantity, bias, MAPE and structure against the mix columns, in a section of diagnosis.md")
       ("no-pairs", "do not try pairs of effects")
+      ("max-steps", po::value<std::string>(), "forward-selection steps at most (default 4; 1: one effect, as a single search)")
+      ("no-outliers", "do not name outliers nor search again without them")
       ("quiet", "no progress lines on stderr");
   po::variables_map vm;
   const std::string description =
@@ -95,6 +100,8 @@ int cmd_diagnose(const Args& args) {
   o.sample_rows = static_cast<std::size_t>(integer_flag(vm, "sample-rows", 2000, 20, 10000000));
   o.covariate_columns = static_cast<int>(integer_flag(vm, "covariate-columns", 3, 0, 1000));
   o.pairs = !vm.count("no-pairs");
+  o.max_steps = static_cast<int>(integer_flag(vm, "max-steps", 4, 1, 20));
+  o.outliers = !vm.count("no-outliers");
   if (vm.count("effects")) {
     std::stringstream in(vm["effects"].as<std::string>());
     std::string item;
@@ -118,7 +125,23 @@ int cmd_diagnose(const Args& args) {
     dem_evidence = load_dem_evidence(dem_flag);
   else if (dem_flag.empty())
     if (const auto cached = dem::newest_cached(dem::DemResultCache(), "B1", 0.53)) dem_evidence = load_dem_evidence(cached->path);
-  if (dem_evidence) match_measured_row(*dem_evidence, rows);
+  // The DEM is quoted only on data that hold its pipe and its mix (a row of the DEM's mix in the
+  // DEM's pipe diameter); otherwise what it sees says nothing about these rows.
+  std::string dem_note;
+  if (dem_evidence) {
+    const double dem_diameter_m = dem::paper_pipe_path().diameter_m;
+    const bool holds = std::any_of(rows.begin(), rows.end(), [&](const MeasuredCase& r) {
+      return r.mix_id == dem_evidence->mix_id && std::fabs(r.diameter_m - dem_diameter_m) <= 1e-3 * dem_diameter_m;
+    });
+    if (holds) {
+      match_measured_row(*dem_evidence, rows);
+    } else {
+      if (!dem_flag.empty())
+        dem_note = fmt::format("The DEM summary {} is not quoted: the data hold no row of its mix {} in its {:g} mm pipe.",
+                               dem_evidence->file, dem_evidence->mix_id, units::m_to_mm(dem_diameter_m));
+      dem_evidence.reset();
+    }
+  }
   // Read and checked before the diagnosis runs, so that a bad table stops it with nothing written.
   const std::string slump_file = vm.count("slump-table") ? vm["slump-table"].as<std::string>() : std::string();
   const std::vector<dem::SlumpComparisonRow> slump_rows =
@@ -126,22 +149,35 @@ int cmd_diagnose(const Args& args) {
   std::shared_ptr<const PressureModel> base = ModelRegistry::global().make(vm["model"].as<std::string>());
   Diagnosis d = diagnose(base, rows, o);
   d.dem_evidence = dem_evidence;
+  if (!dem_note.empty()) d.notes.push_back(dem_note);
   if (!slump_file.empty()) d.slump = analyse_slump_residuals(slump_file, slump_rows, o.permutations, o.seed, o.alpha);
   const std::string out = vm["out"].as<std::string>();
   const std::vector<std::string> written = write_diagnosis(d, out);
 
   fmt::print("{} on {} ({} rows), CV {}\n", d.model, data, d.rows, d.cv_grouping);
   fmt::print("  before: MAPE {:.2f} %, CV MAPE {:.2f} %\n", d.before.mape_percent, d.before_cv_mape_percent);
-  if (d.chosen >= 0) {
+  if (!d.outliers.empty()) {
+    std::vector<std::string> ids;
+    for (const auto& row : d.outliers) ids.push_back(fmt::format("{} ({:+.1f} %)", row.test_id, 100 * row.residual));
+    fmt::print("  outliers ({}): {}{}\n", d.outliers.size(), fmt::join(ids, ", "),
+               d.with_outliers ? fmt::format("; with every row the search keeps {}",
+                                             d.with_outliers->model.effects.empty() ? std::string("no effect")
+                                                                                    : d.with_outliers->model.name())
+                               : std::string());
+  }
+  if (!d.chosen_candidate.effects.empty()) {
     fmt::print("  effect: {}\n", d.chosen_candidate.name());
-    for (const auto& e : d.final_fit.estimates)
-      fmt::print("    {} = {:.5g}{} (95 % CI [{:.5g}, {:.5g}])\n", e.name, e.value, unit_suffix(e.unit), e.ci_low, e.ci_high);
+    for (std::size_t i = 0; i < d.steps.size(); ++i)
+      fmt::print("    step {}: + {} (CV MAPE {:.2f} % -> {:.2f} %, p = {:.3g})\n", i + 1, d.steps[i].added,
+                 d.steps[i].previous_cv_mape_percent, d.steps[i].cv_mape_percent, d.steps[i].p_vs_previous);
+    for (const auto& e : d.final_fit.estimates) fmt::print("    {}\n", estimate_text(e, 5));
     if (!d.ties.empty()) fmt::print("  ties (equally good): {}\n", fmt::format("{}", fmt::join(d.ties, ", ")));
   } else {
     fmt::print("  effect: none supported (no candidate beats the base model beyond noise)\n");
   }
   fmt::print("  after:  MAPE {:.2f} %, CV MAPE {:.2f} %\n", d.after.mape_percent, d.after_cv_mape_percent);
   fmt::print("  residual after: {}\n", d.after_structure.verdict);
+  if (!d.stop_reason.empty()) fmt::print("  {}\n", d.stop_reason);
   if (d.slump)
     for (const auto& q : d.slump->quantities)
       fmt::print("  slump test (DEM), {}: {} rows, bias {:+.2f} %, MAPE {:.2f} %; {}\n", q.quantity, q.mix_ids.size(),

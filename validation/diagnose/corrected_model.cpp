@@ -43,6 +43,7 @@ std::string corrected_model_json(const std::string& base_model, const std::vecto
     item["covariate"] = e.effect->covariate();
     item["target"] = e.effect->target();
     item["covariate_reference"] = e.effect->covariate_reference();
+    if (!e.effect->levels().empty()) item["levels"] = e.effect->levels();
     item["equation"] = e.effect->equation();
     nlohmann::ordered_json params = nlohmann::ordered_json::object();
     const auto specs = e.effect->parameters();
@@ -98,9 +99,18 @@ std::unique_ptr<PressureModel> load_corrected_model(const std::string& path, con
     const double reference = item.contains("covariate_reference") && item["covariate_reference"].is_number()
                                  ? item["covariate_reference"].get<double>()
                                  : 0.0;
+    std::vector<std::string> levels;
+    if (item.contains("levels")) {
+      if (!item["levels"].is_array()) where("'levels' must be a list of texts");
+      for (const auto& level : item["levels"]) {
+        if (!level.is_string()) where("'levels' must be a list of texts");
+        levels.push_back(level.get<std::string>());
+      }
+    }
     std::shared_ptr<const Effect> effect;
     try {
-      effect = make_effect(item["kind"].get<std::string>(), text_of("covariate"), text_of("target"), reference);
+      effect = make_effect(item["kind"].get<std::string>(), text_of("covariate"), text_of("target"), reference, 1.0,
+                           levels);
     } catch (const UsageError& e) {
       where(e.what());
     }

@@ -5,7 +5,10 @@
 //   {"pumpsim_corrected_model": 1, "base_model": "kaplan", "base_options": {},
 //    "effects": [{"kind": "yield_wall_stress", "covariate": "", "target": "",
 //                 "covariate_reference": 0, "parameters": {"c": 12.3}}], ...}
-// Effects apply in order; an empty list is the base model itself (no effect was supported).
+// Effects apply in order (forward selection writes one item per kept effect); an empty list is the
+// base model itself (no effect was supported). A grouping effect adds "levels": ["L1", "L2"] with
+// one parameter "f[L1]" per level; herschel_bulkley_layer keeps U0 (m/s) in covariate_reference.
+// Files of version 1 without these keys (one effect) read as before; another version is refused.
 #pragma once
 #include <memory>
 #include <string>

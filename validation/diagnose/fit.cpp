@@ -1,6 +1,8 @@
 #include "validation/diagnose/fit.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <fmt/format.h>
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_matrix.h>
@@ -65,7 +67,20 @@ std::vector<double> relative_residuals(const PressureModel& model, const FitData
   return out;
 }
 
+std::string estimate_text(const ParameterEstimate& e, int digits) {
+  const std::string unit = e.unit.empty() || e.unit == "1" ? "" : " " + e.unit;
+  if (!e.status.empty()) return fmt::format("{} = {:.{}g}{} ({})", e.name, e.value, digits, unit, e.status);
+  return fmt::format("{} = {:.{}g} [{:.{}g}, {:.{}g}]{}", e.name, e.value, digits, e.ci_low, digits, e.ci_high, digits,
+                     unit);
+}
+
 namespace {
+
+// A fit coordinate's standard error at or below this is a collapsed interval, not a precise one:
+// coordinates are of order one and the data relative to a percent or so (assumed threshold).
+constexpr double kCollapsedCoordinateSe = 1e-6;
+// Two parameters correlated beyond this in the fit are one direction, not two.
+constexpr double kFixedByAnotherCorrelation = 0.9999;
 
 struct FitContext {
   const std::shared_ptr<const PressureModel>* base;
@@ -219,7 +234,35 @@ FitResult fit_candidate(const std::shared_ptr<const PressureModel>& base, const 
     if (spec.transform == ParameterTransform::Log) slope = e.value;
     if (spec.transform == ParameterTransform::Logit) slope = e.value * (1.0 - e.value);
     e.std_error = std::fabs(slope) * se_coordinate;
-    e.identified = std::isfinite(se_coordinate) && se_coordinate > 0 && se_coordinate < 10;
+    e.identified = std::isfinite(se_coordinate) && se_coordinate > kCollapsedCoordinateSe && se_coordinate < 10;
+    e.in_range = within_physical_range(spec, e.value);
+    const double span = std::max(std::fabs(e.value), spec.scale);
+    const bool at_domain_end =
+        (spec.transform == ParameterTransform::Logit && (e.value < 1e-6 || e.value > 1.0 - 1e-6)) ||
+        (spec.transform == ParameterTransform::Log && e.value < 1e-9 * spec.scale);
+    const bool at_range_end = (std::isfinite(spec.lo) && std::fabs(e.value - spec.lo) <= 1e-6 * span) ||
+                              (std::isfinite(spec.hi) && std::fabs(e.value - spec.hi) <= 1e-6 * span);
+    if (at_domain_end || at_range_end) {
+      e.status = "at bound";
+      e.identified = false;
+    } else if (!std::isfinite(se_coordinate) || se_coordinate >= 10) {
+      e.status = "not identified: the data do not pin it down";
+    } else if (se_coordinate <= kCollapsedCoordinateSe) {
+      e.status = "not identified: its interval collapses (fixed by the other parameters, or a direction the fit "
+                 "cannot move)";
+    } else {
+      for (std::size_t k = 0; k < p; ++k) {
+        if (k == j) continue;
+        const double vk = best.covariance[k * p + k], vj = best.covariance[j * p + j];
+        if (!(vk > 0) || !(vj > 0)) continue;
+        const double rho = best.covariance[j * p + k] / std::sqrt(vk * vj);
+        if (std::fabs(rho) > kFixedByAnotherCorrelation) {
+          e.status = fmt::format("not identified: it moves with {} (correlation {:+.5f})", ctx.specs[k].name, rho);
+          e.identified = false;
+          break;
+        }
+      }
+    }
     if (std::isfinite(se_coordinate)) {
       e.ci_low = from_fit_coordinate(spec, coordinate - t * se_coordinate);
       e.ci_high = from_fit_coordinate(spec, coordinate + t * se_coordinate);

@@ -32,7 +32,15 @@ struct ParameterEstimate {
   // False when the data do not pin the parameter down: its fit coordinate's standard error is zero
   // (a flat or degenerate Jacobian), not finite, or larger than 10 (coordinates are of order one).
   bool identified = true;
+  // Plain words when the interval is not a real one: "at bound" (the value at an end of its
+  // transform's domain or of its physical range), "not identified: ..." (a collapsed interval, a
+  // parameter moving with another, or one the data do not pin down); "" for an identified one.
+  std::string status;
+  bool in_range = true;            // inside the parameter's declared physical range
 };
+
+// How an estimate is printed: "v [lo, hi]", or "v (at bound)" / "v (not identified: ...)".
+std::string estimate_text(const ParameterEstimate& e, int digits = 4);
 
 struct FitResult {
   bool ok = false;                 // finite, at least one step possible

@@ -31,11 +31,30 @@ std::string covariate_of(const Candidate& c) {
 
 Json estimates_json(const FitResult& fit) {
   Json p = Json::object();
-  for (const auto& e : fit.estimates)
-    p[e.name] = {{"value", e.value}, {"std_error", number_or_null(e.std_error)},
-                 {"ci95_low", number_or_null(e.ci_low)}, {"ci95_high", number_or_null(e.ci_high)}, {"unit", e.unit},
-                 {"identified", e.identified}};
+  for (const auto& e : fit.estimates) {
+    const bool interval = e.status.empty();
+    p[e.name] = {{"value", e.value}, {"std_error", interval ? number_or_null(e.std_error) : Json(nullptr)},
+                 {"ci95_low", interval ? number_or_null(e.ci_low) : Json(nullptr)},
+                 {"ci95_high", interval ? number_or_null(e.ci_high) : Json(nullptr)}, {"unit", e.unit},
+                 {"identified", e.identified}, {"status", interval ? "identified" : e.status},
+                 {"in_physical_range", e.in_range}};
+  }
   return p;
+}
+
+std::string estimates_text(const FitResult& fit) {
+  std::string s;
+  for (const auto& e : fit.estimates) s += (s.empty() ? "" : "; ") + estimate_text(e);
+  return s;
+}
+
+Json step_json(const SelectionStep& st) {
+  return {{"added", st.added}, {"model", st.model.name()}, {"parameters", estimates_json(st.fit)},
+          {"fit_mape_percent", number_or_null(st.fit_mape_percent)},
+          {"cv_mape_percent_before", number_or_null(st.previous_cv_mape_percent)},
+          {"cv_mape_percent", number_or_null(st.cv_mape_percent)}, {"p_vs_previous", st.p_vs_previous},
+          {"candidates_tried_so_far", st.tried_so_far}, {"remaining", st.remaining.verdict},
+          {"remaining_is_noise", st.remaining.is_noise}};
 }
 
 Json structure_json(const StructureReport& s) {
@@ -44,7 +63,7 @@ Json structure_json(const StructureReport& s) {
     tests.push_back({{"name", t.name}, {"kind", t.is_group ? "grouping (ANOVA F)" : "column (Pearson r)"},
                      {"statistic", number_or_null(t.statistic)}, {"r_squared", t.r_squared},
                      {"p_raw", t.p_raw}, {"p_adjusted", t.p_adjusted}});
-  return {{"verdict", s.verdict}, {"is_noise", s.is_noise}, {"permutations", s.permutations},
+  return {{"verdict", s.verdict}, {"is_noise", s.is_noise}, {"permutations", s.permutations}, {"seed", s.seed},
           {"constant", {{"mean_residual_percent", 100 * s.mean_residual}, {"t", number_or_null(s.constant.t)},
                         {"p", s.constant.p_two_sided}}},
           {"tests", tests}, {"skipped", s.skipped}};
@@ -92,7 +111,7 @@ std::string diagnosis_json(const Diagnosis& d) {
   };
   j["before"] = side(d.before, d.before_cv_mape_percent, d.before_cv2_mape_percent);
   j["after"] = side(d.after, d.after_cv_mape_percent, d.after_cv2_mape_percent);
-  if (d.chosen >= 0) {
+  if (!d.chosen_candidate.effects.empty()) {
     j["effect"] = d.chosen_candidate.name();
     const std::string cov = covariate_of(d.chosen_candidate);
     j["covariate"] = cov.empty() ? Json(nullptr) : Json(cov);
@@ -106,6 +125,28 @@ std::string diagnosis_json(const Diagnosis& d) {
     j["parameters"] = Json::object();
   }
   j["ties"] = d.ties;
+  j["residual_convention"] = kResidualConvention;
+  Json steps = Json::array();
+  for (const auto& st : d.steps) steps.push_back(step_json(st));
+  j["steps"] = steps;
+  j["stop_reason"] = d.stop_reason;
+  j["text_groupings"] = d.text_groupings;
+  Json outliers = Json::array();
+  for (const auto& o : d.outliers)
+    outliers.push_back({{"test_id", o.test_id}, {"mix_id", o.mix_id},
+                        {"measured_MPa_per_m", units::pa_to_mpa(o.measured_Pa_per_m)},
+                        {"predicted_MPa_per_m", units::pa_to_mpa(o.predicted_Pa_per_m)},
+                        {"residual_percent", 100 * o.residual}, {"robust_z", number_or_null(o.robust_z)}});
+  j["outliers"] = {{"rule", outlier_rule()}, {"median_residual_percent", 100 * d.outlier_median},
+                   {"robust_sigma_percent", 100 * d.outlier_mad_sigma}, {"rows", outliers}};
+  if (d.with_outliers) {
+    Json with = Json::array();
+    for (const auto& st : d.with_outliers->steps) with.push_back(step_json(st));
+    j["search_with_every_row"] = {{"effect", d.with_outliers->model.effects.empty() ? Json(nullptr)
+                                                                                     : Json(d.with_outliers->model.name())},
+                                  {"cv_mape_percent", number_or_null(d.with_outliers->cv_mape_percent)},
+                                  {"steps", with}, {"stop_reason", d.with_outliers->stop_reason}};
+  }
   const double aicc0 = best_aicc(d);
   Json cands = Json::array();
   for (const auto& c : d.candidates)
@@ -114,6 +155,7 @@ std::string diagnosis_json(const Diagnosis& d) {
                      {"cv_mape_percent", number_or_null(c.cv_mape_percent)}, {"aicc", number_or_null(c.aicc)},
                      {"delta_aicc", number_or_null(c.aicc - aicc0)}, {"p_vs_base", c.p_vs_base},
                      {"ties_with_best", c.ties_with_best}, {"same_predictions_as_best", c.same_predictions_as_best},
+                     {"out_of_physical_range", c.out_of_range},
                      {"estimates", estimates_json(c.fit)}, {"note", c.note}});
   j["candidates"] = cands;
   j["not_applicable"] = d.not_applicable;
@@ -126,12 +168,15 @@ std::string diagnosis_json(const Diagnosis& d) {
 }
 
 std::string diagnosis_rows_csv(const Diagnosis& d) {
-  std::string s = "test_id,mix_id,measured_MPa_per_m,before_MPa_per_m,after_MPa_per_m,before_residual_percent,"
-                  "after_residual_percent\n";
+  std::string s = "test_id,mix_id,measured_MPa_per_m,before_MPa_per_m,after_MPa_per_m,"
+                  "before_pred_minus_meas_percent,after_pred_minus_meas_percent,outlier\n";
+  std::vector<bool> outlier(d.rows, false);
+  for (const auto& o : d.outliers) outlier[o.row] = true;
   for (std::size_t i = 0; i < d.rows; ++i) {
     const double m = d.measured_Pa_per_m[i], b = d.before_Pa_per_m[i], a = d.after_Pa_per_m[i];
-    s += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{:.3f},{:.3f}\n", d.row_ids[i], d.mix_ids[i], units::pa_to_mpa(m),
-                     units::pa_to_mpa(b), units::pa_to_mpa(a), 100 * (m - b) / m, 100 * (m - a) / m);
+    s += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{:.3f},{:.3f},{}\n", d.row_ids[i], d.mix_ids[i], units::pa_to_mpa(m),
+                     units::pa_to_mpa(b), units::pa_to_mpa(a), 100 * (b - m) / m, 100 * (a - m) / m,
+                     outlier[i] ? "yes" : "");
   }
   return s;
 }
@@ -158,35 +203,43 @@ std::string diagnosis_markdown(const Diagnosis& d, const std::vector<std::string
   s += fmt::format("# Diagnosis of `{}` on `{}`\n\n", d.model, d.data_file);
   s += fmt::format("{} rows; cross-validation: {}.", d.rows, d.cv_grouping);
   if (d.sample_size < d.rows) s += fmt::format(" Fits and CV on a random sample of {} rows.", d.sample_size);
-  s += " Relative residual = (measured - predicted) / measured.\n\n";
+  s += fmt::format(" Sign convention, used everywhere below: {}.\n\n", kResidualConvention);
+  if (!d.text_groupings.empty()) {
+    s += "Text columns, tested as groupings (one-way ANOVA in the same family as the columns) and tried as a factor "
+         "per level on the model's wall stress (`group_factor`): ";
+    for (std::size_t i = 0; i < d.text_groupings.size(); ++i) s += (i ? ", " : "") + std::string("`") + d.text_groupings[i] + "`";
+    s += ".\n\n";
+  }
   for (const auto& n : d.notes) s += "- " + n + "\n";
   if (!d.notes.empty()) s += "\n";
 
-  s += "## Errors before and after\n\n| | MAPE (fit) | CV MAPE | bias | RMSE (MPa/m) | largest error |";
+  s += "## Errors before and after\n\n| | MAPE (fit) | CV MAPE | bias (mean residual) | RMSE (MPa/m) | largest error |";
   if (!d.second_grouping.empty()) s += fmt::format(" CV MAPE, {} |", d.second_grouping);
   s += "\n|---|---|---|---|---|---|";
   if (!d.second_grouping.empty()) s += "---|";
   s += "\n";
-  const auto line = [&](const char* what, const ErrorMetrics& m, double cv, double cv2) {
+  const auto line = [&](const std::string& what, const ErrorMetrics& m, double cv, double cv2) {
     s += fmt::format("| {} | {} | {} | {:+.2f} % | {:.5f} | {} |", what, percent(m.mape_percent), percent(cv),
                      m.bias_percent, units::pa_to_mpa(m.rmse), percent(m.max_abs_percent));
     if (!d.second_grouping.empty()) s += fmt::format(" {} |", percent(cv2));
     s += "\n";
   };
-  line(fmt::format("before (`{}`)", d.model).c_str(), d.before, d.before_cv_mape_percent, d.before_cv2_mape_percent);
-  line(d.chosen >= 0 ? fmt::format("after (`{}+{}`)", d.model, d.chosen_candidate.name()).c_str()
-                     : "after (no effect supported: the base model)",
+  line(fmt::format("before (`{}`)", d.model), d.before, d.before_cv_mape_percent, d.before_cv2_mape_percent);
+  line(!d.chosen_candidate.effects.empty() ? fmt::format("after (`{}+{}`)", d.model, d.chosen_candidate.name())
+                                           : std::string("after (no effect supported: the base model)"),
        d.after, d.after_cv_mape_percent, d.after_cv2_mape_percent);
-  s += "\n";
+  s += "\nMAPE, bias and largest error over every row of the table";
+  if (d.with_outliers) s += " (the outliers included; the CV errors are over the rows without them)";
+  s += ".\n\n";
 
-  const auto structure = [&](const StructureReport& r, const char* title) {
+  const auto structure = [&](const StructureReport& r, const std::string& title) {
     s += fmt::format("## Residual structure, {}\n\n{}\n\n", title, r.verdict);
-    s += fmt::format("Constant part: mean relative residual {:+.2f} %, t = {:.3g}, p = {:.3g}.\n\n",
-                     100 * r.mean_residual, r.constant.t, r.constant.p_two_sided);
+    s += fmt::format("Constant part: mean residual {:+.2f} %, t = {:.3g}, p = {:.3g}.\n\n", 100 * r.mean_residual,
+                     r.constant.t, r.constant.p_two_sided);
     s += fmt::format("Each test alone (raw p) and family-wise over all {} tests (minP permutation adjustment, {} "
-                     "permutations of the residual):\n\n| test | against | statistic | share of variance | p raw | p "
-                     "adjusted |\n|---|---|---|---|---|---|\n",
-                     r.ranked.size(), r.permutations);
+                     "permutations of the residual, seed {}: the same stream for every residual of this report):\n\n"
+                     "| test | against | statistic | share of variance | p raw | p adjusted |\n|---|---|---|---|---|---|\n",
+                     r.ranked.size(), r.permutations, r.seed);
     for (const auto& t : r.ranked)
       s += fmt::format("| {} | {} | {} | {:.3f} | {:.3g} | {:.3g}{} |\n", t.name, t.is_group ? "grouping" : "column",
                        t.is_group ? fmt::format("F = {:.3g}", t.statistic) : fmt::format("r = {:+.3f}", t.statistic),
@@ -200,19 +253,16 @@ std::string diagnosis_markdown(const Diagnosis& d, const std::vector<std::string
   };
   structure(d.before_structure, "before");
 
-  s += "## Candidates\n\nRanked by cross-validated MAPE. p vs base: one-sided paired t-test of the per-fold errors "
-       "against the base model, Bonferroni-corrected over the candidates tried; ties: within one standard error "
-       "of the best.\n\n| candidate | params | MAPE (fit) | CV MAPE | dAICc | p vs base | tie | parameters (95 % "
-       "CI) |\n|---|---|---|---|---|---|---|---|\n";
+  s += "## Candidates, first step\n\nRanked by cross-validated MAPE. p vs base: one-sided paired t-test of the per-fold "
+       "errors against the base model, Bonferroni-corrected over the candidates tried; ties: within one standard error "
+       "of the best. An interval is shown only where the data give one: \"at bound\" and \"not identified\" say why "
+       "not; a fit outside a parameter's declared physical range is shown and not kept.\n\n"
+       "| candidate | params | MAPE (fit) | CV MAPE | dAICc | p vs base | tie | parameters (95 % CI) |\n"
+       "|---|---|---|---|---|---|---|---|\n";
   const double aicc0 = best_aicc(d);
   for (std::size_t i = 0; i < d.candidates.size(); ++i) {
     const auto& c = d.candidates[i];
-    std::string params;
-    for (const auto& e : c.fit.estimates)
-      params += e.identified ? fmt::format("{}{} = {:.4g} [{:.4g}, {:.4g}]{}", params.empty() ? "" : "; ", e.name,
-                                           e.value, e.ci_low, e.ci_high, unit_suffix(e.unit))
-                             : fmt::format("{}{} = {:.4g}{} (not identified)", params.empty() ? "" : "; ", e.name,
-                                           e.value, unit_suffix(e.unit));
+    std::string params = estimates_text(c.fit);
     if (!c.note.empty()) params += (params.empty() ? "" : "; ") + c.note;
     s += fmt::format("| {}{} | {} | {} | {} | {} | {} | {} | {} |\n", c.candidate.name(),
                      static_cast<int>(i) == d.chosen ? " (chosen)" : "", c.candidate.parameter_count(),
@@ -231,7 +281,8 @@ std::string diagnosis_markdown(const Diagnosis& d, const std::vector<std::string
   // Direct or through a model input, per covariate column tried.
   std::vector<std::string> columns;
   for (const auto& c : d.candidates)
-    if (c.candidate.effects.size() == 1 && !c.candidate.effects.front()->covariate().empty()) {
+    if (c.candidate.effects.size() == 1 && !c.candidate.effects.front()->covariate().empty() &&
+        c.candidate.effects.front()->levels().empty()) {
       const std::string col = c.candidate.effects.front()->covariate();
       if (std::find(columns.begin(), columns.end(), col) == columns.end()) columns.push_back(col);
     }
@@ -255,32 +306,84 @@ std::string diagnosis_markdown(const Diagnosis& d, const std::vector<std::string
     }
   }
 
-  s += "\n## Decision\n\n";
-  if (d.chosen >= 0) {
-    const auto& c = d.candidates[d.chosen];
-    s += fmt::format("Kept: **{}** (CV MAPE {} against {} for the base model; p = {:.3g}).\n\n", c.candidate.name(),
-                     percent(c.cv_mape_percent), percent(d.before_cv_mape_percent), c.p_vs_base);
-    for (const auto& e : c.candidate.effects)
+  const auto steps_table = [&](const std::vector<SelectionStep>& steps, const std::string& stop) {
+    s += "| step | effect added | model | CV MAPE before -> after | p (Bonferroni over all tried) | parameters (95 % CI) | "
+         "structure remaining |\n|---|---|---|---|---|---|---|\n";
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      const auto& st = steps[i];
+      s += fmt::format("| {} | `{}` | `{}` | {} -> {} | {:.3g} ({} tried) | {} | {} |\n", i + 1, st.added, st.model.name(),
+                       percent(st.previous_cv_mape_percent), percent(st.cv_mape_percent), st.p_vs_previous,
+                       st.tried_so_far, estimates_text(st.fit), st.remaining.verdict);
+    }
+    if (steps.empty()) s += "| - | none | the base model | | | | |\n";
+    s += "\n" + stop + "\n\n";
+  };
+  s += "\n## Forward selection\n\nAfter each kept effect the residual is tested again and the next effect is searched on "
+       "top of the model so far (every parameter refitted jointly, in every fold); it is kept while its per-fold errors "
+       "beat the model so far (one-sided paired t-test, Bonferroni over every candidate tried in every step) with its "
+       "parameters inside their physical range.\n\n";
+  steps_table(d.steps, d.stop_reason);
+
+  s += "## Outliers\n\nRule: " + outlier_rule() + fmt::format(". Median residual {:+.2f} %, robust sigma {:.2f} %.\n\n",
+                                                              100 * d.outlier_median, 100 * d.outlier_mad_sigma);
+  if (d.outliers.empty()) {
+    s += "No row is an outlier by this rule.\n\n";
+  } else {
+    s += "| test | mix | measured (MPa/m) | predicted (MPa/m) | residual | robust z |\n|---|---|---|---|---|---|\n";
+    for (const auto& o : d.outliers)
+      s += fmt::format("| {} | {} | {:.4f} | {:.4f} | {:+.1f} % | {:+.1f} |\n", o.test_id, o.mix_id,
+                       units::pa_to_mpa(o.measured_Pa_per_m), units::pa_to_mpa(o.predicted_Pa_per_m), 100 * o.residual,
+                       o.robust_z);
+    if (d.with_outliers) {
+      s += fmt::format("\nThe search with every row ({} of them) found:\n\n", d.rows);
+      steps_table(d.with_outliers->steps, d.with_outliers->stop_reason);
+      s += fmt::format("Without the {} outlier row(s) (the search kept, above): `{}`. Check these rows' records before "
+                       "using them: the kept model is fitted without them.\n\n",
+                       d.outliers.size(), d.chosen_candidate.effects.empty() ? std::string("no effect")
+                                                                            : d.chosen_candidate.name());
+    } else {
+      s += "\nToo few rows would remain without them: the search was not repeated.\n\n";
+    }
+  }
+
+  s += "## Decision\n\n";
+  if (!d.chosen_candidate.effects.empty()) {
+    s += fmt::format("Kept: **{}** (CV MAPE {} against {} for the base model, in {} step(s)).\n\n", d.chosen_candidate.name(),
+                     percent(d.after_cv_mape_percent), percent(d.before_cv_mape_percent), d.steps.size());
+    for (const auto& e : d.chosen_candidate.effects)
       s += fmt::format("- `{}`: {}. {}.\n", e->name(), e->equation(), e->meaning());
-    s += "\nParameters refitted on every row (95 % confidence intervals):\n\n";
-    for (const auto& e : d.final_fit.estimates)
-      s += fmt::format("- {} = {:.5g}{} (standard error {:.3g}; 95 % CI [{:.5g}, {:.5g}]){}\n", e.name, e.value,
-                       unit_suffix(e.unit), e.std_error, e.ci_low, e.ci_high, e.identified ? "" : " -- not identified by these data");
+    s += "\nParameters refitted on every row";
+    if (d.with_outliers) s += " but the outliers";
+    s += " (95 % confidence intervals, or why there is none; physical range declared by each effect):\n\n";
+    const auto specs = d.chosen_candidate.parameters();
+    for (std::size_t k = 0; k < d.final_fit.estimates.size(); ++k) {
+      const auto& e = d.final_fit.estimates[k];
+      s += "- " + estimate_text(e, 5);
+      if (e.status.empty()) s += fmt::format(", standard error {:.3g}", e.std_error);
+      if (k < specs.size())
+        s += fmt::format("; physical range [{:g}, {:g}]: {}", specs[k].lo, specs[k].hi, specs[k].range_reason);
+      s += "\n";
+    }
     if (!d.ties.empty()) {
-      s += "\nExplain the data equally well (within one standard error of the best CV error): ";
+      s += "\nExplain the data equally well in the first step (within one standard error of the best CV error): ";
       for (std::size_t i = 0; i < d.ties.size(); ++i) s += (i ? ", " : "") + std::string("`") + d.ties[i] + "`";
       s += ". The data cannot tell these apart (\"same predictions\" in the table marks those that predict every row identically); the one with fewest parameters, then lowest CV error, was kept.\n";
     }
   } else {
     s += "No effect is supported: no candidate improves the cross-validated error beyond what the noise explains "
-         "(Bonferroni-corrected p >= 0.05 against the base model). The corrected model saved is the base model.\n";
+         "(Bonferroni-corrected p >= 0.05 against the base model, or a fit outside its physical range). The corrected "
+         "model saved is the base model.\n";
   }
+  if (!d.after_structure.is_noise && !d.after_structure.small)
+    s += fmt::format("\nThe residual remains structured in {}; no effect in the library explains it.\n",
+                     structured_in(d.after_structure));
   s += "\nSaved as `corrected_model.json`: use it as `--model DIR/corrected_model.json` in `pumpsim predict` and "
        "`pumpsim validate`.\n\n";
   structure(d.after_structure, "after");
-  if (d.dem_evidence) {  // the effects named: the chosen one, then its ties
+  if (d.dem_evidence) {  // the effects named: the kept ones, then the first step's ties
     std::vector<std::string> named = d.ties;
-    if (d.chosen >= 0) named.insert(named.begin(), d.chosen_candidate.name());
+    for (auto it = d.chosen_candidate.effects.rbegin(); it != d.chosen_candidate.effects.rend(); ++it)
+      named.insert(named.begin(), (*it)->name());
     s += dem_evidence_markdown(*d.dem_evidence, named);
   }
 
@@ -291,13 +394,15 @@ std::string diagnosis_markdown(const Diagnosis& d, const std::vector<std::string
   }
   s += "## Every row\n\n";
   if (d.rows <= 300) {
-    s += "| test | mix | measured (MPa/m) | before | after | residual before | residual after |\n"
-         "|---|---|---|---|---|---|---|\n";
+    std::vector<bool> outlier(d.rows, false);
+    for (const auto& o : d.outliers) outlier[o.row] = true;
+    s += "| test | mix | measured (MPa/m) | before | after | residual before | residual after | outlier |\n"
+         "|---|---|---|---|---|---|---|---|\n";
     for (std::size_t i = 0; i < d.rows; ++i) {
       const double m = d.measured_Pa_per_m[i], b = d.before_Pa_per_m[i], a = d.after_Pa_per_m[i];
-      s += fmt::format("| {} | {} | {:.4f} | {:.4f} | {:.4f} | {:+.1f} % | {:+.1f} % |\n", d.row_ids[i], d.mix_ids[i],
-                       units::pa_to_mpa(m), units::pa_to_mpa(b), units::pa_to_mpa(a), 100 * (m - b) / m,
-                       100 * (m - a) / m);
+      s += fmt::format("| {} | {} | {:.4f} | {:.4f} | {:.4f} | {:+.1f} % | {:+.1f} % | {} |\n", d.row_ids[i], d.mix_ids[i],
+                       units::pa_to_mpa(m), units::pa_to_mpa(b), units::pa_to_mpa(a), 100 * (b - m) / m,
+                       100 * (a - m) / m, outlier[i] ? "yes" : "");
     }
   } else {
     s += fmt::format("{} rows: see `rows.csv`.\n", d.rows);
@@ -314,16 +419,17 @@ std::vector<std::string> write_diagnosis(const Diagnosis& d, const std::string& 
   const auto residual = [&](const std::vector<double>& pred) {
     std::vector<double> r;
     for (std::size_t i = 0; i < d.rows; i += step)
-      r.push_back(100 * (d.measured_Pa_per_m[i] - pred[i]) / d.measured_Pa_per_m[i]);
+      r.push_back(100 * (pred[i] - d.measured_Pa_per_m[i]) / d.measured_Pa_per_m[i]);
     return r;
   };
   const std::string after_title =
-      d.chosen >= 0 ? fmt::format("after: {}+{}", d.model, d.chosen_candidate.name()) : "after: no effect supported";
+      !d.chosen_candidate.effects.empty() ? fmt::format("after: {}+{}", d.model, d.chosen_candidate.name())
+                                          : "after: no effect supported";
   for (const DataColumn* column : plotted_columns(d)) {
     PlotSpec spec;
     spec.title = fmt::format("Residual of {} against {}", d.model, column->name);
     spec.x_label = column->name;
-    spec.y_label = "(measured - predicted) / measured, %";
+    spec.y_label = "(predicted - measured) / measured, %";
     std::vector<double> x;
     for (std::size_t i = 0; i < d.rows; i += step) x.push_back(column->values[i]);
     spec.series.push_back({fmt::format("before: {}", d.model), x, residual(d.before_Pa_per_m), "points", 7});

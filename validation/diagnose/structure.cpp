@@ -69,11 +69,44 @@ Grouping group_rows(const std::vector<Case>& cases, GroupBy by) {
   return g;
 }
 
+Grouping group_by_label(const std::vector<Case>& cases, const std::string& column) {
+  Grouping g;
+  g.name = column;
+  std::map<std::string, int> seen;
+  for (const auto& c : cases) {
+    const auto it = c.labels.find(column);
+    const std::string label = it == c.labels.end() ? std::string() : it->second;
+    auto [at, inserted] = seen.emplace(label, static_cast<int>(g.labels.size()));
+    if (inserted) g.labels.push_back(label);
+    g.index.push_back(at->second);
+  }
+  return g;
+}
+
+std::vector<std::string> text_columns(const std::vector<Case>& cases) {
+  std::vector<std::string> out;
+  if (!cases.empty())
+    for (const auto& [name, value] : cases.front().labels) {
+      (void)value;
+      out.push_back(name);
+    }
+  return out;
+}
+
+std::string structured_in(const StructureReport& r) {
+  std::string out;
+  for (const auto& t : r.ranked)
+    if (t.p_adjusted < r.alpha) out += (out.empty() ? "" : ", ") + t.name;
+  if (r.constant.p_two_sided < r.alpha) out += (out.empty() ? "" : " and ") + std::string("a constant part");
+  return out;
+}
+
 StructureReport analyse_residual(const std::vector<double>& residual, const std::vector<DataColumn>& columns,
                                  const std::vector<Grouping>& groupings, int permutations,
                                  std::uint64_t seed, double alpha) {
   StructureReport out;
   out.permutations = permutations;
+  out.seed = seed;
   out.alpha = alpha;
   std::vector<stats::StructureTest> tests;
   for (const auto& c : columns) {

@@ -1,6 +1,6 @@
 // Residual structure: is a model's residual noise, or does it carry an effect? The relative
-// residual (measured - predicted) / measured is tested against every numeric column of the data
-// (model inputs and covariates), against groupings of the rows (mix, series), with the family-wise
+// residual (predicted - measured) / measured is tested against every numeric column of the data
+// (model inputs and covariates), against groupings of the rows (mix, series, text columns), with the family-wise
 // minP permutation adjustment (validation/stats.hpp), and for a constant part (t-test).
 #pragma once
 #include <cstdint>
@@ -34,18 +34,27 @@ struct Grouping {
 // Mix: the mix id. Series: a covariate column named "series" when the data has one, else the
 // first letter of the mix id (A1, A2 -> A).
 Grouping group_rows(const std::vector<Case>& cases, GroupBy by);
+// The rows grouped by a text column of the data (Case::labels); a blank cell is the level "".
+Grouping group_by_label(const std::vector<Case>& cases, const std::string& column);
+// The text columns of the rows (from the first row, in header-name order).
+std::vector<std::string> text_columns(const std::vector<Case>& cases);
 
 struct StructureReport {
   std::vector<stats::StructureTestResult> ranked;  // by adjusted p, then by share explained
   stats::TTest constant;                           // mean relative residual = 0 ?
   double mean_residual = 0;                        // mean relative residual (fraction)
   int permutations = 0;
+  std::uint64_t seed = 0;  // of the permutation stream (the same for every residual of a diagnosis)
   double alpha = 0.05;
   bool is_noise = false;   // no test and no constant part significant at alpha
   bool small = false;      // significant, but every significant part negligible in size
   std::string verdict;     // one plain sentence
   std::vector<std::string> skipped;
 };
+
+// What a residual is structured in, in words: the significant columns and groupings (and "a
+// constant part"), e.g. "flow_m3h, velocity_m_s"; "" for noise.
+std::string structured_in(const StructureReport& r);
 
 // residual: relative residual per row (fraction). Groupings with a single group or one row per
 // group are skipped.
