@@ -1,5 +1,6 @@
 #include "validation/synth.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <random>
@@ -36,6 +37,7 @@ std::string synth_measurements_csv(const PressureModel& model, const SynthDesign
   for (const auto& name : synth_mix_covariates())
     if (name != "surface_energy_J_m2" || surface_energy) csv += "," + name;
   for (const auto& rc : design.random_covariates) csv += "," + rc.name;
+  for (const auto& rl : design.random_labels) csv += "," + rl.name;
   csv += ",source\n";
 
   std::mt19937_64 rng(options.seed);
@@ -43,6 +45,22 @@ std::string synth_measurements_csv(const PressureModel& model, const SynthDesign
   const std::size_t points = design.mixes.size() * design.flows_m3_s.size() * design.diameters_m.size();
   const std::size_t total = design.rows > 0 ? design.rows : points * static_cast<std::size_t>(design.replicates);
   const std::string source = fmt::format("\"synthetic: {}\"", options.description);
+  std::vector<bool> blunder(total, false);
+  if (options.blunders > 0) {
+    if (static_cast<std::size_t>(options.blunders) > total)
+      throw UsageError(fmt::format("{} blunders asked for a table of {} rows", options.blunders, total));
+    std::mt19937_64 pick(options.seed + 7919);
+    std::vector<std::size_t> order(total);
+    for (std::size_t i = 0; i < total; ++i) order[i] = i;
+    std::shuffle(order.begin(), order.end(), pick);
+    std::string ids;
+    for (int k = 0; k < options.blunders; ++k) {
+      blunder[order[static_cast<std::size_t>(k)]] = true;
+      ids += fmt::format("{}S{}", k ? ", " : "", order[static_cast<std::size_t>(k)] + 1);
+    }
+    csv.insert(csv.find("test_id,"), fmt::format("# Blunders: rows {} recorded x {:g} (measured = that x the noisy "
+                                                 "value).\n", ids, options.blunder_factor));
+  }
   for (std::size_t row = 0; row < total; ++row) {
     const std::size_t point = row % points;
     const Mix& mix = design.mixes[point / (design.flows_m3_s.size() * design.diameters_m.size())];
@@ -69,8 +87,16 @@ std::string synth_measurements_csv(const PressureModel& model, const SynthDesign
       random_values.push_back(u(rng));
       m.covariates[rc.name] = random_values.back();
     }
+    std::vector<std::string> label_values;
+    for (const auto& rl : design.random_labels) {
+      if (rl.levels.empty()) throw UsageError(fmt::format("random label column '{}' has no levels", rl.name));
+      std::uniform_int_distribution<std::size_t> u(0, rl.levels.size() - 1);
+      label_values.push_back(rl.levels[u(rng)]);
+      m.labels[rl.name] = label_values.back();
+    }
     const double predicted = first_section_loss_Pa_per_m(model, m.to_case());
-    const double measured = predicted * (1.0 + options.noise_relative * gauss(rng));
+    const double measured =
+        predicted * (1.0 + options.noise_relative * gauss(rng)) * (blunder[row] ? options.blunder_factor : 1.0);
     if (!(predicted > 0) || !(measured > 0))
       throw InfeasibleError(fmt::format("model '{}' gives a loss of {} Pa/m for mix {} at {} m3/h in {} mm pipe "
                                         "(with noise: {}); a measurement table needs positive losses",
@@ -86,6 +112,7 @@ std::string synth_measurements_csv(const PressureModel& model, const SynthDesign
       if (synth_mix_covariates()[k] != "surface_energy_J_m2" || surface_energy)
         csv += fmt::format(",{:.6g}", mix_values[k]);
     for (double v : random_values) csv += fmt::format(",{:.9g}", v);
+    for (const auto& v : label_values) csv += "," + v;
     csv += "," + source + "\n";
   }
   return csv;

@@ -23,6 +23,12 @@ struct RandomCovariate {
   double low = 0, high = 1;
 };
 
+// A text column the models know nothing about: one of `levels`, drawn per row.
+struct RandomLabel {
+  std::string name;
+  std::vector<std::string> levels;
+};
+
 struct SynthDesign {
   std::vector<Mix> mixes;
   std::vector<double> flows_m3_s;
@@ -30,6 +36,7 @@ struct SynthDesign {
   int replicates = 1;      // rows per design point
   std::size_t rows = 0;    // when > 0: cycle over the design points until this many rows
   std::vector<RandomCovariate> random_covariates;
+  std::vector<RandomLabel> random_labels;
   // For each mix's fresh density (src/core/mix_density.hpp): the material table and its file name.
   std::map<std::string, Material> materials;
   std::string materials_file;
@@ -39,6 +46,10 @@ struct SynthOptions {
   double noise_relative = 0.02;  // sigma of the multiplicative noise
   std::uint64_t seed = 1;
   std::string description;       // what made the table, written in its header and source column
+  // Blunders: this many rows (drawn from their own stream, seed + 7919) recorded wrongly, their
+  // measured loss multiplied by blunder_factor; the header names them.
+  int blunders = 0;
+  double blunder_factor = 2.5;
 };
 
 // Covariate columns written for every row from the mix table: coarse_aggregate_kg_m3,
