@@ -4,6 +4,7 @@
 // physical ranges, and the corrected model with several effects saved and predicting. Each kind of
 // synthetic table is made by the same code as `pumpsim synth` on seeds no other test uses.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -336,4 +337,45 @@ TEST_CASE("Diagnose round 2: the same residual gets the same p before and after;
     CHECK(d.before_structure.ranked[i].p_adjusted == d.after_structure.ranked[i].p_adjusted);
   // The structure's mean residual is the bias (in percent), with the same sign.
   CHECK(100 * d.before_structure.mean_residual == Approx(d.before.bias_percent).margin(1e-9));
+}
+
+TEST_CASE("Diagnose round 2: the commands on a table of pumpsim synth with two effects and a text column; the saved "
+          "model predicts", "[diagnose][cli]") {
+  const std::string data = "/tmp/pumpsim_test_round2_cli.csv", out = "/tmp/pumpsim_test_round2_cli";
+  std::filesystem::remove_all(out);
+  REQUIRE(cli::run({"synth", "--effect", "yield_wall_stress", "--param", "c=5", "--random-label", "pipe_line=L1,L2",
+                    "--add-effect", "group_factor[pipe_line] f[L1]=1 f[L2]=1.4", "--diameters-mm", "100,125",
+                    "--seed", "4901", "--out", data}) == kExitOk);
+  REQUIRE(cli::run({"diagnose", "--data", data, "--out", out, "--quiet", "--permutations", "99", "--dem-summary",
+                    "none"}) == kExitOk);
+  std::ifstream in(out + "/diagnosis.json");
+  const auto j = nlohmann::json::parse(in);
+  INFO(j["effect"].dump() << "; " << j["stop_reason"].dump());
+  REQUIRE(j["steps"].is_array());
+  CHECK(j["steps"].size() >= 1);
+  CHECK(j["effect"].get<std::string>().find("group_factor[pipe_line]") != std::string::npos);
+  CHECK(j["effect"].get<std::string>().find("yield_wall_stress") != std::string::npos);
+  CHECK(j["residual_convention"].get<std::string>().find("(predicted - measured) / measured") != std::string::npos);
+  CHECK(j["outliers"]["rule"].get<std::string>().find("1.4826") != std::string::npos);
+  std::ifstream model_in(out + "/corrected_model.json");
+  const auto m = nlohmann::json::parse(model_in);
+  REQUIRE(m["effects"].size() == 2);
+  CHECK(m["effects"][1]["kind"] == "group_factor");
+  auto levels = m["effects"][1]["levels"].get<std::vector<std::string>>();  // in order of first appearance
+  std::sort(levels.begin(), levels.end());
+  CHECK(levels == std::vector<std::string>{"L1", "L2"});
+  CHECK(cli::run({"predict", "--model", out + "/corrected_model.json", "--mix", "B1", "--flow-m3h", "15",
+                  "--diameter-mm", "100", "--json"}) == kExitOk);
+  // A file of another format version is refused with its name and what was expected (exit 3).
+  std::string text;
+  {
+    std::ifstream f(out + "/corrected_model.json");
+    text.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  text.replace(text.find("\"pumpsim_corrected_model\": 1"), 28, "\"pumpsim_corrected_model\": 7");
+  write_file_atomic(out + "/v7.json", text);
+  CHECK(cli::run({"predict", "--model", out + "/v7.json", "--mix", "B1", "--flow-m3h", "15", "--diameter-mm", "100"}) ==
+        kExitInput);
+  std::filesystem::remove_all(out);
+  std::remove(data.c_str());
 }
