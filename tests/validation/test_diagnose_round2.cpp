@@ -379,3 +379,30 @@ TEST_CASE("Diagnose round 2: the commands on a table of pumpsim synth with two e
   std::filesystem::remove_all(out);
   std::remove(data.c_str());
 }
+
+TEST_CASE("Diagnose round 2: a level seen only in the held-out mix is predicted without its factor under "
+          "cross-validation", "[diagnose][synthetic]") {
+  const auto base = kaplan();
+  auto t = synthetic(*base, 5001, {10, 15, 20, 25}, {0.1, 0.125});
+  // Level L3 only on mix C3's rows, measured 1.5 x there: no other fold can fit its factor.
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    auto& r = t.rows[i];
+    r.labels["pipe_line"] = r.mix_id == "C3" ? "L3" : (i % 2 ? "L1" : "L2");
+    if (r.mix_id == "C3") r.measured_Pa_per_m *= 1.5;
+  }
+  DiagnoseOptions o = quick();
+  o.outliers = false;
+  o.effect_kinds = {"group_factor"};
+  o.max_steps = 1;
+  const Diagnosis d = diagnose(base, t.rows, o);
+  const CandidateResult* group = nullptr;
+  for (const auto& c : d.candidates)
+    if (c.candidate.name() == "group_factor[pipe_line]") group = &c;
+  REQUIRE(group != nullptr);
+  REQUIRE(group->fit.ok);
+  // In fit, L3's factor is 1.5 ...
+  CHECK(group->fit_mape_percent < 3.0);
+  // ... but the fold holding C3 out predicts L3 with factor 1: its error is about 1 - 1 / 1.5 = 33 %.
+  const double worst = *std::max_element(group->fold_errors_percent.begin(), group->fold_errors_percent.end());
+  CHECK(worst > 20.0);
+}

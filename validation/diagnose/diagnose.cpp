@@ -276,8 +276,12 @@ bool applicable(const std::shared_ptr<const PressureModel>& base, const Candidat
                 const std::vector<Case>& cases, const std::vector<double>& measured,
                 const std::vector<std::size_t>& sample, std::string* why) {
   FitData probe{&cases, &measured, {}};
-  for (std::size_t i = 0; i < sample.size() && i < 64; ++i)
-    probe.rows.push_back(sample[i * std::max<std::size_t>(1, sample.size() / 64) % sample.size()]);
+  // 64 rows spread over the sample; every row for a grouping effect (each level must be seen).
+  const bool grouping = std::any_of(cand.effects.begin(), cand.effects.end(), [](const auto& e) { return !e->levels().empty(); });
+  if (grouping) probe.rows = sample;
+  else
+    for (std::size_t i = 0; i < sample.size() && i < 64; ++i)
+      probe.rows.push_back(sample[i * std::max<std::size_t>(1, sample.size() / 64) % sample.size()]);
   const auto specs = cand.parameters();
   std::vector<double> initial;
   for (const auto& s : specs) initial.push_back(s.initial);
