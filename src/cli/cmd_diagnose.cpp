@@ -171,7 +171,7 @@ int cmd_diagnose(const Args& args) {
       fmt::print("    step {}: + {} (CV MAPE {:.2f} % -> {:.2f} %, p = {:.3g})\n", i + 1, d.steps[i].added,
                  d.steps[i].previous_cv_mape_percent, d.steps[i].cv_mape_percent, d.steps[i].p_vs_previous);
     for (const auto& e : d.final_fit.estimates) fmt::print("    {}\n", estimate_text(e, 5));
-    if (!d.ties.empty()) fmt::print("  ties (equally good): {}\n", fmt::format("{}", fmt::join(d.ties, ", ")));
+    if (!d.ties.empty()) fmt::print("  ties in step 1 (equally good): {}\n", fmt::format("{}", fmt::join(d.ties, ", ")));
   } else {
     fmt::print("  effect: none supported (no candidate beats the base model beyond noise)\n");
   }
