@@ -7,6 +7,7 @@
 #include "src/cli/cli.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
+#include "src/io/number.hpp"
 
 namespace pumpsim::cli {
 
@@ -99,7 +100,10 @@ int cmd_predict(const Args& args) {
                         "model name (see `pumpsim models`), or 'all'")(
       "pump-max-mpa", po::value<std::string>()->value_name("NUM"),
       "maximum pump pressure, MPa: says whether it is enough and the longest horizontal pipe")(
-      "json", "print one JSON object instead of the table (for --model all: {\"models\": [...]})");
+      "json", "print one JSON object instead of the table (for --model all: {\"models\": [...]})")(
+      "column", po::value<std::vector<std::string>>()->composing()->value_name("NAME=VALUE"),
+      "an extra data column of the case, as in a measurement table (a number: a covariate; text: a grouping "
+      "level), read by a corrected model's effects (covariate_linear[x], group_factor[x]); repeatable");
   add_model_option_flag(options);
   po::variables_map vm;
   if (!parse_args(
@@ -115,10 +119,21 @@ int cmd_predict(const Args& args) {
           "  pumpsim predict --mix B1 --flow-m3h 15 --circuit data/circuits/pumping_test.csv "
           "--model all --pump-max-mpa 7\n"
           "  pumpsim predict --tau0-pa 28 --mu-pas 20.1 --tau0-ll-pa 12.2 --mu-ll-pas 2.2 "
-          "--flow-m3h 20 --diameter-mm 125 --e-mm 1 --json"))
+          "--flow-m3h 20 --diameter-mm 125 --e-mm 1 --json\n"
+          "  pumpsim predict --model out/diag/corrected_model.json --mix B1 --flow-m3h 15 --diameter-mm 100 "
+          "--column fines_pct=4 --column pipe_line=L2"))
     return kExitOk;
   const CaseInputs inputs = case_inputs_from(vm, CaseFlagSet::Pipeline);
-  const Case c = make_case(inputs);
+  Case c = make_case(inputs);
+  if (vm.count("column"))
+    for (const auto& spec : vm["column"].as<std::vector<std::string>>()) {
+      const auto eq = spec.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
+        throw UsageError(fmt::format("--column expects NAME=VALUE (e.g. fines_pct=4 or pipe_line=L2), got '{}'", spec));
+      const std::string name = spec.substr(0, eq), value = spec.substr(eq + 1);
+      if (const auto number = parse_number(value)) c.covariates[name] = *number;
+      else c.labels[name] = value;
+    }
   const auto pump_max_Pa = optional_quantity(vm, "pump-max-mpa", "MPa", 0.01, 1000);
   const ModelOptions model_options = model_options_from(vm);
   const std::string model_flag = vm["model"].as<std::string>();

@@ -406,3 +406,18 @@ TEST_CASE("Diagnose round 2: a level seen only in the held-out mix is predicted 
   const double worst = *std::max_element(group->fold_errors_percent.begin(), group->fold_errors_percent.end());
   CHECK(worst > 20.0);
 }
+
+TEST_CASE("Diagnose round 2: an effect outside the library is said plainly, with the columns still structured",
+          "[diagnose][synthetic]") {
+  const auto base = kaplan();
+  const auto truth = std::make_shared<EffectModel>(base, make_effect("herschel_bulkley_layer", "", "", 0.6),
+                                                   std::vector<double>{1.2, 0.45});
+  const auto t = synthetic(*truth, 5101, {8, 12, 18, 26, 36}, {0.1, 0.125});
+  DiagnoseOptions o = quick();
+  o.effect_kinds = {"yield_wall_stress", "gravity_bottom_friction"};  // the library without the layer law
+  const Diagnosis d = diagnose(base, t.rows, o);
+  INFO(d.stop_reason);
+  CHECK(d.stop_reason.find("The residual remains structured in ") != std::string::npos);
+  CHECK(d.stop_reason.find("no effect in the library explains it") != std::string::npos);
+  CHECK(structured_in(d.after_structure).find("flow_m3h") != std::string::npos);
+}

@@ -677,7 +677,7 @@ Selection run_selection(const Workspace& w, std::vector<std::size_t> rows, const
       sel.stop_reason =
           structure.is_noise
               ? fmt::format("Stopped at step {}: no candidate is supported, and the residual is consistent with noise.", step)
-              : fmt::format("Stopped at step {}: no candidate is supported (Bonferroni over {} tried); the residual "
+              : fmt::format("Stopped at step {}: no candidate is supported (Bonferroni over {} tried). The residual "
                             "remains structured in {}; no effect in the library explains it.",
                             step, tried, structured_in(structure));
       break;
@@ -704,6 +704,9 @@ Selection run_selection(const Workspace& w, std::vector<std::size_t> rows, const
                        st.previous_cv_mape_percent, st.cv_mape_percent, st.p_vs_previous));
     if (step == o.max_steps) sel.stop_reason = fmt::format("Stopped after {} steps (the most allowed).", step);
   }
+  if (!structure.is_noise && !structure.small && sel.stop_reason.find("remains structured") == std::string::npos)
+    sel.stop_reason += fmt::format(" The residual remains structured in {}; no effect in the library explains it.",
+                                   structured_in(structure));
   sel.model = current;
   sel.fit = current_result.fit;
   if (current.effects.empty()) sel.fit = FitResult{};
