@@ -421,3 +421,24 @@ TEST_CASE("Diagnose round 2: an effect outside the library is said plainly, with
   CHECK(d.stop_reason.find("no effect in the library explains it") != std::string::npos);
   CHECK(structured_in(d.after_structure).find("flow_m3h") != std::string::npos);
 }
+
+TEST_CASE("Diagnose round 2: the DEM section appears only when the data hold the DEM's pipe and mix", "[diagnose][cli]") {
+  const std::string dem = data_path("dem/pump_results/d01058e4a4b0028b.json");  // B1 at 0.53 m/s, 100 mm pipe
+  const std::string data = "/tmp/pumpsim_test_round2_dem.csv", out = "/tmp/pumpsim_test_round2_dem";
+  const auto report = [&](const std::vector<std::string>& extra) {
+    std::filesystem::remove_all(out);
+    std::vector<std::string> args = {"diagnose", "--out", out, "--quiet", "--permutations", "19", "--max-steps", "1",
+                                     "--no-pairs", "--dem-summary", dem};
+    args.insert(args.end(), extra.begin(), extra.end());
+    REQUIRE(cli::run(args) == kExitOk);
+    std::ifstream in(out + "/diagnosis.md");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  CHECK(report({}).find("## What the DEM sees") != std::string::npos);  // the bundled test: B1 in 100 mm
+  REQUIRE(cli::run({"synth", "--diameters-mm", "125", "--mixes", "B1,C1", "--seed", "5201", "--out", data}) == kExitOk);
+  const std::string other = report({"--data", data});
+  CHECK(other.find("## What the DEM sees") == std::string::npos);
+  CHECK(other.find("is not quoted: the data hold no row of its mix B1 in its 100 mm pipe") != std::string::npos);
+  std::filesystem::remove_all(out);
+  std::remove(data.c_str());
+}
