@@ -5,9 +5,12 @@
 #pragma once
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "src/core/pressure_model.hpp"
 #include "src/core/units.hpp"
+#include "src/io/tables.hpp"
+#include "validation/synth.hpp"
 
 namespace pumpsim::testing {
 
@@ -39,6 +42,19 @@ class PlugLayerModel : public PressureModel {
     return b;
   }
 };
+
+// The diagnosis tests' synthetic design: the nine mixes of data/mixes.csv (densities from
+// data/materials.csv) at these flows and diameters, with a random column fines_pct in [0, 10].
+inline SynthDesign paper_mix_design(const std::vector<double>& flows_m3h, std::vector<double> diameters_m) {
+  SynthDesign design;
+  design.mixes = load_mixes(data_path("mixes.csv"));
+  design.materials_file = data_path("materials.csv");
+  design.materials = load_materials(design.materials_file);
+  for (double q : flows_m3h) design.flows_m3_s.push_back(units::m3h_to_m3s(q));
+  design.diameters_m = std::move(diameters_m);
+  design.random_covariates = {{"fines_pct", 0.0, 10.0}};
+  return design;
+}
 
 // Mix B1 of Table 6 in a one-metre straight 100 mm pipe at 15 m3/h.
 inline Case b1_case() {

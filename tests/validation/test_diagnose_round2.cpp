@@ -43,13 +43,7 @@ struct Table {
 
 Table synthetic(const PressureModel& truth, std::uint64_t seed, std::vector<double> flows_m3h,
                 std::vector<double> diameters_m, std::vector<RandomLabel> labels = {}, int blunders = 0) {
-  SynthDesign design;
-  design.mixes = load_mixes(data_path("mixes.csv"));
-  design.materials_file = data_path("materials.csv");
-  design.materials = load_materials(design.materials_file);
-  for (double q : flows_m3h) design.flows_m3_s.push_back(units::m3h_to_m3s(q));
-  design.diameters_m = std::move(diameters_m);
-  design.random_covariates = {{"fines_pct", 0.0, 10.0}};
+  SynthDesign design = testing::paper_mix_design(flows_m3h, std::move(diameters_m));
   design.random_labels = std::move(labels);
   SynthOptions o;
   o.noise_relative = 0.02;
