@@ -3,8 +3,8 @@
 prints particle-steps per second, their ratio, and the sanity figures (contacts per particle,
 centre-of-mass height of the settled bed).
 
-LIGGGHTS: /work/shared/bench/liggghts/ (in.settle, then in.bench), copied to a temporary folder
-(the shared folder is read-only); 1 rank, and 2 ranks with mpirun when it exists.
+LIGGGHTS: bench/liggghts/ beside this script (in.settle, then in.bench, common_materials.lig), copied
+to a temporary folder; 1 rank, and 2 ranks with mpirun when it exists.
 pumpsim:  pumpsim dem bench, 1 and 2 threads, from one settled bed saved with --state.
 Each timing is repeated --repeat times, the two codes alternating run by run (the host drifts); the
 best and the spread (min..max) are printed, because
@@ -24,7 +24,7 @@ import subprocess
 import sys
 import tempfile
 
-SHARED = "/work/shared/bench/liggghts"
+LIGGGHTS_INPUTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "liggghts")
 N_PARTICLES = 10088
 
 
@@ -90,13 +90,21 @@ def main():
     ap.add_argument("--liggghts-restart", help="reuse a settled.restart from an earlier LIGGGHTS settle")
     ap.add_argument("--pumpsim-state", help="reuse (or write) pumpsim's settled bed at this path")
     args = ap.parse_args()
+    # The commands run in a temporary folder: paths given relative to where the script was started
+    # are made absolute first.
+    args.pumpsim = os.path.abspath(args.pumpsim)
+    for name in ("liggghts_restart", "pumpsim_state"):
+        if getattr(args, name):
+            setattr(args, name, os.path.abspath(getattr(args, name)))
+    if not os.access(args.pumpsim, os.X_OK):
+        sys.exit(f"compare_liggghts.py: no pumpsim executable at {args.pumpsim} (--pumpsim)")
     tmp = tempfile.mkdtemp(prefix="pumpsim_bench_")
     have_mpirun = shutil.which("mpirun") is not None
     results = []  # (case, code, parallel, [rates], contacts, zc)
 
     base = os.path.join(tmp, "liggghts")
     if not args.skip_liggghts:
-        shutil.copytree(SHARED, base)
+        shutil.copytree(LIGGGHTS_INPUTS, base)
         if args.liggghts_restart:
             shutil.copy(args.liggghts_restart, os.path.join(base, "settled.restart"))
         else:

@@ -305,7 +305,7 @@ int cmd_dem_bench(const Args& args) {
       ("json", po::bool_switch(), "print the result as JSON");
   po::variables_map vm;
   if (!parse_args(args, options, vm, "pumpsim dem bench [options]",
-                  "The benchmark shared with LIGGGHTS (/work/shared/bench/liggghts): 8 mm glass spheres settled\n"
+                  "The benchmark shared with LIGGGHTS (bench/liggghts): 8 mm glass spheres settled\n"
                   "in a 100 mm cylinder, then timed in the dense bed. Prints particle-steps per second and the\n"
                   "sanity figures to compare with LIGGGHTS: contacts per particle and the bed height.",
                   "  pumpsim dem bench --particles 10088 --steps 20000 --threads 2 --json\n"

@@ -1,4 +1,4 @@
-// The speed benchmark shared with LIGGGHTS (/work/shared/bench/liggghts/in.settle, in.bench):
+// The speed benchmark shared with LIGGGHTS (bench/liggghts/in.settle, in.bench):
 // glass spheres of 8 mm (2500 kg/m3, E = 5e7 Pa, nu = 0.25, e = 0.3, mu = 0.18, mu_r = 0.08 CDT,
 // sjkr cohesion 5e4 J/m3) on a simple-cubic lattice of spacing 8.4 mm inside r < 45.5 mm, z from
 // 6 mm (10,088 spheres fill 104 layers), jittered by +-0.15 mm, settled by gravity in a 100 mm
