@@ -8,7 +8,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
-cmake --build build -j"$(nproc)"
+# Only the program this job runs; the tests are built and run by scripts/test.sh.
+cmake --build build -j"$(nproc)" --target pumpsim
 models=(--models kaplan,jgj)
 if [[ -d data/dem/pump_results ]]; then models=(--models kaplan,jgj,dem --model-option dem.cached_only=1); fi
 ./build/pumpsim validate "${models[@]}" --out out/report "$@"
