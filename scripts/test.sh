@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # The whole check, what CI runs (.ci/run): installs what is missing, then
-#   1. builds pumpsim (Release, build/);
-#   2. static checks: scripts/check_static.sh (cppcheck and clang-tidy; PUMPSIM_CLANG_TIDY=0 skips clang-tidy),
+#   1. builds pumpsim and its tests (Release, build/);
+#   2. static checks: scripts/check_static.sh (cppcheck and clang-tidy; PUMPSIM_CLANG_TIDY=0 skips
+#      clang-tidy), in the background while step 3 builds: they read only the sources and
+#      build/compile_commands.json, and the two cores are then busy through both (their output is
+#      printed when the sanitized build is done; a finding fails the script there);
 #   3. builds it again with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/, gcc, -O1,
-#      assertions on) and runs the whole test suite under them: any report fails;
+#      assertions on, the batched pair laws for the x86-64 baseline only) and runs the whole test
+#      suite under them (but the golden outputs, which hold the Release build's bits): any report fails;
 #   4. runs the whole test suite on the Release build.
-# Any failing step stops the script with a non-zero exit. README, section reliability.
+# Any failing step stops the script with a non-zero exit. docs/reliability-ci.md.
 #
 # PUMPSIM_SKIP_SANITIZE=1 skips step 3 and PUMPSIM_SKIP_STATIC=1 step 2 (for quick local runs;
 # CI runs everything).
@@ -32,10 +36,27 @@ cmake -S . -B build $(generator build) -DCMAKE_BUILD_TYPE=Release >/dev/null
 time cmake --build build -j"$jobs"
 stamp "release build done"
 
+static_pid=""
 if [[ "${PUMPSIM_SKIP_STATIC:-0}" != 1 ]]; then
-  time ./scripts/check_static.sh build
-  stamp "static checks done"
+  static_log=build/check_static.log
+  { time ./scripts/check_static.sh build; } >"$static_log" 2>&1 &
+  static_pid=$!
+  # A step that fails before the result is read leaves no checks running behind the script.
+  trap '[[ -n "$static_pid" ]] && kill "$static_pid" 2>/dev/null' EXIT
 fi
+# The static checks' result (after the sanitized build, or at once when it is skipped).
+finish_static() {
+  [[ -n "$static_pid" ]] || return 0
+  local rc=0
+  wait "$static_pid" || rc=$?
+  static_pid=""
+  cat "$static_log"
+  if ((rc != 0)); then
+    echo "test.sh: static checks failed (exit $rc)"
+    exit "$rc"
+  fi
+  stamp "static checks done"
+}
 
 if [[ "${PUMPSIM_SKIP_SANITIZE:-0}" != 1 ]]; then
   # -O1 with line tables: the speed ASan recommends, readable stacks, and assert() left on.
@@ -44,6 +65,7 @@ if [[ "${PUMPSIM_SKIP_SANITIZE:-0}" != 1 ]]; then
     -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" >/dev/null
   time cmake --build build-asan -j"$jobs"
   stamp "sanitized build done"
+  finish_static
   # Any report aborts the test (a failure). LeakSanitizer needs ptrace-like thread suspension,
   # which some CI sandboxes forbid: probe it and say so if leaks cannot be checked here.
   export UBSAN_OPTIONS=halt_on_error=1:abort_on_error=1:print_stacktrace=1
@@ -58,5 +80,6 @@ if [[ "${PUMPSIM_SKIP_SANITIZE:-0}" != 1 ]]; then
   stamp "sanitized test suite passed"
 fi
 
+finish_static
 time ctest --test-dir build --output-on-failure -j"$jobs"
 stamp "release test suite passed"

@@ -18,6 +18,13 @@ foreach(area ${TEST_AREAS})
     if(AREA_SOURCES)
       add_executable(test_${area} ${AREA_SOURCES})
       target_link_libraries(test_${area} PRIVATE pumpsim_catch_main pumpsim_cli pumpsim_warnings)
+      # The tests' own files at -O1 in an optimised build: what they compute is set-up and
+      # assertions, the simulations run in the libraries (still -O3). Without FMA or fast-math the
+      # level changes no floating-point result; it cuts the tests' compile time by about a third
+      # (docs/reliability-ci.md).
+      if(CMAKE_BUILD_TYPE STREQUAL "Release")
+        target_compile_options(test_${area} PRIVATE -O1)
+      endif()
       target_compile_definitions(test_${area} PRIVATE PUMPSIM_BINARY="$<TARGET_FILE:pumpsim>")
       add_dependencies(test_${area} pumpsim)
       catch_discover_tests(test_${area} TEST_PREFIX "${area}: "
