@@ -126,8 +126,12 @@ void check_golden(const std::string& name) {
         replace_all(replace_all(read_file(produced), work.string(), "<work>"), source_dir(), "<repo>");
     const std::string stored_path = golden_dir(c) + "/" + file;
     if (update) {
-      pumpsim::ensure_directory(golden_dir(c));
-      pumpsim::write_file_atomic(stored_path, now);
+      // A stored file that still agrees is left as it is (its timings would only churn the diff).
+      if (!fs::exists(stored_path) ||
+          !compare_text(file, read_file(stored_path), now, c.tolerance).empty()) {
+        pumpsim::ensure_directory(golden_dir(c));
+        pumpsim::write_file_atomic(stored_path, now);
+      }
       continue;
     }
     REQUIRE(fs::exists(stored_path));
