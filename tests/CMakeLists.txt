@@ -4,6 +4,10 @@ include(Catch)
 # One shared Catch2 main, compiled once.
 add_library(pumpsim_catch_main STATIC catch_main.cpp)
 target_link_libraries(pumpsim_catch_main PUBLIC Catch2::Catch2)
+# Catch2's runner at -O1 in Release, as the tests' own files below: 33 -> 18 CPU-s to compile.
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  target_compile_options(pumpsim_catch_main PRIVATE -O1)
+endif()
 
 # One test executable per area (tests/<area>/*.cpp); each Catch2 TEST_CASE becomes a ctest test.
 file(GLOB TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
