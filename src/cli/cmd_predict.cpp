@@ -22,6 +22,7 @@
 #include "src/io/tables.hpp"
 #include "validation/band.hpp"
 #include "validation/diagnose/corrected_model.hpp"
+#include "src/io/number.hpp"
 
 namespace pumpsim::cli {
 
@@ -418,7 +419,10 @@ int cmd_predict(const Args& args) {
       "run-dem", "let the dem model start DEM runs (minutes each); without it dem uses cached or bundled results only")(
       "out", po::value<std::string>()->value_name("DIR"),
       "also write DIR/circuit_MODEL.svg/.png (pressure along the circuit) and .csv (its components) and DIR/predict.json")(
-      "json", "print one JSON object instead of the table (several models: {\"models\": [...], \"guidance\": {...}})");
+      "json", "print one JSON object instead of the table (several models: {\"models\": [...], \"guidance\": {...}})")(
+      "column", po::value<std::vector<std::string>>()->composing()->value_name("NAME=VALUE"),
+      "an extra data column of the case, as in a measurement table (a number: a covariate; text: a grouping "
+      "level), read by a corrected model's effects (covariate_linear[x], group_factor[x]); repeatable");
   add_model_option_flag(options);
   po::variables_map vm;
   if (!parse_args(
@@ -438,12 +442,23 @@ int cmd_predict(const Args& args) {
           "  pumpsim predict --slump-mm 180 --density-kg-m3 2400 --flow-m3h 40 --circuit data/circuits/site_job.csv "
           "--model all --pump-max-mpa 8.5\n"
           "  pumpsim predict --tau0-pa 600+-60 --mu-pas 40 --tau0-ll-pa 60 --mu-ll-pas 4 --rheology-sd-percent 10 "
-          "--flow-m3h 40 --diameter-mm 125 --length-m 100 --json"))
+          "--flow-m3h 40 --diameter-mm 125 --length-m 100 --json\n"
+          "  pumpsim predict --model out/diag/corrected_model.json --mix B1 --flow-m3h 15 --diameter-mm 100 "
+          "--column fines_pct=4 --column pipe_line=L2"))
     return kExitOk;
   CaseInputs inputs = case_inputs_from(vm, CaseFlagSet::Pipeline);
   if (vm.count("rheology-sd-percent"))
     inputs.rheology_sd_percent = quantity(vm, "rheology-sd-percent", "%", 0, 50);
-  const Case c = make_case(inputs);
+  Case c = make_case(inputs);
+  if (vm.count("column"))
+    for (const auto& spec : vm["column"].as<std::vector<std::string>>()) {
+      const auto eq = spec.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
+        throw UsageError(fmt::format("--column expects NAME=VALUE (e.g. fines_pct=4 or pipe_line=L2), got '{}'", spec));
+      const std::string name = spec.substr(0, eq), value = spec.substr(eq + 1);
+      if (const auto number = parse_number(value)) c.covariates[name] = *number;
+      else c.labels[name] = value;
+    }
   const auto pump_max_Pa = optional_quantity(vm, "pump-max-mpa", "MPa", 0.01, 1000);
   const auto max_aggregate_mm = optional_quantity(vm, "max-aggregate-mm", "mm", 1, 200);
   const std::string aggregate_word = vm["aggregate"].as<std::string>();
