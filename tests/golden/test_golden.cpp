@@ -44,7 +44,14 @@ const std::vector<GoldenCase>& golden_cases() {
       {"pump",
        {"dem", "pump", "--mix", "B1", "--speed-m-s", "0.53", "--plug-length-m", "0.1", "--piston-start-m", "3.0",
         "--startup-s", "0.05", "--piston-ramp-s", "0.02", "--end-time-s", "0.25", "--shear-modulus-scale", "0.03",
-        "--threads", "1", "--checkpoint-minutes", "0", "--out", "{out}"},
+        "--wall-law", "coulomb", "--threads", "1", "--checkpoint-minutes", "0", "--out", "{out}"},
+       {"summary.json", "pressure.csv"},
+       {1e-9, 0},
+       kDemWhy},
+      {"pump_layer",
+       {"dem", "pump", "--mix", "B1", "--speed-m-s", "0.53", "--plug-length-m", "0.2", "--piston-start-m", "2.8",
+        "--startup-s", "0.1", "--piston-ramp-s", "0.05", "--end-time-s", "0.3", "--threads", "1",
+        "--checkpoint-minutes", "0", "--out", "{out}"},
        {"summary.json", "pressure.csv"},
        {1e-9, 0},
        kDemWhy},
@@ -165,8 +172,11 @@ void check_golden(const std::string& name) {
 TEST_CASE("Golden: dem bench, 2000 spheres settled and timed, matches tests/golden/bench", "[golden][dem]") {
   check_golden("bench");
 }
-TEST_CASE("Golden: dem pump, a 0.1 m B1 plug for 0.25 s, matches tests/golden/pump", "[golden][dem]") {
-  check_golden("pump");
+TEST_CASE("Golden: dem pump, a 0.1 m B1 plug for 0.25 s, Coulomb wall, matches tests/golden/pump", "[golden][dem]") {
+  check_golden("pump");  // the paper's wall law: the control, as before the lubricating layer
+}
+TEST_CASE("Golden: dem pump, a 0.2 m B1 plug for 0.3 s on the layer, matches tests/golden/pump_layer", "[golden][dem]") {
+  check_golden("pump_layer");
 }
 TEST_CASE("Golden: dem slump, a 0.3-scale B1 cone, matches tests/golden/slump", "[golden][dem]") {
   check_golden("slump");
