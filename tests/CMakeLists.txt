@@ -8,6 +8,11 @@ target_link_libraries(pumpsim_catch_main PUBLIC Catch2::Catch2)
 # One test executable per area (tests/<area>/*.cpp); each Catch2 TEST_CASE becomes a ctest test.
 file(GLOB TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(area ${TEST_AREAS})
+  # The golden outputs hold the Release build's bits (tests/golden/README.md): the sanitized build
+  # runs other code (-O1, the baseline pair laws without FMA), so it does not compare them.
+  if(area STREQUAL "golden" AND PUMPSIM_SANITIZE)
+    continue()
+  endif()
   if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${area})
     file(GLOB_RECURSE AREA_SOURCES CONFIGURE_DEPENDS ${area}/*.cpp)
     if(AREA_SOURCES)
