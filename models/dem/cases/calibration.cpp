@@ -28,7 +28,14 @@ std::string calibration_test_name(CalibrationTest t) {
 }
 
 ElasticMaterial paper_glass() { return {"glass", 2530, 2 * 1.97e9 * (1 + 0.25), 0.25}; }
+ElasticMaterial paper_fine_glass() { return {"fine glass", 2487, 2 * 1.93e9 * (1 + 0.26), 0.26}; }
 ElasticMaterial paper_steel() { return {"steel", 7750, 2 * 72.797e9 * (1 + 0.305), 0.305}; }
+
+ElasticMaterial scaled_material(ElasticMaterial m, double modulus_scale, double density_kg_m3) {
+  m.youngs_modulus_Pa *= modulus_scale;
+  m.density_kg_m3 = density_kg_m3;
+  return m;
+}
 
 namespace {
 

@@ -19,10 +19,15 @@ enum class CalibrationTest { Drop, Roll, Slide, Cohesion };
 CalibrationTest parse_calibration_test(const std::string& name);  // throws std::invalid_argument
 std::string calibration_test_name(CalibrationTest test);
 
-// The paper's glass (section 2.1.2: 2530 kg/m3, G = 1.97 GPa, nu = 0.25) and stainless steel
+// The paper's glass (section 2.1.2: 2530 kg/m3, G = 1.97 GPa, nu = 0.25), fine glass (section
+// 2.1.2: 2487 kg/m3, G = 1.93 GPa, nu = 0.26; the MP of the pump case) and stainless steel
 // (section 2.3: 7750 kg/m3, G = 72.797 GPa, nu = 0.305); E = 2 G (1 + nu).
 ElasticMaterial paper_glass();
+ElasticMaterial paper_fine_glass();
 ElasticMaterial paper_steel();
+// A case's reduced material: Young's modulus times modulus_scale (the reduction's shear-modulus
+// factor, the same on G at a fixed nu), the given density.
+ElasticMaterial scaled_material(ElasticMaterial m, double modulus_scale, double density_kg_m3);
 
 struct CalibrationInput {
   CalibrationTest test = CalibrationTest::Drop;

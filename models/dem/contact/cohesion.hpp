@@ -4,11 +4,10 @@
 //   pair: A = pi/4 (d - Ri - Rj)(d + Ri - Rj)(d - Ri + Rj)(d + Ri + Rj) / d^2 (with sign: > 0)
 //   wall: A = pi (R^2 - d^2), d the distance from the centre to the wall.
 #pragma once
+#include "models/dem/contact/law_table.hpp"
 #include "src/core/units.hpp"
 
 namespace pumpsim::dem {
-
-enum class CohesionLaw { None, Sjkr };
 
 // (d + Ri - Rj)(d - Ri + Rj) = d^2 - (Ri - Rj)^2; inv_d = 1 / d (the caller has it).
 inline double sjkr_pair_area(double ri, double rj, double d, double inv_d) {

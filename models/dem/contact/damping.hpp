@@ -6,9 +6,9 @@
 #pragma once
 #include <cmath>
 
-namespace pumpsim::dem {
+#include "models/dem/contact/law_table.hpp"
 
-enum class DampingLaw { None, Viscous };
+namespace pumpsim::dem {
 
 inline constexpr double kSqrtFiveSixths = 0.91287092917527685576;  // sqrt(5/6)
 

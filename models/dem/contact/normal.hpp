@@ -2,15 +2,19 @@
 #pragma once
 #include <cmath>
 
+#include "models/dem/contact/law_table.hpp"
 #include "src/core/units.hpp"
 
 namespace pumpsim::dem {
 
-enum class NormalLaw { Hertz, Jkr };
-
-// Hertz (Johnson 1985, eq. 4.23): F = 4/3 E* sqrt(R*) delta^1.5, contact radius a = sqrt(R* delta).
+// Hertz (Johnson 1985, eq. 4.23): F = 4/3 E* sqrt(R*) delta^1.5 = 4/3 E* a delta, contact radius
+// a = sqrt(R* delta). The kernel has a (for the stiffnesses) and calls the second form.
+inline double hertz_contact_radius(double r_star, double delta) { return std::sqrt(r_star * delta); }
+inline double hertz_force_at_contact_radius(double e_star, double contact_radius, double delta) {
+  return 4.0 / 3.0 * e_star * contact_radius * delta;
+}
 inline double hertz_force(double e_star, double r_star, double delta) {
-  return 4.0 / 3.0 * e_star * std::sqrt(r_star) * delta * std::sqrt(delta);
+  return hertz_force_at_contact_radius(e_star, hertz_contact_radius(r_star, delta), delta);
 }
 // Normal contact stiffness S_n = dF/ddelta = 2 E* a (EDEM manual, Hertz-Mindlin).
 inline double normal_stiffness(double e_star, double contact_radius) { return 2 * e_star * contact_radius; }

@@ -1,7 +1,9 @@
 // The contact composer (LAMMPS granular style): the geometry of a contact is computed once by the
 // caller, then the sub-models act in a fixed order: normal, damping, cohesion, tangential,
-// rolling. The laws are template arguments, chosen once per run (see select_kernel in
-// simulation.cpp), so the inner loop has no virtual call and no allocation.
+// rolling, each calling its law's formulas (normal.hpp, damping.hpp, ...). The laws are template
+// arguments, chosen once per run from the law table (law_table.hpp; select_kernel in
+// engine/force_kernel.cpp), so the inner loop has no virtual call and no allocation, and does no
+// work for a law that is off.
 #pragma once
 #include <cmath>
 
@@ -62,12 +64,13 @@ inline double contact_range(NormalLaw normal, const PairParameters& p, double r_
   return -jkr_critical_overlap(p.effective_youngs_Pa, r_star, p.surface_energy_J_m2);
 }
 
-// A contact that ends forgets its springs; the rolling spring exists only under EPSD (the other
-// rolling laws never read it, so it stays zero and is not written).
-template <RollingLaw kRolling>
+// A contact that ends forgets its springs; a spring exists only under a law that keeps one
+// (law_table.hpp: mindlin, epsd); the other laws never read it, so it stays zero and is not written.
+template <TangentialLaw kTangential, RollingLaw kRolling>
 inline void clear_histories(Vec3& shear, Vec3& rolling_spring) {
-  shear = {};
-  if constexpr (kRolling == RollingLaw::Epsd) rolling_spring = {};
+  if constexpr (law_keeps_spring(kTangential)) shear = {};
+  else (void)shear;
+  if constexpr (law_keeps_spring(kRolling)) rolling_spring = {};
   else (void)rolling_spring;
 }
 
@@ -89,12 +92,12 @@ template <NormalLaw kNormal, DampingLaw kDamping, TangentialLaw kTangential, Rol
     const int hertz_touching = delta > 0;
     if constexpr (!kLanes)
       if (!hertz_touching) {
-        clear_histories<kRolling>(shear, rolling_spring);
+        clear_histories<kTangential, kRolling>(shear, rolling_spring);
         return false;
       }
     const double d = hertz_touching ? delta : 0;
-    const double a = std::sqrt(g.r_star * d);
-    const double f = 4.0 / 3.0 * p.effective_youngs_Pa * a * d;  // Hertz, normal.hpp
+    const double a = hertz_contact_radius(g.r_star, d);
+    const double f = hertz_force_at_contact_radius(p.effective_youngs_Pa, a, d);
     if (!jkr) touching = hertz_touching, contact_radius = a, elastic = f;
   }
   if constexpr (kNormal == NormalLaw::Jkr) {
@@ -102,7 +105,7 @@ template <NormalLaw kNormal, DampingLaw kDamping, TangentialLaw kTangential, Rol
       const int jkr_touching = !(delta < 0 && delta < p.jkr.critical_overlap_per_cbrt_r * g.cbrt_r_star);
       if constexpr (!kLanes)
         if (!jkr_touching) {
-          clear_histories<kRolling>(shear, rolling_spring);
+          clear_histories<kTangential, kRolling>(shear, rolling_spring);
           return false;
         }
       const double d = jkr_touching ? delta : 0;
@@ -118,10 +121,7 @@ template <NormalLaw kNormal, DampingLaw kDamping, TangentialLaw kTangential, Rol
   const double vn = dot(g.relative_velocity, n);  // > 0: separating
   const double s_n = normal_stiffness(p.effective_youngs_Pa, contact_radius);
   double damping_n = 0;
-  if constexpr (kDamping == DampingLaw::Viscous) {
-    const double sqrt_sn_m = std::sqrt(s_n * g.m_star);
-    damping_n = -2 * kSqrtFiveSixths * p.damping_beta * sqrt_sn_m;  // damping.hpp
-  }
+  if constexpr (kDamping == DampingLaw::Viscous) damping_n = viscous_damping_coefficient(p.damping_beta, s_n, g.m_star);
   const double normal_contact = elastic - damping_n * vn;  // damping kept when it pulls (EDEM)
   double fn = normal_contact;
   if constexpr (kCohesion == CohesionLaw::Sjkr) fn -= sjkr_force(p.cohesion_energy_density_J_m3, g.sjkr_area);
@@ -154,7 +154,7 @@ template <NormalLaw kNormal, DampingLaw kDamping, TangentialLaw kTangential, Rol
     out.rolling_torque = {};
   }
   if constexpr (kLanes)
-    if (!touching) clear_histories<kRolling>(shear, rolling_spring);
+    if (!touching) clear_histories<kTangential, kRolling>(shear, rolling_spring);
   return touching != 0;
 }
 

@@ -8,11 +8,10 @@
 #pragma once
 #include <cmath>
 
+#include "models/dem/contact/law_table.hpp"
 #include "models/dem/engine/vec3.hpp"
 
 namespace pumpsim::dem {
-
-enum class RollingLaw { None, Cdt, Epsd };
 
 inline Vec3 cdt_torque(double mu_r, double rolling_radius, double normal_load, const Vec3& omega_rel) {
   const double w = norm(omega_rel);

@@ -3,11 +3,10 @@
 #pragma once
 #include <cmath>
 
+#include "models/dem/contact/law_table.hpp"
 #include "models/dem/engine/vec3.hpp"
 
 namespace pumpsim::dem {
-
-enum class TangentialLaw { None, MindlinHistory };
 
 // S_t = 8 G* a (a the contact radius; a = sqrt(R* delta) for Hertz).
 inline double tangential_stiffness(double g_star, double contact_radius) { return 8 * g_star * contact_radius; }

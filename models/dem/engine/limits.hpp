@@ -21,7 +21,7 @@ inline constexpr double kMaxTimeStepRayleighFraction = 0.4;
 // kMaxTimeStepRayleighFraction x the Rayleigh time step.
 void check_time_step(const Simulation& sim);
 
-// Bytes the engine holds for a run, from its arrays (models/dem/engine/simulation.cpp):
+// Bytes the engine holds for a run, from its arrays (engine/simulation_impl.hpp, neighbour_list.hpp):
 //   per particle: Particles (5 Vec3 + 3 double + id, clump, count, phase = 161 B), the position at
 //     the last neighbour build (24 B), a row start (4 B), the sphere-wall shear and rolling
 //     histories (48 B per wall), per extra thread a force, torque and count (52 B), and the

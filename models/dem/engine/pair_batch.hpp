@@ -3,8 +3,9 @@
 // pair_batch_forces runs compose_contact over the batch in one vectorised loop (GCC ivdep: `omp
 // simd` would turn the by-reference locals into per-lane arrays, which do not vectorise), and the kernel
 // scatters the forces, torques and springs back (scalar, in the batch's order, so the sums are
-// deterministic for a thread count). Used for every law but EPSD rolling friction (its spring
-// history stays in the scalar loop); sphere-wall contacts have their own batch (WallBatch, below).
+// deterministic for a thread count). Used for every law that the law table marks batched (all but
+// EPSD rolling friction, whose spring history stays in the scalar loop); sphere-wall contacts have
+// their own batch (WallBatch, below).
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -34,48 +35,51 @@ struct PairBatch {
   double touching[kPairBatchSize];  // 1 or 0 (a double: one vector type in the loop)
 };
 
+// Every field of PairParameters (contact/mixing.hpp), once: X(column, field). A field added there
+// is added here, and the columns, their comparison and the row follow.
+#define PUMPSIM_PAIR_PARAMETER_FIELDS(X)               \
+  X(e_star, effective_youngs_Pa)                       \
+  X(g_star, effective_shear_Pa)                        \
+  X(beta, damping_beta)                                \
+  X(friction, friction)                                \
+  X(rolling_friction, rolling_friction)                \
+  X(gamma, surface_energy_J_m2)                        \
+  X(cohesion, cohesion_energy_density_J_m3)            \
+  X(tangential_ratio, tangential_damping_ratio)        \
+  X(jkr_c, jkr.c)                                      \
+  X(jkr_cbrt_c, jkr.cbrt_c)                            \
+  X(jkr_adhesion, jkr.adhesion)                        \
+  X(jkr_critical, jkr.critical_overlap_per_cbrt_r)
+
 // The pair parameters as columns, one array per field, indexed like the engine's table (phase_i x
 // phases + phase_j): a lane's parameters are then plain gathers of doubles.
 struct PairParameterColumns {
-  std::vector<double> e_star, g_star, beta, friction, rolling_friction, gamma, cohesion, tangential_ratio;
-  std::vector<double> jkr_c, jkr_cbrt_c, jkr_adhesion, jkr_critical;
+#define PUMPSIM_COLUMN(column, field) std::vector<double> column;
+  PUMPSIM_PAIR_PARAMETER_FIELDS(PUMPSIM_COLUMN)
+#undef PUMPSIM_COLUMN
   bool uniform = false;  // one row, or all rows alike: the parameters are loop invariants
   PairParameterColumns() = default;
   explicit PairParameterColumns(const std::vector<PairParameters>& table) {
     for (const PairParameters& p : table) {
-      e_star.push_back(p.effective_youngs_Pa);
-      g_star.push_back(p.effective_shear_Pa);
-      beta.push_back(p.damping_beta);
-      friction.push_back(p.friction);
-      rolling_friction.push_back(p.rolling_friction);
-      gamma.push_back(p.surface_energy_J_m2);
-      cohesion.push_back(p.cohesion_energy_density_J_m3);
-      tangential_ratio.push_back(p.tangential_damping_ratio);
-      jkr_c.push_back(p.jkr.c);
-      jkr_cbrt_c.push_back(p.jkr.cbrt_c);
-      jkr_adhesion.push_back(p.jkr.adhesion);
-      jkr_critical.push_back(p.jkr.critical_overlap_per_cbrt_r);
+#define PUMPSIM_COLUMN(column, field) column.push_back(p.field);
+      PUMPSIM_PAIR_PARAMETER_FIELDS(PUMPSIM_COLUMN)
+#undef PUMPSIM_COLUMN
     }
     uniform = !table.empty();
     for (std::size_t k = 1; k < table.size() && uniform; ++k) uniform = same_row(0, k);
   }
   bool same_row(std::size_t a, std::size_t b) const {
-    for (const std::vector<double>* c : {&e_star, &g_star, &beta, &friction, &rolling_friction, &gamma, &cohesion,
-                                         &tangential_ratio, &jkr_c, &jkr_cbrt_c, &jkr_adhesion, &jkr_critical})
-      if ((*c)[a] != (*c)[b]) return false;
+#define PUMPSIM_COLUMN(column, field) \
+  if (column[a] != column[b]) return false;
+    PUMPSIM_PAIR_PARAMETER_FIELDS(PUMPSIM_COLUMN)
+#undef PUMPSIM_COLUMN
     return true;
   }
   PairParameters row(std::int32_t k) const {
     PairParameters p;
-    p.effective_youngs_Pa = e_star[k];
-    p.effective_shear_Pa = g_star[k];
-    p.damping_beta = beta[k];
-    p.friction = friction[k];
-    p.rolling_friction = rolling_friction[k];
-    p.surface_energy_J_m2 = gamma[k];
-    p.cohesion_energy_density_J_m3 = cohesion[k];
-    p.tangential_damping_ratio = tangential_ratio[k];
-    p.jkr = {jkr_c[k], jkr_cbrt_c[k], jkr_adhesion[k], jkr_critical[k]};
+#define PUMPSIM_COLUMN(column, field) p.field = column[k];
+    PUMPSIM_PAIR_PARAMETER_FIELDS(PUMPSIM_COLUMN)
+#undef PUMPSIM_COLUMN
     return p;
   }
 };
@@ -89,8 +93,13 @@ struct PairSources {
   const double* cbrt_r_star;
 };
 
-// The laws that run batched.
-inline bool batched_laws(const ContactModel& m) { return m.rolling != RollingLaw::Epsd; }
+// The laws that run batched: every law of the combination batched (law_table.hpp; all but EPSD).
+constexpr bool laws_batched(NormalLaw n, DampingLaw d, TangentialLaw t, RollingLaw r, CohesionLaw c) {
+  return law_batched(n) && law_batched(d) && law_batched(t) && law_batched(r) && law_batched(c);
+}
+inline bool batched_laws(const ContactModel& m) {
+  return laws_batched(m.normal, m.damping, m.tangential, m.rolling, m.cohesion);
+}
 
 // Contact forces of every pair of the batch (compose_contact with the given laws), the pair
 // parameters of pair e given by parameters_of(b.params[e]).
@@ -106,7 +115,8 @@ template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw 
                                               src.mass[j], src.velocity[i] - src.velocity[j], src.spin[i],
                                               src.spin[j], arm_i, arm_j);
     if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = src.cbrt_r_star[k];
-    Vec3 shear{b.sx[e], b.sy[e], b.sz[e]}, rolling_spring;
+    Vec3 shear, rolling_spring;
+    if constexpr (law_keeps_spring(T)) shear = {b.sx[e], b.sy[e], b.sz[e]};
     ContactResult res{};
     const bool touching =
         compose_contact<N, D, T, R, C, true>(parameters_of(b.params[e]), g, dt, shear, rolling_spring, res);
@@ -121,9 +131,7 @@ template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw 
     b.tjx[e] = tj.x;
     b.tjy[e] = tj.y;
     b.tjz[e] = tj.z;
-    b.sx[e] = shear.x;
-    b.sy[e] = shear.y;
-    b.sz[e] = shear.z;
+    if constexpr (law_keeps_spring(T)) b.sx[e] = shear.x, b.sy[e] = shear.y, b.sz[e] = shear.z;
     b.overlap[e] = g.overlap;
     b.min_radius[e] = ri < rj ? ri : rj;
     b.touching[e] = touching ? 1.0 : 0.0;
@@ -185,16 +193,15 @@ template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw 
     g.rolling_radius = b.radius[e];
     g.sjkr_area = b.sjkr_area[e];
     g.cbrt_r_star = b.cbrt_radius[e];
-    Vec3 shear = springs[b.slot[e]], rolling_spring;
+    Vec3 shear, rolling_spring;
+    if constexpr (law_keeps_spring(T)) shear = springs[b.slot[e]];
     ContactResult res{};
     const bool touching =
         compose_contact<N, D, T, R, C, true>(parameters_of(b.params[e]), g, dt, shear, rolling_spring, res);
     const double arm = b.radius[e] - g.overlap;
     const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
     const Vec3 torque = res.rolling_torque - n_x_ft * arm;
-    b.sx[e] = shear.x;
-    b.sy[e] = shear.y;
-    b.sz[e] = shear.z;
+    if constexpr (law_keeps_spring(T)) b.sx[e] = shear.x, b.sy[e] = shear.y, b.sz[e] = shear.z;
     b.fx[e] = res.force.x;
     b.fy[e] = res.force.y;
     b.fz[e] = res.force.z;

@@ -1,4 +1,6 @@
-// Spheres in structure-of-arrays form: one array per quantity, index i is particle i.
+// Spheres in structure-of-arrays form: one array per quantity, index i is particle i. A sphere's
+// phase is an index into MaterialSet::phases; what a phase stands for is the case's (the pump and
+// slump cases: models/dem/mix/particles.hpp).
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -6,11 +8,6 @@
 #include "models/dem/engine/vec3.hpp"
 
 namespace pumpsim::dem {
-
-// Phases of the paper's separate single-phase element mode (section 3.1): coarse-aggregate
-// particle and mortar particle. A phase is an index into MaterialSet::phases; these two are the
-// conventional first two.
-enum Phase : std::uint8_t { kPhaseCap = 0, kPhaseMp = 1 };
 
 struct Particles {
   std::vector<Vec3> position;         // m
@@ -21,7 +18,7 @@ struct Particles {
   std::vector<double> radius;         // m
   std::vector<double> mass;           // kg
   std::vector<double> inertia;        // kg m^2 (2/5 m R^2 for a solid sphere)
-  std::vector<std::uint8_t> phase;    // index into MaterialSet::phases
+  std::vector<std::uint8_t> phase;    // index into MaterialSet::phases (its meaning: the case's)
   std::vector<std::int64_t> id;       // stable identifier (survives removal of others)
   std::vector<std::int32_t> clump;    // -1, or the index of the rigid clump it belongs to
   std::vector<std::int32_t> contact_count;  // contacts with a non-zero force, last step

@@ -6,7 +6,7 @@
 //   materials.set_pair(0, 0, {0.3, 0.18, 0.08});  materials.set_wall_pair(0, 0, {...});
 //   Simulation sim(materials, ContactModel{}, SimulationConfig{});
 //   sim.add_wall(make_plane("floor", 0, {0,0,0}, {0,0,1}));
-//   sim.add_particle({0,0,0.01}, {}, 0.004, kPhaseCap);
+//   sim.add_particle({0,0,0.01}, {}, 0.004, 0);   // phase 0: an index into materials.phases
 //   sim.initialize();            // mixes parameters, picks the time step, checks combinations
 //   sim.run(10000);              // or sim.step() in a loop, reading sim.particles() between
 #pragma once
@@ -161,9 +161,13 @@ class Simulation {
   static Simulation load(const std::string& path);
 
  private:
+  // The private state and the step's parts, each in its own file of models/dem/engine:
+  // simulation_impl.hpp (Impl), setup.cpp, simulation.cpp (the step), neighbour_list.cpp,
+  // force_kernel.cpp (compute_forces), clumps.cpp, state_file.cpp (save / load).
   struct Impl;
   void compute_forces();
   void rebuild_neighbours();
+  void move_walls();
   void check_stability();
   void integrate_first_half();  // and the Verlet-skin displacement check
   void integrate_clumps_second_half();

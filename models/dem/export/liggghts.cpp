@@ -73,12 +73,6 @@ std::string stl(const std::string& name, const std::vector<Triangle>& tris) {
   return out + "endsolid " + name + "\n";
 }
 
-ElasticMaterial scaled(ElasticMaterial m, double scale, double density) {
-  m.youngs_modulus_Pa *= scale;
-  m.density_kg_m3 = density;
-  return m;
-}
-
 }  // namespace
 
 double sjkr_energy_density_matching_jkr(double gamma, double r_star, double e_star) {
@@ -99,10 +93,9 @@ LiggghtsExportResult export_liggghts(const LiggghtsExportSpec& spec) {
   const PipePath& path = setup.path;
   const double g_scale = spec.setup.reduction.shear_modulus_scale;
   // Materials: the fine glass for MP, the coarse glass for CAP (section 2.1.2), the steel.
-  const ElasticMaterial cap = scaled(paper_glass(), g_scale, setup.ept.cap_density_kg_m3);
-  ElasticMaterial mp_base{"fine glass", 2487, 2 * 1.93e9 * (1 + 0.26), 0.26};
-  const ElasticMaterial mp = scaled(mp_base, g_scale, setup.ept.mp_density_kg_m3);
-  const ElasticMaterial steel = scaled(paper_steel(), g_scale, paper_steel().density_kg_m3);
+  const ElasticMaterial cap = scaled_material(paper_glass(), g_scale, setup.ept.cap_density_kg_m3);
+  const ElasticMaterial mp = scaled_material(paper_fine_glass(), g_scale, setup.ept.mp_density_kg_m3);
+  const ElasticMaterial steel = scaled_material(paper_steel(), g_scale, paper_steel().density_kg_m3);
 
   double r_cap_mean = 0, r_min = 1e300;
   std::size_t n_cap = 0;

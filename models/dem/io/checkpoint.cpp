@@ -80,7 +80,7 @@ std::vector<std::string> StateReader::strings() {
 
 void StateReader::expect_end() const {
   if (at_ != bytes_.size())
-    fail(fmt::format("{} bytes left unread after the case's state (written by another version?)", bytes_.size() - at_));
+    fail(fmt::format("{} bytes left unread at the end (written by another version?)", bytes_.size() - at_));
 }
 
 void StateReader::need(std::size_t n) const {
@@ -89,7 +89,7 @@ void StateReader::need(std::size_t n) const {
 }
 
 void StateReader::fail(const std::string& what) const {
-  throw InputError(path_, 0, 0, "damaged case state in the checkpoint: " + what);
+  throw InputError(path_, 0, 0, "damaged " + what_ + ": " + what);
 }
 
 std::string checkpoint_folder(const std::string& out_dir) { return join_path(out_dir, "checkpoint"); }

@@ -31,7 +31,8 @@
 
 namespace pumpsim::dem {
 
-// A case's own state as bytes: trivially copyable values and vectors of them, strings.
+// State as bytes (a case's own state, the engine's state file): trivially copyable values and
+// vectors of them, strings.
 class StateWriter {
  public:
   template <class T> void pod(const T& v) {
@@ -51,11 +52,13 @@ class StateWriter {
   std::string bytes_;
 };
 
-// Reads what a StateWriter wrote, in the same order. Throws InputError naming the file when the
-// bytes run out or a length is impossible.
+// Reads what a StateWriter wrote, in the same order. Throws InputError naming the file and what
+// it holds (`what`: "case state in the checkpoint", "DEM state file") when the bytes run out or a
+// length is impossible.
 class StateReader {
  public:
-  StateReader(std::string bytes, std::string path) : bytes_(std::move(bytes)), path_(std::move(path)) {}
+  StateReader(std::string bytes, std::string path, std::string what = "case state in the checkpoint")
+      : bytes_(std::move(bytes)), path_(std::move(path)), what_(std::move(what)) {}
   template <class T> T pod() {
     T v;
     into(v);
@@ -79,13 +82,13 @@ class StateReader {
   }
   std::string str();
   std::vector<std::string> strings();
-  // Throws unless every byte was read (a case that reads less than it wrote is a bug).
+  // Throws unless every byte was read (a reader that reads less than was written is a bug).
   void expect_end() const;
 
  private:
   void need(std::size_t n) const;
   [[noreturn]] void fail(const std::string& what) const;
-  std::string bytes_, path_;
+  std::string bytes_, path_, what_;
   std::size_t at_ = 0;
 };
 

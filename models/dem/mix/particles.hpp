@@ -1,6 +1,7 @@
 // The DEM particles of a mix: CAP (coarse aggregate plus its excess-paste layer, Table 2 grading)
 // and MP (mortar as uniform spheres, section 2.3), and how many of each fill a given volume.
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,11 @@ inline constexpr double kDefaultPlugSolidFraction = 0.58;
 
 enum class ParticleKind { CAP, MP };
 const char* to_string(ParticleKind k);
+
+// The engine's phases of the pump and slump cases (the paper's separate single-phase element mode,
+// section 3.1): indices into MaterialSet::phases, CAP first.
+enum Phase : std::uint8_t { kPhaseCap = 0, kPhaseMp = 1 };
+inline Phase phase_of(ParticleKind k) { return k == ParticleKind::CAP ? kPhaseCap : kPhaseMp; }
 
 struct ParticleClass {
   ParticleKind kind = ParticleKind::CAP;

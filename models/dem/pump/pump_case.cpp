@@ -69,12 +69,6 @@ namespace {
 
 constexpr int kWallHorizontal = 0, kWallBend = 1, kWallVertical = 2, kWallPiston = 3;
 
-ElasticMaterial with(ElasticMaterial m, double modulus_scale, double density) {
-  m.youngs_modulus_Pa *= modulus_scale;
-  m.density_kg_m3 = density;
-  return m;
-}
-
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0;
   const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
@@ -366,10 +360,9 @@ PumpResult run_pump_case(const PumpCaseSpec& spec, RunControl& control) {
   const PipePath path = setup.path;
   const double g_scale = spec.setup.reduction.shear_modulus_scale;
   MaterialSet materials;
-  ElasticMaterial mp_glass{"fine glass", 2487, 2 * 1.93e9 * (1 + 0.26), 0.26};  // section 2.1.2
-  materials.phases = {with(paper_glass(), g_scale, setup.ept.cap_density_kg_m3),
-                      with(mp_glass, g_scale, setup.ept.mp_density_kg_m3)};
-  materials.walls = {with(paper_steel(), g_scale, paper_steel().density_kg_m3)};
+  materials.phases = {scaled_material(paper_glass(), g_scale, setup.ept.cap_density_kg_m3),
+                      scaled_material(paper_fine_glass(), g_scale, setup.ept.mp_density_kg_m3)};
+  materials.walls = {scaled_material(paper_steel(), g_scale, paper_steel().density_kg_m3)};
   // With the layer the pipe walls are a material of their own (1), so the piston (0) keeps its
   // Coulomb friction; without it every wall is material 0, as the paper has it.
   const PipeLayerSpec& layer = spec.setup.layer;
@@ -414,7 +407,7 @@ PumpResult run_pump_case(const PumpCaseSpec& spec, RunControl& control) {
   };
   sim.add_wall(piston, piston_motion);
   for (const auto& p : setup.plug.particles)
-    sim.add_particle(p.position, {}, p.radius_m, p.kind == ParticleKind::CAP ? kPhaseCap : kPhaseMp);
+    sim.add_particle(p.position, {}, p.radius_m, phase_of(p.kind));
   sim.set_energy_audit(spec.energy_audit);
   sim.initialize();
   check_time_step(sim);

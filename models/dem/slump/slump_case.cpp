@@ -195,7 +195,7 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
   const std::size_t cone_wall =
       sim.add_wall(make_cone("cone", 0, {0, 0, 0}, {0, 0, 1}, cone.bottom_radius_m, fill_top_radius, fill_height));
   for (const auto& s : packing.spheres)
-    sim.add_particle(s.position, {}, s.radius_m, s.kind == ParticleKind::CAP ? kPhaseCap : kPhaseMp);
+    sim.add_particle(s.position, {}, s.radius_m, phase_of(s.kind));
   sim.initialize();
   check_time_step(sim);  // a fixed --time-step-s above the stability limit is refused here
   r.generated = static_cast<long>(sim.particles().size());

@@ -1,0 +1,389 @@
+// The forces (LAMMPS's PairGranular and FixWallGran in one pass): the templated kernel, one
+// compiled instance per combination of contact laws, chosen once per run (select_kernel); each
+// thread a block of spheres: its pairs (gathered into batches for the vectorised laws of
+// engine/pair_batch.hpp, or the scalar loop), its wall contacts, then the halos' sums, gravity and
+// the second half-kick. compute_forces adds the lubricating layer and sums the clumps.
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <type_traits>
+
+#include "models/dem/contact/pair_kernel.hpp"
+#include "models/dem/engine/simulation_impl.hpp"
+
+namespace pumpsim::dem {
+
+namespace {
+// Where a thread adds a pair's force on sphere j: its block's spheres [.., end) in the particle
+// arrays, those past its block in its halo (index j - end). Held by value, so that the loops
+// keep the pointers in registers.
+struct BlockSums {
+  Vec3* __restrict force;
+  Vec3* __restrict torque;
+  std::int32_t* __restrict count;
+  Vec3* __restrict halo_force;
+  Vec3* __restrict halo_torque;
+  std::int32_t* __restrict halo_count;
+  std::size_t end;
+  void add_to_j(std::int32_t j, const Vec3& f, const Vec3& t) const {
+    const bool halo = static_cast<std::size_t>(j) >= end;
+    const std::size_t k = halo ? static_cast<std::size_t>(j) - end : static_cast<std::size_t>(j);
+    (halo ? halo_force : force)[k] += f;
+    (halo ? halo_torque : torque)[k] += t;
+    ++(halo ? halo_count : count)[k];
+  }
+};
+}  // namespace
+
+template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
+void Simulation::Impl::force_kernel(Simulation& sim) {
+  auto& im = *sim.impl_;
+  auto& p = sim.particles_;
+  const std::size_t n = p.size(), nw = sim.walls_.size();
+  const int threads = sim.config_.threads;
+  const double dt = sim.dt_;
+  const double range = im.range;
+  const Vec3* __restrict x = p.position.data();
+  const Vec3* __restrict v = p.velocity.data();
+  const Vec3* __restrict w = p.angular_velocity.data();
+  const double* __restrict rad = p.radius.data();
+  const double* __restrict mass = p.mass.data();
+  const std::uint8_t* __restrict phase = p.phase.data();
+  const std::int32_t* __restrict rows = im.list.row_start.data();
+  const std::int32_t* __restrict nb = im.list.neighbours.data();
+  Vec3* __restrict shear = im.list.shear.data();
+  Vec3* __restrict roll = im.list.rolling.data();
+  const double* __restrict pair_cbrt = im.list.pair_cbrt_r_star.data();
+  const double* __restrict cbrt_rad = im.list.cbrt_radius.data();
+  const std::size_t np = im.n_phases, nwm = im.n_wall_materials;
+  double max_overlap = 0;
+  std::int64_t contacts = 0;
+  constexpr bool kBatched = laws_batched(N, D, T, R, C);  // batched_laws()
+  // Springs only for the laws that keep them (law_table.hpp): no history traffic otherwise.
+  constexpr bool kShearSpring = law_keeps_spring(T), kRollingSpring = law_keeps_spring(R);
+  if (im.wall_listed.size() != im.wall_shear.size()) im.wall_listed.assign(im.wall_shear.size(), 1);
+  std::uint8_t* __restrict wall_listed = im.wall_listed.data();
+  const bool audit = im.audit;
+  double contact_power = 0;
+#pragma omp parallel num_threads(threads) reduction(max : max_overlap) reduction(+ : contacts, contact_power)
+  {
+    const int t = omp_get_thread_num();
+    // Each thread a contiguous block of spheres holding an equal share of the list (by list share:
+    // balanced); it computes the block's pairs and wall contacts and writes the block's sums
+    // straight into the particle arrays, those of the spheres past its block that its pairs reach
+    // (its halo) apart, which the halo's owner adds after the barrier.
+    const int nt = omp_get_num_threads();
+    const auto share_start = [&](int k) {
+      const std::int64_t target = static_cast<std::int64_t>(rows[n]) * k / nt;
+      return static_cast<std::size_t>(std::lower_bound(rows, rows + n, target) - rows);
+    };
+    const std::size_t pair_begin = t == 0 ? 0 : share_start(t), pair_end = t == nt - 1 ? n : share_start(t + 1);
+    std::size_t top = pair_end;
+    for (std::size_t i = pair_begin; i < pair_end; ++i)
+      if (rows[i + 1] > rows[i]) top = std::max(top, static_cast<std::size_t>(nb[rows[i + 1] - 1]) + 1);
+    im.thread_end[t] = pair_end;
+    im.thread_top[t] = top;
+    im.halo_force[t].assign(top - pair_end, Vec3{});
+    im.halo_torque[t].assign(top - pair_end, Vec3{});
+    im.halo_count[t].assign(top - pair_end, 0);
+    Vec3* __restrict f = p.force.data();
+    Vec3* __restrict tq = p.torque.data();
+    std::int32_t* __restrict cnt = p.contact_count.data();
+    std::fill(f + pair_begin, f + pair_end, Vec3{});
+    std::fill(tq + pair_begin, tq + pair_end, Vec3{});
+    std::fill(cnt + pair_begin, cnt + pair_end, 0);
+    const BlockSums sums{f,
+                         tq,
+                         cnt,
+                         im.halo_force[t].data(),
+                         im.halo_torque[t].data(),
+                         im.halo_count[t].data(),
+                         pair_end};
+    Vec3* wf = im.thread_wall_force[t].data();
+    Vec3* wt = im.thread_wall_torque[t].data();
+    std::fill(wf, wf + nw, Vec3{});
+    std::fill(wt, wt + nw, Vec3{});
+    if (kBatched && im.batch != nullptr) {
+      // Gather the pairs in reach into the thread's batch, run the laws over it vectorised
+      // (pair_batch.hpp), scatter back in the batch's order (each pair's force and torques added
+      // to i and to j in place, so the sums' order is fixed for a thread count).
+      PairBatch& b = im.thread_batch[t];
+      b.size = 0;
+      const PairSources sources{v, w, rad, mass, pair_cbrt};
+      const auto flush = [&] {
+        im.batch(b, sources, im.pair_columns, dt);
+        // Locals, not the captures: the loop keeps them in registers.
+        const BlockSums out = sums;
+        Vec3* __restrict springs_out = shear;
+        std::int64_t batch_contacts = 0;
+        double batch_max_overlap = max_overlap;
+        for (int e = 0; e < b.size; ++e) {
+          if constexpr (kShearSpring) springs_out[b.slot[e]] = {b.sx[e], b.sy[e], b.sz[e]};
+          if (!b.touching[e]) continue;
+          const std::int32_t i = b.i[e], j = b.j[e];
+          const Vec3 fe{b.fx[e], b.fy[e], b.fz[e]};
+          out.force[i] += fe;
+          out.torque[i] += Vec3{b.tix[e], b.tiy[e], b.tiz[e]};
+          ++out.count[i];
+          out.add_to_j(j, -fe, Vec3{b.tjx[e], b.tjy[e], b.tjz[e]});
+          ++batch_contacts;
+          if (b.overlap[e] > batch_max_overlap * b.min_radius[e])  // divides rarely
+            batch_max_overlap = b.overlap[e] / b.min_radius[e];
+        }
+        contacts += batch_contacts;
+        max_overlap = batch_max_overlap;
+        b.size = 0;
+      };
+      // Without branches on the distance (which no predictor guesses): every pair is written at
+      // the batch's end, which moves on only for the pairs in reach; every spring is moved into the
+      // batch and zeroed in the list, and the flush writes back those of the pairs in reach.
+      const Vec3* __restrict xs = x;
+      const double* __restrict radii = rad;
+      const std::uint8_t* __restrict phases = phase;
+      const std::int32_t* __restrict row_start = rows;
+      const std::int32_t* __restrict list = nb;
+      Vec3* __restrict springs = shear;
+      const double reach_beyond = range;
+      int size = 0;  // b.size, in a register
+      for (std::size_t i = pair_begin; i < pair_end; ++i) {
+        const Vec3 xi = xs[i];
+        const double ri = radii[i];
+        const auto pair_row = static_cast<std::int32_t>(phases[i] * np);
+        const std::int32_t k_end = row_start[i + 1];
+        for (std::int32_t k = row_start[i]; k < k_end; ++k) {
+          const std::int32_t j = list[k];
+          const Vec3 d = xi - xs[j];
+          const double dist2 = norm2(d);
+          const double reach = ri + radii[j] + reach_beyond;
+          const int e = size;
+          b.slot[e] = k;
+          b.i[e] = static_cast<std::int32_t>(i);
+          b.j[e] = j;
+          b.params[e] = pair_row + phases[j];
+          b.dx[e] = d.x, b.dy[e] = d.y, b.dz[e] = d.z, b.dist2[e] = dist2;
+          if constexpr (kShearSpring) {
+            b.sx[e] = springs[k].x, b.sy[e] = springs[k].y, b.sz[e] = springs[k].z;
+            springs[k] = {};
+          }
+          size = e + (dist2 < reach * reach);
+          if (size == kPairBatchSize) {
+            b.size = size;
+            flush();
+            size = 0;
+          }
+        }
+      }
+      b.size = size;
+      flush();
+    } else {
+      for (std::size_t i = pair_begin; i < pair_end; ++i) {
+        const Vec3 xi = x[i], vi = v[i], wi = w[i];
+        const double ri = rad[i], mi = mass[i];
+        const PairParameters* pp_row = &im.pair_params[phase[i] * np];
+        Vec3 fi, ti;
+        std::int32_t count_i = 0;
+        for (std::int32_t k = rows[i]; k < rows[i + 1]; ++k) {
+          const std::int32_t j = nb[k];
+          const Vec3 d = xi - x[j];
+          const double dist2 = norm2(d);
+          const double rj = rad[j], rsum = ri + rj;
+          const double reach = rsum + range;
+          if (dist2 >= reach * reach) {
+            if constexpr (kShearSpring) shear[k] = {};
+            if constexpr (kRollingSpring) roll[k] = {};
+            continue;
+          }
+          double arm_i, arm_j;
+          ContactGeometry g = pair_contact_geometry(d, dist2, ri, rj, mi, mass[j], vi - v[j], wi, w[j], arm_i, arm_j);
+          if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = pair_cbrt[k];
+          ContactResult res;
+          if (!compose_contact<N, D, T, R, C>(pp_row[phase[j]], g, dt, shear[k], roll[k], res)) continue;
+          fi += res.force;
+          if (audit) contact_power += dot(res.force, g.relative_velocity) + dot(res.rolling_torque, g.relative_angular_velocity);
+          const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
+          ti += res.rolling_torque - n_x_ft * arm_i;
+          sums.add_to_j(j, -res.force, -(res.rolling_torque + n_x_ft * arm_j));
+          ++count_i;
+          ++contacts;
+          const double r_min = std::min(ri, rj);
+          if (g.overlap > max_overlap * r_min) max_overlap = g.overlap / r_min;  // divides rarely
+        }
+        f[i] += fi;
+        tq[i] += ti;
+        cnt[i] += count_i;
+      }
+    }
+    if (nw > 0) {
+      // The thread's spheres wall by wall (a sphere's wall forces added in wall order), in chunks:
+      // the chunk's spheres that may touch are flagged and listed without a branch per sphere (the
+      // others' histories zeroed), then their contacts computed.
+      constexpr int kChunk = kPairBatchSize;  // a chunk's contacts fit one wall batch
+      std::uint8_t may[kChunk];
+      std::int32_t listed[kChunk];
+      for (std::size_t iw = 0; iw < nw; ++iw) {
+        const Wall& wall = sim.walls_[iw];
+        for (std::size_t begin = pair_begin; begin < pair_end; begin += kChunk) {
+          const int size = static_cast<int>(std::min<std::size_t>(kChunk, pair_end - begin));
+          wall_may_touch_all(wall, x + begin, rad + begin, size, range, may);
+          int count = 0;
+          for (int e = 0; e < size; ++e) {
+            const std::size_t slot = (begin + e) * nw + iw;
+            if (wall_listed[slot] > may[e]) {  // left the wall: rare, so predicted
+              if constexpr (kShearSpring) im.wall_shear[slot] = {};
+              if constexpr (kRollingSpring) im.wall_rolling[slot] = {};
+            }
+            wall_listed[slot] = may[e];
+            listed[count] = static_cast<std::int32_t>(begin + e);
+            count += may[e];
+          }
+          // The contacts: each candidate's geometry here (it depends on the shape); the laws in
+          // the vectorised batch (one chunk's contacts at most, so one flush per chunk) or here.
+          const auto add_contact = [&](std::size_t i, const Vec3& force, const Vec3& torque, const Vec3& rolling,
+                                       const Vec3& contact_point, double overlap) {
+            f[i] += force;
+            tq[i] += torque;
+            wf[iw] -= force;
+            wt[iw] -= cross(contact_point - wall.origin, force) + rolling;
+            if (overlap > max_overlap * rad[i]) max_overlap = overlap / rad[i];
+          };
+          WallBatch* batch = kBatched && im.wall_batch != nullptr ? &im.thread_wall_batch[t] : nullptr;
+          int batched = 0;
+          for (int q = 0; q < count; ++q) {
+            const std::size_t i = static_cast<std::size_t>(listed[q]);
+            const double ri = rad[i];
+            Vec3& hs = im.wall_shear[i * nw + iw];
+            Vec3& hr = im.wall_rolling[i * nw + iw];
+            const WallContactGeometry wg = wall_contact_geometry(wall, x[i], ri);
+            if (!wg.candidate || wg.overlap <= -range) {
+              if constexpr (kShearSpring) hs = {};
+              if constexpr (kRollingSpring) hr = {};
+              continue;
+            }
+            ContactGeometry g;
+            g.overlap = wg.overlap;
+            g.normal = wg.normal;
+            const double arm = ri - wg.overlap;
+            g.relative_velocity = v[i] - cross(w[i], g.normal) * arm - wall_point_velocity(wall, wg.contact_point);
+            g.relative_angular_velocity = w[i] - wall.angular_velocity;
+            g.r_star = ri;
+            g.m_star = mass[i];
+            g.rolling_radius = ri;
+            if constexpr (C == CohesionLaw::Sjkr) g.sjkr_area = sjkr_wall_area(ri, ri - wg.overlap);
+            else g.sjkr_area = 0;
+            if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = cbrt_rad[i];
+            else g.cbrt_r_star = 0;
+            const auto params = static_cast<std::int32_t>(phase[i] * nwm + static_cast<std::size_t>(wall.material));
+            if (batch != nullptr) {
+              WallBatch& wb = *batch;
+              const int e = batched++;
+              wb.slot[e] = static_cast<std::int32_t>(i * nw + iw);
+              wb.i[e] = static_cast<std::int32_t>(i);
+              wb.params[e] = params;
+              wb.overlap[e] = g.overlap;
+              wb.nx[e] = g.normal.x, wb.ny[e] = g.normal.y, wb.nz[e] = g.normal.z;
+              wb.vx[e] = g.relative_velocity.x, wb.vy[e] = g.relative_velocity.y, wb.vz[e] = g.relative_velocity.z;
+              wb.wx[e] = g.relative_angular_velocity.x, wb.wy[e] = g.relative_angular_velocity.y,
+              wb.wz[e] = g.relative_angular_velocity.z;
+              wb.radius[e] = ri, wb.mass[e] = g.m_star, wb.sjkr_area[e] = g.sjkr_area, wb.cbrt_radius[e] = g.cbrt_r_star;
+              wb.px[e] = wg.contact_point.x, wb.py[e] = wg.contact_point.y, wb.pz[e] = wg.contact_point.z;
+              continue;
+            }
+            ContactResult res;
+            if (!compose_contact<N, D, T, R, C>(im.wall_params[static_cast<std::size_t>(params)], g, dt, hs, hr, res))
+              continue;
+            if (audit) contact_power += dot(res.force, g.relative_velocity) + dot(res.rolling_torque, g.relative_angular_velocity);
+            const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
+            add_contact(i, res.force, res.rolling_torque - n_x_ft * arm, res.rolling_torque, wg.contact_point,
+                        wg.overlap);
+          }
+          if (batched > 0) {
+            WallBatch& wb = *batch;
+            wb.size = batched;
+            im.wall_batch(wb, im.wall_shear.data(), im.wall_columns, dt);
+            for (int e = 0; e < batched; ++e) {
+              if constexpr (kShearSpring)
+                im.wall_shear[static_cast<std::size_t>(wb.slot[e])] = {wb.sx[e], wb.sy[e], wb.sz[e]};
+              if (!wb.touching[e]) continue;
+              add_contact(static_cast<std::size_t>(wb.i[e]), {wb.fx[e], wb.fy[e], wb.fz[e]}, {wb.tx[e], wb.ty[e], wb.tz[e]},
+                          {wb.rx[e], wb.ry[e], wb.rz[e]}, {wb.px[e], wb.py[e], wb.pz[e]}, wb.overlap[e]);
+            }
+          }
+        }
+      }
+    }
+#pragma omp barrier
+    // Each thread its block: the halos of the blocks before it that reach a sphere added in
+    // thread order, gravity added, and (during a step) the free spheres given the second half-kick
+    // of velocity Verlet (clumps follow in integrate_clumps_second_half, after their sums).
+    const Vec3 gravity = sim.config_.gravity_m_s2;
+    const bool kick = im.kick_after_forces;
+    const double h = 0.5 * dt;
+    for (std::size_t i = pair_begin; i < pair_end; ++i) {
+      for (int k = 0; k < t; ++k) {
+        if (i >= im.thread_top[k]) continue;
+        const std::size_t slot = i - im.thread_end[k];
+        p.force[i] += im.halo_force[k][slot];
+        p.torque[i] += im.halo_torque[k][slot];
+        p.contact_count[i] += im.halo_count[k][slot];
+      }
+      p.force[i] += gravity * mass[i];
+      if (kick && p.clump[i] < 0) {
+        p.velocity[i] += p.force[i] * (h / mass[i]);
+        p.angular_velocity[i] += p.torque[i] * (h / p.inertia[i]);
+      }
+    }
+  }
+  for (std::size_t iw = 0; iw < nw; ++iw) {
+    Vec3 fs, ts;
+    for (int k = 0; k < threads; ++k) {
+      fs += im.thread_wall_force[k][iw];
+      ts += im.thread_wall_torque[k][iw];
+    }
+    sim.walls_[iw].force = fs;
+    sim.walls_[iw].torque = ts;
+  }
+  im.max_overlap_fraction = max_overlap;
+  im.contacts = contacts;
+  im.contact_power = contact_power;
+}
+
+Simulation::Impl::Kernel Simulation::Impl::select_kernel(const ContactModel& m) {
+  // Once per run: each compatible combination of the law table's laws is its own compiled kernel.
+  return with_laws(m, [](auto n, auto d, auto t, auto r, auto c) -> Kernel {
+    using N = decltype(n); using D = decltype(d); using T = decltype(t); using R = decltype(r); using C = decltype(c);
+    if constexpr (laws_compatible(N::value, C::value))
+      return &force_kernel<N::value, D::value, T::value, R::value, C::value>;
+    else return nullptr;  // refused by check_contact_model before
+  });
+}
+
+void Simulation::compute_forces() {
+  auto& im = *impl_;
+  if (im.layer.active()) {
+    // The layer's forces join the contacts' before the second half-kick, which the kernel then
+    // leaves to this function (without a layer the kernel kicks in its last loop, as before).
+    const bool kick = im.kick_after_forces;
+    im.kick_after_forces = false;
+    im.kernel(*this);
+    im.kick_after_forces = kick;
+    auto& p = particles_;
+    im.layer.apply(p, walls_, p.force.data(), p.torque.data(), dt_, config_.threads);
+    if (kick) {
+      const double h = 0.5 * dt_;
+      const std::size_t n = p.size();
+#pragma omp parallel for num_threads(config_.threads) schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        if (p.clump[i] >= 0) continue;
+        p.velocity[i] += p.force[i] * (h / p.mass[i]);
+        p.angular_velocity[i] += p.torque[i] * (h / p.inertia[i]);
+      }
+    }
+  } else {
+    im.kernel(*this);
+  }
+  // Rigid clumps: total force and torque about the centre of mass.
+  for (auto& c : impl_->clumps) sum_clump_forces(c, particles_);
+}
+
+}  // namespace pumpsim::dem

@@ -1,0 +1,172 @@
+#include "models/dem/engine/neighbour_list.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "models/dem/contact/mixing.hpp"
+
+namespace pumpsim::dem {
+
+void NeighbourList::build(const Particles& p, double reach, int threads_wanted, bool jkr, double& max_radius) {
+  const std::size_t n = p.size();
+  std::vector<std::int32_t> old_rows = std::move(row_start), old_nb = std::move(neighbours);
+  std::vector<Vec3> old_shear = std::move(shear), old_roll = std::move(rolling);
+  const bool had_list = valid;
+  const std::size_t old_n = had_list ? old_rows.size() - 1 : 0;
+  row_start.assign(n + 1, 0);
+  neighbours.clear();
+  shear.clear();
+  rolling.clear();
+  size_cube_roots(false, 0);
+  position_at_build = p.position;
+  if (n == 0) {
+    valid = true;
+    return;
+  }
+  double rmax = 0;
+  Vec3 lo = p.position[0], hi = p.position[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    rmax = std::max(rmax, p.radius[i]);
+    const Vec3& x = p.position[i];
+    lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+    hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+  }
+  max_radius = std::max(max_radius, rmax);
+  double cell = 2 * rmax + reach;
+  auto count_cells = [&](double c, long& nx, long& ny, long& nz) {
+    nx = std::max(1L, static_cast<long>((hi.x - lo.x) / c) + 1);
+    ny = std::max(1L, static_cast<long>((hi.y - lo.y) / c) + 1);
+    nz = std::max(1L, static_cast<long>((hi.z - lo.z) / c) + 1);
+  };
+  long nx, ny, nz;
+  count_cells(cell, nx, ny, nz);
+  while (static_cast<double>(nx) * ny * nz > 4.0 * n + 64) {  // far-flung particles: coarser cells
+    cell *= 1.5;
+    count_cells(cell, nx, ny, nz);
+  }
+  const double inv = 1.0 / cell;
+  std::vector<std::int32_t> cell_of(n), cell_start(nx * ny * nz + 1, 0), order(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 d = p.position[i] - lo;
+    const long cx = std::min(nx - 1, static_cast<long>(d.x * inv)), cy = std::min(ny - 1, static_cast<long>(d.y * inv)),
+               cz = std::min(nz - 1, static_cast<long>(d.z * inv));
+    cell_of[i] = static_cast<std::int32_t>((cz * ny + cy) * nx + cx);
+    ++cell_start[cell_of[i] + 1];
+  }
+  for (std::size_t c = 0; c + 1 < cell_start.size(); ++c) cell_start[c + 1] += cell_start[c];
+  {
+    std::vector<std::int32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) order[fill[cell_of[i]]++] = static_cast<std::int32_t>(i);
+  }
+  // The rows in parallel, each thread a contiguous block of spheres: a row (the j > i within
+  // reach, sorted) does not depend on any other, so the list is the serial one for any thread count.
+  const int threads = std::max(1, threads_wanted);
+  std::vector<std::vector<std::int32_t>> block_neighbours(static_cast<std::size_t>(threads));
+  std::vector<std::int32_t> row_length(n);
+  auto block_of = [n](int t, int nt) {
+    return std::pair<std::size_t, std::size_t>{n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt),
+                                               n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt)};
+  };
+  int used_threads = 1;
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+#pragma omp single
+    used_threads = nt;
+    const auto [begin, end] = block_of(t, nt);
+    std::vector<std::int32_t>& out = block_neighbours[static_cast<std::size_t>(t)];
+    std::vector<std::int32_t> row;
+    for (std::size_t i = begin; i < end; ++i) {
+      const long c = cell_of[i];
+      const long cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
+      row.clear();
+      for (long z = std::max(0L, cz - 1); z <= std::min(nz - 1, cz + 1); ++z)
+        for (long y = std::max(0L, cy - 1); y <= std::min(ny - 1, cy + 1); ++y)
+          for (long x = std::max(0L, cx - 1); x <= std::min(nx - 1, cx + 1); ++x) {
+            const long cc = (z * ny + y) * nx + x;
+            for (auto k = cell_start[cc]; k < cell_start[cc + 1]; ++k) {
+              const auto j = order[k];
+              if (static_cast<std::size_t>(j) <= i) continue;
+              if (p.clump[i] >= 0 && p.clump[i] == p.clump[j]) continue;  // rigid: no inner contact
+              const double cut = p.radius[i] + p.radius[j] + reach;
+              if (norm2(p.position[i] - p.position[j]) < cut * cut) row.push_back(j);
+            }
+          }
+      std::sort(row.begin(), row.end());
+      out.insert(out.end(), row.begin(), row.end());
+      row_length[i] = static_cast<std::int32_t>(row.size());
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) row_start[i + 1] = row_start[i] + row_length[i];
+  const auto total = static_cast<std::size_t>(row_start[n]);
+  neighbours.resize(total);
+  shear.assign(total, Vec3{});
+  rolling.assign(total, Vec3{});
+  size_cube_roots(jkr, n);
+  // Each block into place, carrying the histories over from the previous list (rows sorted by j).
+#pragma omp parallel num_threads(used_threads)
+  for (int t = omp_get_thread_num(); t < used_threads; t += omp_get_num_threads()) {
+    const auto [begin, end] = block_of(t, used_threads);
+    const auto& block = block_neighbours[static_cast<std::size_t>(t)];
+    std::copy(block.begin(), block.end(), neighbours.begin() + row_start[begin]);
+    fill_cube_roots(p, begin, end);
+    for (std::size_t i = begin; i < end && had_list && i < old_n; ++i) {
+      auto ko = static_cast<std::size_t>(old_rows[i]);
+      const auto ko_end = static_cast<std::size_t>(old_rows[i + 1]);
+      for (auto k = row_start[i]; k < row_start[i + 1]; ++k) {
+        const std::int32_t j = neighbours[k];
+        while (ko < ko_end && old_nb[ko] < j) ++ko;
+        if (ko < ko_end && old_nb[ko] == j) {
+          shear[k] = old_shear[ko];
+          rolling[k] = old_roll[ko];
+        }
+      }
+    }
+  }
+  valid = true;
+}
+
+void NeighbourList::compact(const std::vector<std::int32_t>& new_index) {
+  if (!valid) return;
+  std::vector<std::int32_t> rows{0}, nb;
+  std::vector<Vec3> sh, ro, xb;
+  std::vector<double> cb;
+  for (std::size_t i = 0; i < new_index.size(); ++i) {
+    if (new_index[i] < 0) continue;
+    for (auto k = row_start[i]; k < row_start[i + 1]; ++k) {
+      const auto j = new_index[neighbours[k]];
+      if (j < 0) continue;
+      nb.push_back(j);
+      sh.push_back(shear[k]);
+      ro.push_back(rolling[k]);
+      if (!pair_cbrt_r_star.empty()) cb.push_back(pair_cbrt_r_star[k]);
+    }
+    rows.push_back(static_cast<std::int32_t>(nb.size()));
+    xb.push_back(position_at_build[i]);
+  }
+  row_start = std::move(rows);
+  neighbours = std::move(nb);
+  shear = std::move(sh);
+  rolling = std::move(ro);
+  pair_cbrt_r_star = std::move(cb);
+  position_at_build = std::move(xb);
+}
+
+void NeighbourList::size_cube_roots(bool jkr, std::size_t n) {
+  pair_cbrt_r_star.assign(jkr ? neighbours.size() : 0, 0.0);
+  cbrt_radius.assign(jkr ? n : 0, 0.0);
+}
+
+void NeighbourList::fill_cube_roots(const Particles& p, std::size_t begin, std::size_t end) {
+  if (cbrt_radius.empty()) return;
+  for (std::size_t i = begin; i < end; ++i) {
+    cbrt_radius[i] = std::cbrt(p.radius[i]);
+    for (auto k = row_start[i]; k < row_start[i + 1]; ++k)
+      pair_cbrt_r_star[k] = std::cbrt(effective_radius(p.radius[i], p.radius[neighbours[k]]));
+  }
+}
+
+}  // namespace pumpsim::dem

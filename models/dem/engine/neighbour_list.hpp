@@ -1,0 +1,38 @@
+// The neighbour list (LAMMPS's Neighbor): a half list (pairs j > i) in compressed rows over
+// linked cells with a Verlet skin, with the contact histories of its pairs; rebuilt by the engine
+// when a sphere has moved more than half the skin since the last build, carrying the histories
+// of the pairs that stay listed.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "models/dem/engine/particles.hpp"
+
+namespace pumpsim::dem {
+
+struct NeighbourList {
+  // Row i holds the listed j > i, sorted: neighbours[row_start[i] .. row_start[i + 1]).
+  std::vector<std::int32_t> row_start, neighbours;
+  // The contact histories per listed pair: tangential spring and rolling spring.
+  std::vector<Vec3> shear, rolling;
+  // Under JKR, R*^(1/3) of each listed pair and R^(1/3) of each sphere (its R* on a wall), filled
+  // with the list: the radii do not change, so the kernel needs no cube root.
+  std::vector<double> pair_cbrt_r_star, cbrt_radius;
+  std::vector<Vec3> position_at_build;
+  bool valid = false;
+
+  // Builds the list of the pairs closer than r_i + r_j + reach (reach: the skin plus the laws'
+  // range beyond contact), clumps' inner pairs left out, in parallel rows (the same list for any
+  // thread count); carries the histories over from the previous list when it was valid. Raises
+  // max_radius to the largest radius seen. jkr: fill the cube-root caches.
+  void build(const Particles& p, double reach, int threads, bool jkr, double& max_radius);
+  // Keeps the pairs of the surviving spheres (new_index[i] >= 0) with their histories.
+  void compact(const std::vector<std::int32_t>& new_index);
+  // Sizes the JKR cube-root caches to the list (or empties them when `jkr` is false) ...
+  void size_cube_roots(bool jkr, std::size_t n);
+  // ... and fills those of spheres [begin, end) and of their rows.
+  void fill_cube_roots(const Particles& p, std::size_t begin, std::size_t end);
+  std::size_t pairs() const { return valid ? neighbours.size() : 0; }
+};
+
+}  // namespace pumpsim::dem

@@ -1,0 +1,63 @@
+// The engine's private state (Simulation::Impl), shared by the files of the engine: set-up
+// (setup.cpp), the step (simulation.cpp), the force kernel (force_kernel.cpp) and the state file
+// (state_file.cpp). Not for use outside models/dem/engine.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "models/dem/engine/clumps.hpp"
+#include "models/dem/engine/neighbour_list.hpp"
+#include "models/dem/engine/pair_batch.hpp"
+#include "models/dem/engine/simulation.hpp"
+#include "models/dem/engine/wall_layer.hpp"
+
+namespace pumpsim::dem {
+
+struct Simulation::Impl {
+  // Mixed once at set-up (initialize()).
+  std::vector<PairParameters> pair_params;  // phases x phases
+  std::vector<PairParameters> wall_params;  // phases x wall materials
+  std::size_t n_phases = 0, n_wall_materials = 0;
+  double max_radius = 0, skin = 0, range = 0;  // range: largest JKR reach beyond contact
+  NeighbourList list;  // pairs j > i and their histories
+  // Sphere-wall histories, index i * n_walls + w, and whether each may be non-zero (it was a
+  // candidate last step), so that only those are zeroed when the sphere leaves the wall; emptied
+  // where the histories are resized or reordered (then all are taken as possibly non-zero).
+  std::vector<Vec3> wall_shear, wall_rolling;
+  std::vector<std::uint8_t> wall_listed;
+  // Per-thread accumulation, reduced in thread order (deterministic for a given thread count).
+  // With threads: each thread's block of spheres [begin, end), and its halo [end, top), the
+  // spheres past its block its pairs reach (j > i), whose sums it keeps apart (halo_*).
+  std::vector<std::size_t> thread_end, thread_top;
+  std::vector<std::vector<Vec3>> halo_force, halo_torque, thread_wall_force, thread_wall_torque;
+  std::vector<std::vector<std::int32_t>> halo_count;
+  std::vector<PairBatch> thread_batch;
+  std::vector<WallBatch> thread_wall_batch;
+  // The last step's diagnostics.
+  double max_overlap_fraction = 0;
+  std::int64_t contacts = 0;
+  double contact_power = 0;  // W (audit only)
+  std::vector<Clump> clumps;
+  double energy_scale = 0, wall_speed_seen = 0;
+  bool initialized = false;
+  bool kick_after_forces = false;  // the kernel's last loop does the second half-kick (step())
+  bool moved_beyond_skin = false;  // set by the first half-kick: a sphere moved > skin / 2
+  // The kernel, chosen once per run from the contact model (force_kernel.cpp).
+  using Kernel = void (*)(Simulation&);
+  Kernel kernel = nullptr;
+  PairBatchFunction batch = nullptr;       // the pair laws over a batch, when batched_laws()
+  WallBatchFunction wall_batch = nullptr;  // and the wall laws
+  PairParameterColumns pair_columns;       // pair_params as columns, for the batch
+  PairParameterColumns wall_columns;       // wall_params as columns
+  bool batched_pairs = true;
+  bool audit = false;  // energy audit: scalar laws, contact power summed
+  WallLayer layer;     // the lubricating layer (inactive without one)
+
+  template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
+  static void force_kernel(Simulation& sim);
+  static Kernel select_kernel(const ContactModel& m);
+  // The batch functions for the model, or none (set_batched_pairs(false) or the energy audit).
+  void select_batch(const ContactModel& m, int threads);
+};
+
+}  // namespace pumpsim::dem

@@ -1,0 +1,168 @@
+// The engine's state file (Simulation::save / load): particles, walls' poses and velocities,
+// materials and model, the neighbour list with its contact histories, the wall histories, clumps,
+// time and step, in the byte codec of io/checkpoint.hpp (StateWriter / StateReader), so that a run
+// saved and loaded continues bit-identically.
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+
+#include "models/dem/engine/simulation_impl.hpp"
+#include "models/dem/io/checkpoint.hpp"
+#include "src/core/errors.hpp"
+#include "src/io/output.hpp"
+
+namespace pumpsim::dem {
+
+namespace {
+// Version 3 adds the lubricating-layer table and patch size (at the end). Version 2 adds the
+// neighbour-search scales (largest radius seen, skin, reach) and the Rayleigh time step of the
+// run, which initialize() would recompute from the particles left after a removal; version 1
+// files still load.
+constexpr char kMagic[] = "PUMPSIM-DEM-STATE-3";
+constexpr char kMagicVersion2[] = "PUMPSIM-DEM-STATE-2";
+constexpr char kMagicVersion1[] = "PUMPSIM-DEM-STATE-1";
+
+void write_material(StateWriter& w, const ElasticMaterial& m) {
+  w.str(m.name);
+  w.pod(m.density_kg_m3);
+  w.pod(m.youngs_modulus_Pa);
+  w.pod(m.poisson_ratio);
+}
+ElasticMaterial read_material(StateReader& r) {
+  ElasticMaterial m;
+  m.name = r.str();
+  m.density_kg_m3 = r.pod<double>();
+  m.youngs_modulus_Pa = r.pod<double>();
+  m.poisson_ratio = r.pod<double>();
+  return m;
+}
+}  // namespace
+
+void Simulation::save(const std::string& path) const {
+  StateWriter w;
+  w.str(kMagic);
+  w.pod(config_);
+  w.pod(model_.normal); w.pod(model_.damping); w.pod(model_.tangential); w.pod(model_.rolling); w.pod(model_.cohesion);
+  w.pod<std::uint64_t>(materials_.phases.size());
+  for (const auto& m : materials_.phases) write_material(w, m);
+  w.pod<std::uint64_t>(materials_.walls.size());
+  for (const auto& m : materials_.walls) write_material(w, m);
+  w.vec(materials_.pair_table);
+  w.vec(materials_.wall_pair_table);
+  const auto& p = particles_;
+  w.vec(p.position); w.vec(p.velocity); w.vec(p.angular_velocity); w.vec(p.force); w.vec(p.torque);
+  w.vec(p.radius); w.vec(p.mass); w.vec(p.inertia); w.vec(p.phase); w.vec(p.id); w.vec(p.clump);
+  w.vec(p.contact_count);
+  w.pod<std::uint64_t>(walls_.size());
+  for (const auto& wall : walls_) {
+    w.str(wall.name);
+    w.pod(wall.shape); w.pod(wall.material); w.pod(wall.origin); w.pod(wall.axis); w.pod(wall.reference);
+    w.pod(wall.radius); w.pod(wall.tube_radius); w.pod(wall.top_radius); w.pod(wall.length);
+    w.pod(wall.sweep_rad); w.pod(wall.inside); w.pod(wall.velocity); w.pod(wall.angular_velocity);
+    w.pod(wall.force); w.pod(wall.torque);
+  }
+  w.pod(time_); w.pod(dt_); w.pod(rayleigh_dt_); w.pod(step_count_); w.pod(builds_);
+  const auto& im = *impl_;
+  w.pod(im.list.valid);
+  w.vec(im.list.row_start); w.vec(im.list.neighbours); w.vec(im.list.shear); w.vec(im.list.rolling);
+  w.vec(im.list.position_at_build);
+  w.vec(im.wall_shear); w.vec(im.wall_rolling);
+  w.pod(im.energy_scale); w.pod(im.wall_speed_seen); w.pod(im.initialized);
+  w.pod<std::uint64_t>(im.clumps.size());
+  for (const auto& c : im.clumps) {
+    w.vec(c.members); w.vec(c.offsets);
+    w.pod(c.mass); w.pod(c.centre); w.pod(c.velocity); w.pod(c.angular_momentum); w.pod(c.angular_velocity);
+    w.pod(c.force); w.pod(c.torque);
+  }
+  w.pod(im.max_radius); w.pod(im.skin); w.pod(im.range);
+  w.vec(materials_.wall_layer_table);
+  w.pod(materials_.layer_patch_m);
+  write_file_atomic(path, w.bytes());
+}
+
+Simulation Simulation::load(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw InputError(path, 0, 0, "cannot open DEM state file");
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  StateReader r(buffer.str(), path, "DEM state file");
+  const std::string magic = r.str();
+  if (magic != kMagic && magic != kMagicVersion2 && magic != kMagicVersion1)
+    throw InputError(path, 0, 0, fmt::format("not a DEM state file (expected header {})", kMagic));
+  const auto config = r.pod<SimulationConfig>();
+  ContactModel model;
+  model.normal = r.pod<NormalLaw>(); model.damping = r.pod<DampingLaw>(); model.tangential = r.pod<TangentialLaw>();
+  model.rolling = r.pod<RollingLaw>(); model.cohesion = r.pod<CohesionLaw>();
+  MaterialSet mats;
+  const auto nph = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < nph; ++k) mats.phases.push_back(read_material(r));
+  const auto nwm = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < nwm; ++k) mats.walls.push_back(read_material(r));
+  r.vec(mats.pair_table);
+  r.vec(mats.wall_pair_table);
+  Simulation sim(std::move(mats), model, config);
+  auto& p = sim.particles_;
+  r.vec(p.position); r.vec(p.velocity); r.vec(p.angular_velocity); r.vec(p.force); r.vec(p.torque);
+  r.vec(p.radius); r.vec(p.mass); r.vec(p.inertia); r.vec(p.phase); r.vec(p.id); r.vec(p.clump);
+  r.vec(p.contact_count);
+  const auto nw = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < nw; ++k) {
+    Wall wall;
+    wall.name = r.str();
+    wall.shape = r.pod<WallShape>(); wall.material = r.pod<int>(); wall.origin = r.pod<Vec3>();
+    wall.axis = r.pod<Vec3>(); wall.reference = r.pod<Vec3>(); wall.radius = r.pod<double>();
+    wall.tube_radius = r.pod<double>(); wall.top_radius = r.pod<double>(); wall.length = r.pod<double>();
+    wall.sweep_rad = r.pod<double>(); wall.inside = r.pod<bool>(); wall.velocity = r.pod<Vec3>();
+    wall.angular_velocity = r.pod<Vec3>(); wall.force = r.pod<Vec3>(); wall.torque = r.pod<Vec3>();
+    sim.walls_.push_back(wall);
+    sim.wall_motions_.push_back(nullptr);
+  }
+  sim.time_ = r.pod<double>(); sim.dt_ = r.pod<double>(); sim.rayleigh_dt_ = r.pod<double>();
+  sim.step_count_ = r.pod<std::int64_t>(); sim.builds_ = r.pod<std::int64_t>();
+  auto& im = *sim.impl_;
+  const bool list_valid = r.pod<bool>();
+  r.vec(im.list.row_start); r.vec(im.list.neighbours); r.vec(im.list.shear); r.vec(im.list.rolling);
+  r.vec(im.list.position_at_build);
+  r.vec(im.wall_shear); r.vec(im.wall_rolling);
+  const double energy_scale = r.pod<double>(), wall_speed = r.pod<double>();
+  const bool initialized = r.pod<bool>();
+  const auto nc = r.pod<std::uint64_t>();
+  for (std::uint64_t k = 0; k < nc; ++k) {
+    Clump c;
+    r.vec(c.members); r.vec(c.offsets);
+    c.mass = r.pod<double>(); c.centre = r.pod<Vec3>(); c.velocity = r.pod<Vec3>();
+    c.angular_momentum = r.pod<Vec3>(); c.angular_velocity = r.pod<Vec3>(); c.force = r.pod<Vec3>();
+    c.torque = r.pod<Vec3>();
+    im.clumps.push_back(std::move(c));
+  }
+  const bool has_scales = magic != kMagicVersion1;
+  const double max_radius = has_scales ? r.pod<double>() : 0, skin = has_scales ? r.pod<double>() : 0,
+               range = has_scales ? r.pod<double>() : 0;
+  if (magic == kMagic) {
+    r.vec(sim.materials_.wall_layer_table);
+    sim.materials_.layer_patch_m = r.pod<double>();
+  }
+  r.expect_end();
+  if (initialized) {
+    // Mix and select the kernel again; keep the saved time step, list and energy scale.
+    const double dt = sim.dt_, rayleigh_dt = sim.rayleigh_dt_;
+    sim.initialize();
+    sim.dt_ = dt;
+    if (has_scales) {  // as the run had them, not from the particles left (bit-identical lists)
+      sim.rayleigh_dt_ = rayleigh_dt;
+      im.max_radius = max_radius;
+      im.skin = skin;
+      im.range = range;
+    }
+    im.list.valid = list_valid;
+    if (list_valid) {
+      im.list.size_cube_roots(sim.model_.normal == NormalLaw::Jkr, sim.particles_.size());
+      im.list.fill_cube_roots(sim.particles_, 0, sim.particles_.size());
+    }
+    im.energy_scale = energy_scale;
+  }
+  im.wall_speed_seen = wall_speed;
+  return sim;
+}
+
+}  // namespace pumpsim::dem
