@@ -369,6 +369,7 @@ void Simulation::compute_forces() {
     im.kick_after_forces = kick;
     auto& p = particles_;
     im.layer.apply(p, walls_, p.force.data(), p.torque.data(), dt_, config_.threads);
+    if (im.audit) audit_time_centring();
     if (kick) {
       const double h = 0.5 * dt_;
       const std::size_t n = p.size();
@@ -381,9 +382,41 @@ void Simulation::compute_forces() {
     }
   } else {
     im.kernel(*this);
+    if (im.audit) audit_time_centring();
   }
   // Rigid clumps: total force and torque about the centre of mass.
   for (auto& c : impl_->clumps) sum_clump_forces(c, particles_);
+}
+
+// The kernel's contact power uses the velocities at the half step (after the first half-kick),
+// which is biased by O(dt) for stiff contacts. Velocity Verlet's exact discrete work of a force F
+// evaluated at x(t + dt) is F . (v(t + dt/2) + v(t + 3dt/2)) / 2 dt, and v(t + 3dt/2) - v(t + dt/2) =
+// F_total dt / m for a free sphere: so each part's power gains F_part . F_total / m dt / 2 (and
+// the torques' likewise), which this adds to the contacts' and the layer's powers. With it the
+// audit's parts add up to the kinetic energy change to round-off (for free spheres: clumps are
+// not audited).
+void Simulation::audit_time_centring() {
+  auto& im = *impl_;
+  const auto& p = particles_;
+  const Vec3 g = config_.gravity_m_s2;
+  const bool layer = im.layer.active();
+  const std::vector<Vec3>* lf = layer ? &im.layer.particle_force() : nullptr;
+  const std::vector<Vec3>* lt = layer ? &im.layer.particle_torque() : nullptr;
+  double contacts = 0, layer_part = 0;
+  const double h = 0.5 * dt_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.clump[i] >= 0) continue;
+    const Vec3 a = p.force[i] * (h / p.mass[i]), alpha = p.torque[i] * (h / p.inertia[i]);
+    Vec3 fc = p.force[i] - g * p.mass[i], tc = p.torque[i];
+    if (layer) {
+      fc -= (*lf)[i];
+      tc -= (*lt)[i];
+      layer_part += dot((*lf)[i], a) + dot((*lt)[i], alpha);
+    }
+    contacts += dot(fc, a) + dot(tc, alpha);
+  }
+  im.contact_power += contacts;
+  im.layer_power = (layer ? im.layer.last().power_W : 0.0) - layer_part;
 }
 
 }  // namespace pumpsim::dem

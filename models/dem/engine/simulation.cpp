@@ -147,6 +147,7 @@ void Simulation::set_energy_audit(bool on) {
   set_batched_pairs(impl_->batched_pairs);
 }
 double Simulation::contact_power_W() const { return impl_->contact_power; }
+double Simulation::layer_power_W() const { return impl_->layer_power; }
 std::int64_t Simulation::contact_count() const { return impl_->contacts; }
 std::int64_t Simulation::neighbour_pairs() const {
   return static_cast<std::int64_t>(impl_->list.pairs());

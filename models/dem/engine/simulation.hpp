@@ -146,6 +146,8 @@ class Simulation {
   // dissipate; it also holds the rate of change of the elastic energy they store).
   void set_energy_audit(bool on);
   double contact_power_W() const;
+  // The layer's dissipation rate, time-centred as contact_power_W (audit only; >= 0 in practice).
+  double layer_power_W() const;
 
   // Diagnostics.
   double kinetic_energy_J() const;      // translational + rotational
@@ -171,6 +173,7 @@ class Simulation {
   void check_stability();
   void integrate_first_half();  // and the Verlet-skin displacement check
   void integrate_clumps_second_half();
+  void audit_time_centring();
 
   MaterialSet materials_;
   ContactModel model_;

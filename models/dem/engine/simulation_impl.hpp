@@ -37,6 +37,7 @@ struct Simulation::Impl {
   double max_overlap_fraction = 0;
   std::int64_t contacts = 0;
   double contact_power = 0;  // W (audit only)
+  double layer_power = 0;    // W (audit only): the layer's dissipation, time-centred
   std::vector<Clump> clumps;
   double energy_scale = 0, wall_speed_seen = 0;
   bool initialized = false;

@@ -134,6 +134,8 @@ void WallLayer::apply(const Particles& p, std::vector<Wall>& walls, Vec3* force,
   patch_slip_.assign(np, Vec3{});
   patch_area_eff_.assign(np, 0.0);
   force_by_wall_.assign(walls.size(), Vec3{});
+  particle_force_.assign(n, Vec3{});
+  particle_torque_.assign(n, Vec3{});
   last_ = LayerStepRecord{};
   const std::size_t nmat = n_wall_materials_;
   // 1. Each particle's layered wall (the nearest whose band it is in), its patch, weight and slip.
@@ -226,8 +228,11 @@ void WallLayer::apply(const Particles& p, std::vector<Wall>& walls, Vec3* force,
     const double scale = base > 0 ? drag / base : 1.0;
     const Vec3 f = along * (-drag);
     const Vec3 lever = nrm * (-p.radius[i]);
+    const Vec3 tq = cross(lever, f);
     force[i] += f;
-    torque[i] += cross(lever, f);
+    torque[i] += tq;
+    particle_force_[i] = f;
+    particle_torque_[i] = tq;
     const Vec3 contact = p.position[i] + lever;
     w.force -= f;
     w.torque -= cross(contact - w.origin, f);

@@ -66,6 +66,9 @@ class WallLayer {
   const LayerStepRecord& last() const { return last_; }
   // The layer's force on the particles in the last step, by wall (index as in the wall list).
   const std::vector<Vec3>& force_on_particles_by_wall() const { return force_by_wall_; }
+  // The layer's force and torque on each particle in the last step (zero outside its band).
+  const std::vector<Vec3>& particle_force() const { return particle_force_; }
+  const std::vector<Vec3>& particle_torque() const { return particle_torque_; }
 
   // Patch geometry, for tests: the patch of a point near wall `wall` (-1 when the wall has no
   // patches), and the area of patch k of that wall.
@@ -95,7 +98,7 @@ class WallLayer {
   std::vector<double> patch_weight_, patch_area_eff_;
   std::vector<Vec3> patch_slip_;
   std::vector<std::int64_t> reach_flag_;
-  std::vector<Vec3> force_by_wall_;
+  std::vector<Vec3> force_by_wall_, particle_force_, particle_torque_;
   LayerStepRecord last_;
 };
 

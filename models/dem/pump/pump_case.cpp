@@ -158,7 +158,7 @@ class PumpObserver : public Observer {
     const Wall& piston = sim.walls()[kWallPiston];
     const double dt = sim.time_step_s();
     energy_.piston_work_J += -dot(piston.force, piston.velocity) * dt;
-    energy_.layer_dissipation_J += sim.layer_record().power_W * dt;
+    energy_.layer_dissipation_J += (spec_.energy_audit ? sim.layer_power_W() : sim.layer_record().power_W) * dt;
     energy_.contact_work_J += sim.contact_power_W() * dt;
     if (sim.step_count() % interval_ == 0) sample(sim);
   }
