@@ -59,7 +59,8 @@ void add_wall_law_options(po::options_description& options, const dem::PipeLayer
        po::value<std::string>()->default_value(fmt::format("{:g}", d.reach_through_gap_fraction))->value_name("NUM"),
        "with --cap-reach-through: the gap (as a fraction of e) below which a CAP reaches through the layer")
       ("bulk-yield-factor", po::value<std::string>()->default_value(fmt::format("{:g}", d.bulk_yield_factor))->value_name("C"),
-       "adds C x the bulk's yield stress tau0 to the layer's yield stress (the closed loop's second effect; 0: off)");
+       "adds C x the bulk's yield stress tau0 to the layer's yield stress (the closed loop's second effect, C fitted "
+       "once to the pumping test; 0: the layer alone, the tribometer's values)");
 }
 
 dem::PipeLayerSpec read_wall_law(const po::variables_map& vm) {

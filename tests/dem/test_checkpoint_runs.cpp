@@ -95,7 +95,7 @@ void check_resume(const std::string& command, const std::string& name, const std
 
 TEST_CASE("Checkpoint runs: dem pump stopped and resumed gives the uninterrupted run's state and outputs",
           "[dem][checkpoint]") {
-  check_resume(kPump, "pump", run_straight(kPump, "pump"), 250, 700);
+  check_resume(kPump, "pump", run_straight(kPump, "pump"), 250, 500);  // of 680 steps (dt 4.41e-5 s)
 }
 
 TEST_CASE("Checkpoint runs: dem slump stopped while settling and in the flow gives the uninterrupted outputs",

@@ -17,6 +17,13 @@
 
 namespace pumpsim::dem {
 
+// c of the loop's second effect, fitted ONCE to the 18 rows of the pumping test (data/
+// pumping_test.csv) from the DEM's own response (`scripts/dem_loop.py --fit` over the layer's runs
+// at c = 0: 24.744, rounded; leaving one mix out the refitted c lies in 24.50-25.09 and the error
+// is 4.12 %): an assumption of pumpsim fitted to the test, not a table value of the paper. The
+// residual it closes is rate-independent and scales with the bulk's yield stress (docs/dem-pump.md).
+constexpr double kDemBulkYieldFactor = 24.7;
+
 // The pipe wall's law (models/dem/engine/wall_layer.hpp; docs/dem-pump.md): off, Coulomb
 // friction at the wall (the paper's); on, the lubricating layer of the mix's tribometer values
 // (data/mixes.csv tau0_ll_Pa, mu_ll_Pas) in a band of thickness e replaces it, the normal
@@ -30,10 +37,10 @@ struct PipeLayerSpec {
   // (gap below reach_through_gap_fraction x e); off: the layer replaces it for both classes.
   bool cap_reach_through = false;
   double reach_through_gap_fraction = 0;
-  // The closed loop's second effect on the DEM (docs/dem-pump.md): a wall stress c x tau0 of the
-  // bulk added to the layer's yield stress (the `yield_wall_stress` effect of `pumpsim diagnose`);
-  // 0: off. c is fitted once to the pumping test, never per row or mix.
-  double bulk_yield_factor = 0;
+  // The closed loop's second effect on the DEM (docs/dem-pump.md, "Closing the loop on the DEM"):
+  // a wall stress c x tau0 of the bulk added to the layer's yield stress (the `yield_wall_stress`
+  // effect `pumpsim diagnose` finds for eq. 13); 0: the layer alone.
+  double bulk_yield_factor = kDemBulkYieldFactor;
 };
 // The layer law of one particle class for a mix's rheology (eta = mu_LL / e; c tau0 added).
 LubricatingLayerLaw pipe_layer_law(const PipeLayerSpec& spec, const Rheology& rheology, bool coarse_aggregate);
