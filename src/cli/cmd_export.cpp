@@ -44,7 +44,12 @@ int cmd_export(const Args& args) {
       ("solid-fraction", po::value<std::string>()->default_value(fmt::format("{}", defaults.setup.solid_fraction)),
        "share of the plug's volume filled by particles")
       ("end-time-s", po::value<std::string>(),
-       "simulated time (default: until the plug's front reaches the top of the vertical pipe)");
+       "simulated time (default: until the plug's front reaches the top of the vertical pipe)")
+      ("piston-ramp-s", po::value<std::string>()->default_value(fmt::format("{:g}", defaults.piston_ramp_s)),
+       "the piston's start-up speed ramp (as `dem pump`; 0: a step start)")
+      ("rayleigh-fraction", po::value<std::string>()->default_value(fmt::format("{:g}", defaults.rayleigh_fraction)),
+       "time step as a fraction of the smallest particle's Rayleigh step (`dem pump`: 0.35)");
+  add_wall_law_options(options, defaults.setup.layer);
   po::variables_map vm;
   const Args rest(args.begin() + 1, args.end());
   if (!parse_args(rest, options, vm, usage, description, examples)) return kExitOk;
@@ -61,6 +66,9 @@ int cmd_export(const Args& args) {
   spec.setup.piston_start_m = quantity(vm, "piston-start-m", "m", 0, 3.2);
   spec.setup.solid_fraction = quantity(vm, "solid-fraction", "", 0.05, 0.62);
   if (auto t = optional_quantity(vm, "end-time-s", "s", 1e-9, 100)) spec.end_time_s = *t;
+  spec.piston_ramp_s = quantity(vm, "piston-ramp-s", "s", 0, 10);
+  spec.rayleigh_fraction = quantity(vm, "rayleigh-fraction", "", 0.01, 1);
+  spec.setup.layer = read_wall_law(vm);
   spec.out_dir = vm["out"].as<std::string>();
   const auto r = dem::export_liggghts(spec);
   fmt::print("wrote {} ({} particles, dt {:.3e} s, {} steps to {:.3f} s)\n", r.deck_path, r.particles,
