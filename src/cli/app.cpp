@@ -25,6 +25,7 @@ int cmd_validate(const Args& args);
 int cmd_sweep(const Args& args);
 int cmd_mix(const Args& args);
 int cmd_export(const Args& args);
+int cmd_import(const Args& args);
 int cmd_dem(const Args& args);
 
 const std::vector<Command>& commands() {
@@ -35,6 +36,7 @@ const std::vector<Command>& commands() {
       {"sweep", "every model's loss per metre over a range of one input", cmd_sweep},
       {"mix", "Excess Paste Theory: a mix's DEM phases, paste layer and particles", cmd_mix},
       {"export", "the DEM pump case as a LIGGGHTS 3.8 input deck (full scale, for a cluster)", cmd_export},
+      {"import", "a LIGGGHTS run of an exported deck back into pumpsim's summary.json and plots", cmd_import},
       {"dem", "the DEM engine: impact and calibration tests, speed benchmark", cmd_dem},
       {"diagnose", "residual -> missing effect -> corrected model, before and after", cmd_diagnose},
       {"synth", "a synthetic measurement table with an injected effect and noise", cmd_synth},

@@ -516,48 +516,54 @@ PumpResult run_pump_case(const PumpCaseSpec& spec, RunControl& control) {
                                   ? 100.0 * (st.contacts[1][c2] / st.contacts[0][c2] - 1.0)
                                   : std::numeric_limits<double>::quiet_NaN();  // no bend stage (or none in it)
 
-  if (!spec.out_dir.empty()) {
-    ensure_directory(spec.out_dir);
-    write_file_atomic(join_path(spec.out_dir, "pressure.csv"), pump_samples_csv(r.samples));
-    // Left by an earlier failed run into the same folder: no longer true.
-    std::error_code ignored;
-    std::filesystem::remove(join_path(spec.out_dir, "pressure.partial.csv"), ignored);
-    std::filesystem::remove(join_path(join_path(spec.out_dir, "vtk"), "plug_failed.vtk"), ignored);
-    PlotSpec plot;
-    plot.title = fmt::format("Pumping pressure, mix {}, piston {} m/s (reduced DEM; cf. Figure 18)", spec.setup.mix_id, v);
-    plot.x_label = "time (s)";
-    plot.y_label = "pressure on the piston (MPa)";
-    plot.key_position = "top left";
-    const char* names[] = {"horizontal", "bend", "vertical"};
-    PlotSeries startup{"start-up", {}, {}, "lines", 7};
-    std::array<PlotSeries, 3> by_stage;
-    for (int k = 0; k < 3; ++k) by_stage[k] = {names[k], {}, {}, "points", 7};
-    for (const auto& s : r.samples) {
-      PlotSeries* target = s.stage < 0 ? &startup : &by_stage[s.stage];
-      target->x.push_back(s.time_s);
-      target->y.push_back(units::pa_to_mpa(s.piston_pressure_Pa));
-    }
-    plot.series.push_back(startup);
-    for (auto& s : by_stage)
-      if (!s.x.empty()) plot.series.push_back(s);
-    render_plot(plot, join_path(spec.out_dir, "pressure"));
-    PlotSpec cp;
-    cp.title = fmt::format("Contact numbers by pair type, mix {} (cf. Figures 20-22)", spec.setup.mix_id);
-    cp.x_label = "time (s)";
-    cp.y_label = "contacts";
-    for (int c2 = 0; c2 < 5; ++c2) {
-      PlotSeries s{contact_pair_name(c2), {}, {}, "lines", 7};
-      for (const auto& sm : r.samples) {
-        s.x.push_back(sm.time_s);
-        s.y.push_back(static_cast<double>(sm.contacts[c2]));
-      }
-      cp.series.push_back(s);
-    }
-    cp.log_y = true;
-    render_plot(cp, join_path(spec.out_dir, "contacts"));
-    write_file_atomic(join_path(spec.out_dir, "summary.json"), pump_summary_json(spec, r));
-  }
+  if (!spec.out_dir.empty()) write_pump_outputs(spec, r);
   return r;
+}
+
+void write_pump_outputs(const PumpCaseSpec& spec, const PumpResult& r) {
+  const double v = spec.setup.piston_speed_m_s;
+  ensure_directory(spec.out_dir);
+  write_file_atomic(join_path(spec.out_dir, "pressure.csv"), pump_samples_csv(r.samples));
+  // Left by an earlier failed run into the same folder: no longer true.
+  std::error_code ignored;
+  std::filesystem::remove(join_path(spec.out_dir, "pressure.partial.csv"), ignored);
+  std::filesystem::remove(join_path(join_path(spec.out_dir, "vtk"), "plug_failed.vtk"), ignored);
+  PlotSpec plot;
+  plot.title = fmt::format("Pumping pressure, mix {}, piston {} m/s (reduced DEM; cf. Figure 18)", spec.setup.mix_id, v);
+  plot.x_label = "time (s)";
+  plot.y_label = "pressure on the piston (MPa)";
+  plot.key_position = "top left";
+  const char* names[] = {"horizontal", "bend", "vertical"};
+  PlotSeries startup{"start-up", {}, {}, "lines", 7};
+  std::array<PlotSeries, 3> by_stage;
+  for (int k = 0; k < 3; ++k) by_stage[k] = {names[k], {}, {}, "points", 7};
+  for (const auto& s : r.samples) {
+    PlotSeries* target = s.stage < 0 ? &startup : &by_stage[s.stage];
+    target->x.push_back(s.time_s);
+    target->y.push_back(units::pa_to_mpa(s.piston_pressure_Pa));
+  }
+  plot.series.push_back(startup);
+  for (auto& s : by_stage)
+    if (!s.x.empty()) plot.series.push_back(s);
+  render_plot(plot, join_path(spec.out_dir, "pressure"));
+  PlotSpec cp;
+  cp.title = fmt::format("Contact numbers by pair type, mix {} (cf. Figures 20-22)", spec.setup.mix_id);
+  cp.x_label = "time (s)";
+  cp.y_label = "contacts";
+  for (int c2 = 0; c2 < 5; ++c2) {
+    PlotSeries s{contact_pair_name(c2), {}, {}, "lines", 7};
+    for (const auto& sm : r.samples) {
+      s.x.push_back(sm.time_s);
+      s.y.push_back(static_cast<double>(sm.contacts[c2]));
+    }
+    cp.series.push_back(s);
+  }
+  cp.log_y = true;
+  bool any_contact = false;  // none by type (an imported LIGGGHTS run): no plot
+  for (const auto& sm : r.samples)
+    for (long n : sm.contacts) any_contact = any_contact || n > 0;
+  if (any_contact) render_plot(cp, join_path(spec.out_dir, "contacts"));
+  write_file_atomic(join_path(spec.out_dir, "summary.json"), pump_summary_json(spec, r));
 }
 
 std::string pump_summary_json(const PumpCaseSpec& spec, const PumpResult& r) {

@@ -155,6 +155,10 @@ PumpResult run_pump_case(const PumpCaseSpec& spec, RunControl& control);
 // pressure.csv's text (also pressure.partial.csv's).
 std::string pump_samples_csv(const std::vector<PumpSample>& samples);
 
+// What a run with out_dir writes (pressure.csv, pressure.png/svg/gp, contacts.png, summary.json),
+// from its result; also `pumpsim import liggghts` (models/dem/export/liggghts.hpp).
+void write_pump_outputs(const PumpCaseSpec& spec, const PumpResult& r);
+
 // summary.json's text.
 std::string pump_summary_json(const PumpCaseSpec& spec, const PumpResult& r);
 
