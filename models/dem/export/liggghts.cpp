@@ -76,6 +76,10 @@ std::string stl(const std::string& name, const std::vector<Triangle>& tris) {
   return out + "endsolid " + name + "\n";
 }
 
+// The full-scale deck's speed in Debian's LIGGGHTS 3.8, one rank (docs/liggghts.md gives the
+// command and the machine): for README.txt's projection of the cost.
+constexpr double kMeasuredParticleStepsPerCoreSecond = 9.4e4;
+
 ElasticMaterial scaled(ElasticMaterial m, double scale, double density) {
   m.youngs_modulus_Pa *= scale;
   m.density_kg_m3 = density;
@@ -195,6 +199,9 @@ LiggghtsExportResult export_liggghts(const LiggghtsExportSpec& spec) {
       "atom_style   granular\n"
       "atom_modify  map array\n"
       "boundary     f f f\n"
+      "# ranks split the pipe's cross-section (y): the box spans the whole pipe, the plug a short part of\n"
+      "# it, so a split along x would leave the plug on one rank (LIGGGHTS 3.8 has no load balancing)\n"
+      "processors   1 * 1\n"
       "newton       off\n"
       "communicate  single vel yes\n"
       "units        si\n"
@@ -369,10 +376,13 @@ LiggghtsExportResult export_liggghts(const LiggghtsExportSpec& spec) {
       "Run (LIGGGHTS 3.8, e.g. Debian's liggghts package, or a cluster build):\n"
       "  mpirun -np 16 liggghts -in in.pump        (or: liggghts -in in.pump)\n\n"
       "Size: {n} particles, time step {dt:.3e} s, {steps} steps to {te:.3f} s of pumping.\n"
-      "Cost: {ps:.3e} particle-steps. At about 1e6 particle-steps per second per core (a rough\n"
-      "figure for LIGGGHTS with cohesion), that is {hours:.1f} core-hours.\n\n"
-      "Output: thermo columns v_piston_pressure_Pa (the pumping pressure), f_piston[1..3] and\n"
-      "f_pipe[1..3] (forces, N); post/dump*.txt (positions, velocities, radii).\n\n"
+      "Cost: {ps:.3e} particle-steps; at the rate measured for the full-scale deck (docs/liggghts.md:\n"
+      "{rate:.2g} particle-steps per second on one core of a 2-core machine), {hours:.0f} core-hours.\n\n"
+      "Output, flushed as it runs: the log's thermo table (with a progress column, per cent of the\n"
+      "steps; v_piston_pressure_Pa the pumping pressure), a line at each stage, post/pump.txt (the\n"
+      "record: columns in pumpsim_case.json), post/dump*.txt (positions, velocities, radii).\n"
+      "Back into pumpsim's report: pumpsim import liggghts THIS_FOLDER\n\n"
+      "Wall law: {law}.\n\n"
       "Assumptions (see pumpsim's docs/dem-pump.md): sjkr cohesion in place of JKR,\n"
       "its energy density matched to EDEM's JKR pull-off at the zero-load contact radius;\n"
       "contact coefficients of data/contact_parameters.csv (restitution assumed: Figure 12 is not\n"
@@ -380,7 +390,12 @@ LiggghtsExportResult export_liggghts(const LiggghtsExportSpec& spec) {
       fmt::arg("n", result.particles), fmt::arg("dt", dt), fmt::arg("steps", result.total_steps),
       fmt::arg("te", result.end_time_s),
       fmt::arg("ps", static_cast<double>(result.particles) * static_cast<double>(result.total_steps)),
-      fmt::arg("hours", static_cast<double>(result.particles) * static_cast<double>(result.total_steps) / 1e6 / 3600),
+      fmt::arg("rate", kMeasuredParticleStepsPerCoreSecond),
+      fmt::arg("hours", static_cast<double>(result.particles) * static_cast<double>(result.total_steps) /
+                            kMeasuredParticleStepsPerCoreSecond / 3600),
+      fmt::arg("law", layer ? "the lubricating layer by fix addforce on the band at the pipe wall (a stated "
+                              "approximation of pumpsim's; docs/liggghts.md), the pipe without sliding friction"
+                            : "Coulomb friction (the paper's)"),
       fmt::arg("sf", setup.plug.solid_fraction));
 
   ensure_directory(spec.out_dir);
