@@ -3,28 +3,42 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
 #include <limits>
 #include <unistd.h>
 
 #include "src/io/output.hpp"
+#include "src/io/process.hpp"
 
 namespace pumpsim {
 
 bool gnuplot_available() {
-  static const bool available = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
+  static const bool available = [] {
+    const ProcessResult r = run_process({"gnuplot", "--version"});
+    return r.started && r.exit_code == 0;
+  }();
   return available;
 }
 
-static std::string quote(const std::string& s) {
-  std::string out = "\"";
+std::string gnuplot_quote(const std::string& s) {
+  // A single-quoted gnuplot string: nothing inside is expanded (no backquoted command, no @macro,
+  // no backslash escape); a quote is doubled. A line break would end the command: a space instead.
+  std::string out = "'";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+    if (c == '\'') out += "''";
+    else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) out += ' ';
+    else out += c;
   }
-  return out + "\"";
+  return out + "'";
+}
+
+static std::string quote(const std::string& s) { return gnuplot_quote(s); }
+
+// Every k-th point of a series, so that no series has more than kMaxPlotPoints (a plot of a million
+// rows is unreadable and its SVG hundreds of MB; evenly spaced rows keep the cloud's shape).
+static std::size_t thinning_step(std::size_t n) {
+  return n <= kMaxPlotPoints ? 1 : (n + kMaxPlotPoints - 1) / kMaxPlotPoints;
 }
 
 static std::string script_body(const PlotSpec& spec) {
@@ -46,7 +60,8 @@ static std::string script_body(const PlotSpec& spec) {
   for (size_t i = 0; i < spec.series.size(); ++i) {
     s += fmt::format("$d{} << EOD\n", i);
     const auto& ser = spec.series[i];
-    for (size_t k = 0; k < std::min(ser.x.size(), ser.y.size()); ++k)
+    const std::size_t n = std::min(ser.x.size(), ser.y.size());
+    for (size_t k = 0; k < n; k += thinning_step(n))
       s += std::isfinite(ser.x[k]) && std::isfinite(ser.y[k]) ? fmt::format("{:.10g} {:.10g}\n", ser.x[k], ser.y[k])
                                                                 : std::string("\n");  // a gap: lines break here
     s += "EOD\n";
@@ -83,7 +98,10 @@ static std::string script_body(const PlotSpec& spec) {
 
 bool render_plot(const PlotSpec& spec, const std::string& base_path) {
   const std::string body = script_body(spec);
-  const std::string name = std::filesystem::path(base_path).filename().string();
+  const std::filesystem::path base(base_path);
+  const std::string name = base.filename().string();
+  std::string folder = base.parent_path().string();
+  if (folder.empty()) folder = ".";
   // The saved script renders an SVG next to itself when re-run by hand.
   write_file_atomic(base_path + ".gp",
                     fmt::format("set terminal svg size {},{} dynamic background rgb 'white' font 'Sans,13'\n"
@@ -101,33 +119,27 @@ bool render_plot(const PlotSpec& spec, const std::string& base_path) {
       {"png", fmt::format("set terminal pngcairo size {},{} background rgb 'white' font 'Sans,11'",
                           spec.width_px, spec.height_px)}};
   for (const auto& [ext, terminal] : terminals) {
-    // gnuplot writes the image under a temporary name of this process, renamed into place once
-    // gnuplot has succeeded: an interrupted or failed plot never leaves a half-written image
-    // under the final name (an earlier good one stays).
+    // gnuplot writes the image into a fresh file of this process (mkstemp: O_EXCL, never a planted
+    // link), renamed into place once gnuplot has succeeded: an interrupted or failed plot never
+    // leaves a half-written image under the final name. gnuplot runs in the plot's folder and
+    // reads the script on its stdin: no path and no name of ours is ever parsed by a shell.
     const std::string out = base_path + "." + ext;
-    const std::string tmp_out = fmt::format("{}.tmp-plot-{}", out, ::getpid());
-    const std::string tmp_script = fmt::format("{}.{}.gp.tmp-plot-{}", base_path, ext, ::getpid());
-    write_file_atomic(tmp_script, fmt::format("{}\nset output {}\n{}", terminal, quote(tmp_out), body));
-    const std::string cmd = fmt::format("gnuplot {} 2>&1", quote(tmp_script));
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    std::string messages;
-    if (pipe) {
-      char buffer[512];
-      while (std::fgets(buffer, sizeof buffer, pipe)) messages += buffer;
-    }
-    const int status = pipe ? ::pclose(pipe) : -1;
-    std::remove(tmp_script.c_str());
-    if (status != 0) {
-      std::fprintf(stderr, "warning: gnuplot failed on %s:\n%s", out.c_str(), messages.c_str());
-      std::remove(tmp_out.c_str());
+    TemporaryFile tmp(out);
+    const std::string tmp_name = std::filesystem::path(tmp.path()).filename().string();
+    ProcessOptions options;
+    options.merge_stderr = true;
+    options.working_directory = folder;
+    options.input = fmt::format("{}\nset output {}\n{}", terminal, quote(tmp_name), body);
+    const ProcessResult r = run_process({"gnuplot"}, options);
+    if (!r.started || r.exit_code != 0) {
+      std::fprintf(stderr, "warning: gnuplot failed on %s:\n%s%s\n", out.c_str(), r.out.c_str(), r.error.c_str());
       ok = false;
       continue;
     }
-    std::error_code ec;
-    std::filesystem::rename(tmp_out, out, ec);
-    if (ec) {
-      std::fprintf(stderr, "warning: cannot rename %s to %s: %s\n", tmp_out.c_str(), out.c_str(), ec.message().c_str());
-      std::remove(tmp_out.c_str());
+    try {
+      tmp.commit();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "warning: %s\n", e.what());
       ok = false;
     }
   }

@@ -1,6 +1,7 @@
 // Plots through gnuplot: SVG always, PNG as well (pngcairo). Data is embedded in the script, so
 // the .gp file beside each plot reproduces it (`gnuplot name.gp`).
 #pragma once
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,9 +27,19 @@ struct PlotSpec {
 };
 
 // Writes base_path.gp, base_path.svg and base_path.png (each atomically). Returns false with a
-// message on stderr when gnuplot is not installed (the rest of a report is still written).
+// message on stderr when gnuplot is not installed or failed (the caller says which plot is missing).
 bool render_plot(const PlotSpec& spec, const std::string& base_path);
 
+// Whether `gnuplot --version` runs (started without a shell, found on PATH).
 bool gnuplot_available();
+
+// `s` as a single-quoted gnuplot string (nothing inside is expanded; control characters become
+// spaces): every title, label and file name goes into a script through it.
+std::string gnuplot_quote(const std::string& s);
+
+// A series longer than this is thinned to every k-th point. Assumption (not from the paper): a
+// plot's purpose is the shape of the cloud, which 20,000 evenly spaced points keep; more only
+// makes the SVG large (a million rows gave 312 MB).
+inline constexpr std::size_t kMaxPlotPoints = 20000;
 
 }  // namespace pumpsim

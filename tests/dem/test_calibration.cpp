@@ -5,12 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "models/dem/cases/calibration.hpp"
+#include "tests/run_program.hpp"
 
 using namespace pumpsim::dem;
 
@@ -24,14 +26,7 @@ CalibrationInput paper(CalibrationTest test) {
   return in;
 }
 
-std::string run_command(const std::string& args) {
-  const std::string cmd = std::string(PUMPSIM_BINARY) + " " + args + " 2>/dev/null";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
-  std::string out;
-  char buf[4096];
-  while (pipe && fgets(buf, sizeof buf, pipe.get())) out += buf;
-  return out;
-}
+std::string run_command(const std::string& args) { return run_pumpsim_args(words(args), false).out; }
 }  // namespace
 
 TEST_CASE("Calibration eq. 1: free fall and rebound give back e = sqrt(h/H) (paper's glass on steel)", "[dem][calibration]") {
@@ -86,10 +81,8 @@ TEST_CASE("CLI: pumpsim dem impact --json prints the contact figures", "[dem][cl
 }
 
 TEST_CASE("CLI: bad dem input exits 2 and names the flag", "[dem][cli]") {
-  const std::string cmd = std::string(PUMPSIM_BINARY) + " dem impact --restitution 1.5 > /dev/null 2>&1";
-  CHECK(WEXITSTATUS(std::system(cmd.c_str())) == 2);
-  const std::string cmd2 = std::string(PUMPSIM_BINARY) + " dem calibrate --test jump > /dev/null 2>&1";
-  CHECK(WEXITSTATUS(std::system(cmd2.c_str())) == 2);
+  CHECK(run_pumpsim_args(words("dem impact --restitution 1.5")).exit_code == 2);
+  CHECK(run_pumpsim_args(words("dem calibrate --test jump")).exit_code == 2);
 }
 
 TEST_CASE("CLI: pumpsim dem impact --wall --angle-deg --json: gross sliding recoil Psi2 = Psi1 - 4 chi", "[dem][cli][oblique]") {
@@ -105,7 +98,7 @@ TEST_CASE("CLI: pumpsim dem impact --wall --angle-deg --json: gross sliding reco
 
 TEST_CASE("CLI: pumpsim dem oblique writes the sweep table and refuses a bad flag", "[dem][cli][oblique]") {
   const std::string dir = "/tmp/pumpsim-dem-oblique-" + std::to_string(::getpid());
-  std::system(("rm -rf " + dir).c_str());
+  std::filesystem::remove_all(dir);
   const std::string out = run_command("dem oblique --points 4 --out " + dir);
   CHECK_THAT(out, Catch::Contains("gross sliding from Psi1"));
   std::ifstream csv(dir + "/oblique_impact.csv");
@@ -114,7 +107,6 @@ TEST_CASE("CLI: pumpsim dem oblique writes the sweep table and refuses a bad fla
   int rows = -1;  // the header
   while (std::getline(csv, line)) ++rows;
   CHECK(rows == 5);  // Psi1 = 0, 1/4, 2/4, 3/4, 4/4 of 1.6 x 4 chi
-  std::system(("rm -rf " + dir).c_str());
-  const std::string bad = std::string(PUMPSIM_BINARY) + " dem impact --angle-deg 30 > /dev/null 2>&1";
-  CHECK(WEXITSTATUS(std::system(bad.c_str())) == 2);  // --angle-deg needs --wall
+  std::filesystem::remove_all(dir);
+  CHECK(run_pumpsim_args(words("dem impact --angle-deg 30")).exit_code == 2);  // --angle-deg needs --wall
 }

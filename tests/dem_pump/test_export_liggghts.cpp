@@ -1,6 +1,7 @@
 // `pumpsim export liggghts`: the deck runs under Debian's LIGGGHTS 3.8 at small size and moves.
 #include <catch2/catch.hpp>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
@@ -61,7 +62,7 @@ TEST_CASE("LIGGGHTS export: the default deck has the paper's 4 mm MP, real modul
   CHECK(deck.find("stage 3: piston up the vertical pipe") != std::string::npos);
   // Travel until the front tops the vertical pipe: 3.2 + 0.5498 + 1.2 - 0.1 = 4.8498 m at 0.53 m/s = 9.1505 s
   CHECK(deck.find("to t = 9.151 s") != std::string::npos);
-  std::system(("rm -rf " + dir).c_str());
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("LIGGGHTS export: a small deck runs under /usr/bin/liggghts, keeps its particles and moves", "[dem_pump]") {
@@ -74,8 +75,9 @@ TEST_CASE("LIGGGHTS export: a small deck runs under /usr/bin/liggghts, keeps its
                                " --mp-diameter-mm 8 --shear-modulus-scale 0.01 --plug-length-m 0.15 "
                                "--end-time-s 0.002");
   REQUIRE(run.exit_code == 0);
-  const int rc = std::system(("cd " + dir + " && /usr/bin/liggghts -in in.pump > log.txt 2>&1").c_str());
-  const std::string log = read_text(dir + "/log.txt");
+  const ProgramRun liggghts = run_program({"/usr/bin/liggghts", "-in", "in.pump"}, true, dir);
+  const int rc = liggghts.exit_code;
+  const std::string log = liggghts.out;
   INFO(log.substr(log.size() > 3000 ? log.size() - 3000 : 0));
   REQUIRE(rc == 0);
   CHECK(log.find("ERROR") == std::string::npos);
@@ -89,5 +91,5 @@ TEST_CASE("LIGGGHTS export: a small deck runs under /usr/bin/liggghts, keeps its
   CHECK(rows.back()[3] > 1e-3);           // ... and moving at the end (J)
   CHECK(rows.back()[0] == 81);            // all steps ran: 0.002 s / 2.49e-5 s
   CHECK(rows.back()[8] > 0);              // the particles push on the piston
-  std::system(("rm -rf " + dir).c_str());
+  std::filesystem::remove_all(dir);
 }

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <sys/stat.h>
@@ -106,7 +107,7 @@ TEST_CASE("Slump CLI: an unknown mix is refused with a usage error and nothing w
 
 TEST_CASE("Slump CLI: a tiny cone writes summary.json, history, profile plot, VTK and the table", "[dem_slump]") {
   const std::string out = "/tmp/pumpsim_test_slump_cli";
-  std::system(("rm -rf " + out).c_str());
+  std::filesystem::remove_all(out);
   const auto run = run_pumpsim("dem slump --mix B1 --cone-scale 0.3 --shear-modulus-scale 0.001 --lift-speed-m-s 0.15 "
                                "--max-flow-time-s 2 --quiet --out " + out);
   INFO(run.output);
@@ -123,5 +124,5 @@ TEST_CASE("Slump CLI: a tiny cone writes summary.json, history, profile plot, VT
   REQUIRE(rows.size() == 2);
   CHECK(rows[0].mix_id == "B1");
   CHECK(rows[0].pumpsim_dem_m > 0);
-  std::system(("rm -rf " + out).c_str());
+  std::filesystem::remove_all(out);
 }
