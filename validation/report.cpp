@@ -131,11 +131,6 @@ std::map<std::string, std::vector<size_t>> flow_groups(const ValidationReport& r
   }
   return groups;
 }
-std::string safe_file_name(const std::string& text) {
-  std::string out;
-  for (char ch : text) out += std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' ? ch : '_';
-  return out;
-}
 
 // Where a reference row sits in its file (ReferencePrediction keeps no line): line and the column
 // of `field`, or {0, 0} when the file cannot be read again.
@@ -456,9 +451,7 @@ std::vector<std::string> write_validation_report(const ValidationReport& report,
     write_file_atomic(path, content);
     written.push_back(path);
   };
-  write("report.md", report_markdown(report));
-  write("report.csv", report_csv(report));
-  write("report.json", report_json(report).dump(2) + "\n");
+  std::vector<std::string> missing;  // plots gnuplot did not draw: the report says so
 
   const int model_points[] = {7, 5, 9, 11, 13, 15};
   const int reference_points[] = {6, 4, 8, 10, 12, 14};
@@ -491,6 +484,7 @@ std::vector<std::string> write_validation_report(const ValidationReport& report,
   const bool parity_drawn = render_plot(parity, parity_base);
   written.push_back(parity_base + ".gp");
   if (parity_drawn) written.insert(written.end(), {parity_base + ".svg", parity_base + ".png"});
+  else missing.push_back("parity");
 
   for (const auto& [group, indices] : flow_groups(report)) {
     PlotSpec spec;
@@ -539,7 +533,17 @@ std::vector<std::string> write_validation_report(const ValidationReport& report,
     const bool drawn = render_plot(spec, base);
     written.push_back(base + ".gp");
     if (drawn) written.insert(written.end(), {base + ".svg", base + ".png"});
+    else missing.push_back("loss_vs_flow_" + safe_file_name(group));
   }
+  std::string md = report_markdown(report);
+  if (!missing.empty()) {
+    md += "\n## Missing plots\n\ngnuplot did not draw these (its message is on the command's stderr); "
+          "their scripts (.gp) are written:\n\n";
+    for (const auto& m : missing) md += fmt::format("- {}.svg / {}.png\n", m, m);
+  }
+  write("report.md", md);
+  write("report.csv", report_csv(report));
+  write("report.json", report_json(report).dump(2) + "\n");
   return written;
 }
 

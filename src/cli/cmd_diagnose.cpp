@@ -9,7 +9,9 @@
 #include "models/dem/cache/result_cache.hpp"
 #include "src/cli/cli.hpp"
 #include "src/core/errors.hpp"
+#include "src/cli/case_flags.hpp"
 #include "src/io/number.hpp"
+#include "src/io/output.hpp"
 #include "src/io/tables.hpp"
 #include "validation/diagnose/dem_evidence.hpp"
 #include "validation/diagnose/diagnose.hpp"
@@ -124,11 +126,14 @@ int cmd_diagnose(const Args& args) {
   const std::vector<dem::SlumpComparisonRow> slump_rows =
       slump_file.empty() ? std::vector<dem::SlumpComparisonRow>{} : dem::load_slump_comparison(slump_file);
   std::shared_ptr<const PressureModel> base = ModelRegistry::global().make(vm["model"].as<std::string>());
+  const std::string out = vm["out"].as<std::string>();
+  check_output_folder(out);
+  OutputFolder folder(out);  // written whole or not at all; a second run into it is refused
   Diagnosis d = diagnose(base, rows, o);
   d.dem_evidence = dem_evidence;
   if (!slump_file.empty()) d.slump = analyse_slump_residuals(slump_file, slump_rows, o.permutations, o.seed, o.alpha);
-  const std::string out = vm["out"].as<std::string>();
-  const std::vector<std::string> written = write_diagnosis(d, out);
+  const std::vector<std::string> written = write_diagnosis(d, folder.path());
+  folder.commit();
 
   fmt::print("{} on {} ({} rows), CV {}\n", d.model, data, d.rows, d.cv_grouping);
   fmt::print("  before: MAPE {:.2f} %, CV MAPE {:.2f} %\n", d.before.mape_percent, d.before_cv_mape_percent);

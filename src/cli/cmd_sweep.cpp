@@ -111,8 +111,9 @@ int cmd_sweep(const Args& args) {
   }
   std::fputs(table.c_str(), stdout);
   if (!out.empty()) {
-    ensure_directory(out);
-    write_file_atomic(join_path(out, "sweep.csv"), csv);
+    OutputFolder folder(out);  // written whole or not at all; a second run into it is refused
+    const std::string staged = folder.path();
+    write_file_atomic(join_path(staged, "sweep.csv"), csv);
     PlotSpec spec;
     // The fixed inputs in the title: the concrete, and the pipe and flow unless they are swept.
     std::string fixed = base.mix_id.empty() ? std::string("rheology from flags") : "mix " + base.mix_id;
@@ -140,8 +141,12 @@ int cmd_sweep(const Args& args) {
       }
       spec.series.push_back(std::move(s));
     }
-    render_plot(spec, join_path(out, "sweep"));
-    fmt::print("wrote {}/sweep.csv and {}/sweep.svg/.png\n", out, out);
+    const bool drawn = render_plot(spec, join_path(staged, "sweep"));
+    folder.commit();
+    if (drawn)
+      fmt::print("wrote {}/sweep.csv and {}/sweep.svg/.png\n", out, out);
+    else
+      fmt::print("wrote {}/sweep.csv and {}/sweep.gp; the plot sweep.svg/.png is missing (gnuplot failed)\n", out, out);
   }
   return kExitOk;
 }

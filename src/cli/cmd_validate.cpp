@@ -8,6 +8,7 @@
 
 #include "src/cli/case_flags.hpp"
 #include "src/cli/cli.hpp"
+#include "src/io/output.hpp"
 #include "src/core/errors.hpp"
 #include "src/io/tables.hpp"
 #include "validation/report.hpp"
@@ -104,7 +105,9 @@ int cmd_validate(const Args& args) {
   report.command = command;
   report.slump = slump;
 
-  const auto written = write_validation_report(report, out);
+  OutputFolder folder(out);  // written whole or not at all; a second run into it is refused
+  const auto written = write_validation_report(report, folder.path());
+  folder.commit();
   size_t width = 9;
   for (const auto* group : {&report.models, &report.references})
     for (const auto& c : *group) width = std::max(width, c.name.size() + (c.reference ? 8 : 0));

@@ -308,7 +308,7 @@ std::string diagnosis_markdown(const Diagnosis& d, const std::vector<std::string
 
 std::vector<std::string> write_diagnosis(const Diagnosis& d, const std::string& dir) {
   ensure_directory(dir);
-  std::vector<std::string> written, plots;
+  std::vector<std::string> written, plots, missing;
   // Plots show at most 4000 rows (evenly spaced) so that the scripts stay small.
   const std::size_t step = std::max<std::size_t>(1, d.rows / 4000);
   const auto residual = [&](const std::vector<double>& pred) {
@@ -329,8 +329,8 @@ std::vector<std::string> write_diagnosis(const Diagnosis& d, const std::string& 
     spec.series.push_back({fmt::format("before: {}", d.model), x, residual(d.before_Pa_per_m), "points", 7});
     spec.series.push_back({after_title, x, residual(d.after_Pa_per_m), "points", 5});
     spec.key_position = "outside bottom center";
-    const std::string name = "residual_vs_" + column->name;
-    if (render_plot(spec, join_path(dir, name))) plots.push_back(name);
+    const std::string name = "residual_vs_" + safe_file_name(column->name);
+    (render_plot(spec, join_path(dir, name)) ? plots : missing).push_back(name);
   }
   {
     PlotSpec spec;
@@ -346,7 +346,7 @@ std::vector<std::string> write_diagnosis(const Diagnosis& d, const std::string& 
     }
     spec.series.push_back({fmt::format("before: {}", d.model), b, m, "points", 7});
     spec.series.push_back({after_title, a, m, "points", 5});
-    if (render_plot(spec, join_path(dir, "parity"))) plots.push_back("parity");
+    (render_plot(spec, join_path(dir, "parity")) ? plots : missing).push_back("parity");
   }
   const auto put = [&](const std::string& name, const std::string& content) {
     const std::string path = join_path(dir, name);
@@ -356,7 +356,12 @@ std::vector<std::string> write_diagnosis(const Diagnosis& d, const std::string& 
   put("diagnosis.json", diagnosis_json(d));
   put("rows.csv", diagnosis_rows_csv(d));
   put("corrected_model.json", diagnosis_corrected_model_json(d));
-  put("diagnosis.md", diagnosis_markdown(d, plots));
+  std::string md = diagnosis_markdown(d, plots);
+  if (!missing.empty()) {
+    md += "\n## Missing plots\n\ngnuplot did not draw these (its message is on the command's stderr):\n\n";
+    for (const auto& m : missing) md += fmt::format("- {}.png\n", m);
+  }
+  put("diagnosis.md", md);
   for (const auto& p : plots) written.push_back(join_path(dir, p + ".png"));
   return written;
 }
