@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <fstream>
-#include <sstream>
+#include <cerrno>
+#include <cstdint>
+#include <cstring>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "src/core/errors.hpp"
 #include "src/io/number.hpp"
@@ -103,7 +107,80 @@ std::vector<CsvField> split_record(std::string_view text, size_t& pos, int& line
 
 }  // namespace
 
-CsvTable parse_csv(std::string_view text, const std::string& file) {
+std::size_t invalid_utf8_at(std::string_view text) {
+  const auto* p = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  std::size_t i = 0;
+  while (i < n) {
+    const unsigned char c = p[i];
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t len = 0;
+    unsigned lo = 0x80, hi = 0xBF;  // the range of the second byte (overlongs and surrogates excluded)
+    if (c >= 0xC2 && c <= 0xDF) len = 2;
+    else if (c == 0xE0) { len = 3; lo = 0xA0; }
+    else if (c >= 0xE1 && c <= 0xEC) len = 3;
+    else if (c == 0xED) { len = 3; hi = 0x9F; }
+    else if (c >= 0xEE && c <= 0xEF) len = 3;
+    else if (c == 0xF0) { len = 4; lo = 0x90; }
+    else if (c >= 0xF1 && c <= 0xF3) len = 4;
+    else if (c == 0xF4) { len = 4; hi = 0x8F; }
+    else return i;
+    if (i + len > n || p[i + 1] < lo || p[i + 1] > hi) return i;
+    for (std::size_t k = 2; k < len; ++k)
+      if (p[i + k] < 0x80 || p[i + k] > 0xBF) return i;
+    i += len;
+  }
+  return std::string_view::npos;
+}
+
+std::string read_input_file(const std::string& path, std::size_t max_bytes) {
+  // O_NONBLOCK: opening a FIFO without a writer must not hang; it is refused below anyway.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
+  if (fd < 0) throw InputError(path, 0, 0, fmt::format("cannot open the file for reading: {}", std::strerror(errno)));
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw InputError(path, 0, 0, fmt::format("cannot read the file: {}", std::strerror(errno)));
+  if (!S_ISREG(st.st_mode))
+    throw InputError(path, 0, 0, fmt::format("not a regular file ({}): an input must be a file on disk",
+                                             S_ISDIR(st.st_mode)    ? "a folder"
+                                             : S_ISFIFO(st.st_mode) ? "a FIFO"
+                                             : S_ISCHR(st.st_mode)  ? "a character device"
+                                             : S_ISBLK(st.st_mode)  ? "a block device"
+                                             : S_ISSOCK(st.st_mode) ? "a socket"
+                                                                    : "not a file"));
+  if (static_cast<std::uint64_t>(st.st_size) > max_bytes)
+    throw InputError(path, 0, 0, fmt::format("the file has {} bytes; the limit for an input file is {} bytes ({} MiB)",
+                                             st.st_size, max_bytes, max_bytes >> 20));
+  std::string data;
+  data.resize(static_cast<std::size_t>(st.st_size));
+  std::size_t at = 0;
+  for (;;) {
+    if (at == data.size()) {
+      if (data.size() >= max_bytes + 1) break;
+      data.resize(std::min(max_bytes + 1, data.size() + 65536));  // the file grew since fstat
+    }
+    const ssize_t n = ::read(fd, data.data() + at, data.size() - at);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(path, 0, 0, fmt::format("cannot read the file: {}", std::strerror(errno)));
+    }
+    if (n == 0) break;
+    at += static_cast<std::size_t>(n);
+  }
+  data.resize(at);
+  if (at > max_bytes)
+    throw InputError(path, 0, 0, fmt::format("the file has more than {} bytes, the limit for an input file ({} MiB)",
+                                             max_bytes, max_bytes >> 20));
+  return data;
+}
+
+CsvTable parse_csv(std::string_view text, const std::string& file, const CsvLimits& limits) {
   CsvTable table;
   table.file = file;
   if (text.size() >= 3 && static_cast<unsigned char>(text[0]) == 0xEF &&
@@ -111,12 +188,25 @@ CsvTable parse_csv(std::string_view text, const std::string& file) {
     text.remove_prefix(3);  // UTF-8 byte order mark
   if (text.find('\0') != std::string_view::npos)
     throw InputError(file, 0, 0, "the file holds a NUL byte: not a text CSV file");
+  if (text.size() > limits.max_bytes)
+    throw InputError(file, 0, 0, fmt::format("the table has {} bytes; the limit is {} bytes", text.size(), limits.max_bytes));
+  if (const std::size_t bad = invalid_utf8_at(text); bad != std::string_view::npos) {
+    const std::size_t line_start = text.rfind('\n', bad == 0 ? 0 : bad - 1);
+    const std::size_t from = line_start == std::string_view::npos || bad == 0 ? 0 : line_start + 1;
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(from), '\n'));
+    throw InputError(file, line, static_cast<int>(bad - from) + 1,
+                     fmt::format("byte 0x{:02X} is not UTF-8 text (save the file as UTF-8)",
+                                 static_cast<unsigned char>(text[bad])));
+  }
   size_t pos = 0;
   int line = 1;
   bool have_header = false;
   while (pos < text.size()) {
     // comments and blank lines
     const size_t eol = std::min(text.find_first_of("\r\n", pos), text.size());
+    if (eol - pos > limits.max_line_bytes)
+      throw InputError(file, line, 0, fmt::format("the line has {} bytes; the limit is {} bytes", eol - pos,
+                                                  limits.max_line_bytes));
     const std::string_view stripped = trim(text.substr(pos, eol - pos));
     if (stripped.empty() || stripped.front() == '#') {
       pos = eol + line_end_length(text, eol);
@@ -125,6 +215,11 @@ CsvTable parse_csv(std::string_view text, const std::string& file) {
     }
     const int record_line = line;
     auto fields = split_record(text, pos, line, file);
+    if (fields.size() > limits.max_columns)
+      throw InputError(file, record_line, 0, fmt::format("the line has {} fields; the limit is {} columns",
+                                                         fields.size(), limits.max_columns));
+    if (table.rows.size() >= limits.max_rows)
+      throw InputError(file, record_line, 0, fmt::format("more than {} data rows, the limit for a table", limits.max_rows));
     if (!have_header) {
       table.header = std::move(fields);
       table.header_line = record_line;
@@ -141,16 +236,17 @@ CsvTable parse_csv(std::string_view text, const std::string& file) {
   return table;
 }
 
-CsvTable read_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, 0, "cannot open the file for reading");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parse_csv(buffer.str(), path);
+CsvTable read_csv(const std::string& path, const CsvLimits& limits) {
+  return parse_csv(read_input_file(path, limits.max_bytes), path, limits);
+}
+
+int CheckedTable::index(std::string_view name) const {
+  const auto it = index_.find(std::string(name));
+  return it == index_.end() ? -1 : it->second;
 }
 
 std::optional<double> CheckedTable::number(const CsvRow& row, std::string_view column) const {
-  const int i = table_.index(column);
+  const int i = index(column);
   if (i < 0 || row.fields[i].text.empty()) return std::nullopt;
   return parse_number(row.fields[i].text);
 }
@@ -163,7 +259,7 @@ double CheckedTable::required_number(const CsvRow& row, std::string_view column)
 }
 
 std::string CheckedTable::text(const CsvRow& row, std::string_view column) const {
-  const int i = table_.index(column);
+  const int i = index(column);
   return i < 0 ? std::string() : row.fields[i].text;
 }
 
@@ -191,15 +287,19 @@ CheckedTable check_table(CsvTable table, const TableSchema& schema) {
 
   // Header: duplicates, missing required, unknown.
   std::vector<std::string> extra;
+  std::vector<int> extra_index;
+  std::unordered_map<std::string, int> index;  // a hash, not a scan per column: 100k columns stay linear
+  index.reserve(table.header.size());
   for (size_t i = 0; i < table.header.size(); ++i) {
     const auto& h = table.header[i];
     if (h.text.empty()) add(h.line, h.column, "empty column name in the header");
-    for (size_t j = 0; j < i; ++j)
-      if (table.header[j].text == h.text)
-        add(h.line, h.column, fmt::format("column '{}' appears twice", h.text));
+    if (!index.emplace(h.text, static_cast<int>(i)).second)
+      add(h.line, h.column, fmt::format("column '{}' appears twice", h.text));
     if (!h.text.empty() && !find_spec(h.text)) {
-      if (schema.extra_numeric_columns)
+      if (schema.extra_numeric_columns) {
         extra.push_back(h.text);
+        extra_index.push_back(static_cast<int>(i));
+      }
       else {
         std::vector<std::string> known;
         for (const auto& c : schema.columns) known.push_back(c.name);
@@ -210,7 +310,7 @@ CheckedTable check_table(CsvTable table, const TableSchema& schema) {
     }
   }
   for (const auto& spec : schema.columns)
-    if (spec.required && table.index(spec.name) < 0)
+    if (spec.required && !index.count(spec.name))
       add(table.header_line, 0,
           fmt::format("missing required column '{}'{}", spec.name,
                       spec.meaning.empty() ? "" : fmt::format(" ({})", spec.meaning)));
@@ -218,11 +318,13 @@ CheckedTable check_table(CsvTable table, const TableSchema& schema) {
   if (!errors.empty()) throw InputError(errors);
 
   // Cells.
+  std::vector<const ColumnSpec*> specs;
+  for (const auto& h : table.header) specs.push_back(find_spec(h.text));
   for (const auto& row : table.rows) {
     for (size_t i = 0; i < table.header.size(); ++i) {
       const auto& name = table.header[i].text;
       const auto& cell = row.fields[i];
-      const ColumnSpec* spec = find_spec(name);
+      const ColumnSpec* spec = specs[i];
       if (!spec) {  // a covariate: numeric or blank
         if (!cell.text.empty() && !parse_number(cell.text))
           add(cell.line, cell.column,
@@ -282,6 +384,8 @@ CheckedTable check_table(CsvTable table, const TableSchema& schema) {
   CheckedTable checked;
   checked.table_ = std::move(table);
   checked.extra_ = std::move(extra);
+  checked.extra_index_ = std::move(extra_index);
+  checked.index_ = std::move(index);
   return checked;
 }
 

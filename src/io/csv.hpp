@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 namespace pumpsim {
@@ -33,10 +34,29 @@ struct CsvTable {
   int index(std::string_view column_name) const;  // -1 when absent
 };
 
-// Parses CSV text; `file` names it in messages. Throws InputError.
-CsvTable parse_csv(std::string_view text, const std::string& file);
-// Reads and parses a file. Throws InputError (also when it cannot be opened).
-CsvTable read_csv(const std::string& path);
+// Bounds of an input table, each refused with its name (InputError). Assumptions (not from the
+// paper): ten times the largest table the tools are meant for (the 100,000-row diagnose benchmark
+// is 12 MB), so that a wrong file (a disk image, /dev/zero) is refused before it fills the memory.
+struct CsvLimits {
+  std::size_t max_bytes = std::size_t(256) << 20;        // 256 MiB
+  std::size_t max_rows = 2'000'000;
+  std::size_t max_columns = 100'000;
+  std::size_t max_line_bytes = std::size_t(8) << 20;     // 8 MiB (100,000 column names fit)
+};
+inline constexpr CsvLimits kCsvLimits{};
+
+// Parses CSV text; `file` names it in messages. Text must be UTF-8. Throws InputError.
+CsvTable parse_csv(std::string_view text, const std::string& file, const CsvLimits& limits = kCsvLimits);
+// Reads and parses a file. Throws InputError (also when it cannot be opened, is not a regular
+// file (a device, a FIFO, a folder) or is larger than limits.max_bytes).
+CsvTable read_csv(const std::string& path, const CsvLimits& limits = kCsvLimits);
+
+// Reads a whole input file (a table, a model, a summary) after checking it is a regular file of at
+// most max_bytes; InputError naming the file and the limit otherwise.
+std::string read_input_file(const std::string& path, std::size_t max_bytes = kCsvLimits.max_bytes);
+
+// The first byte offset at which `text` is not valid UTF-8, or npos.
+std::size_t invalid_utf8_at(std::string_view text);
 
 enum class ColumnType { Number, Text, Choice };
 
@@ -78,18 +98,22 @@ class CheckedTable {
   const CsvTable& raw() const { return table_; }
   const std::vector<CsvRow>& rows() const { return table_.rows; }
   const std::string& file() const { return table_.file; }
-  bool has_column(std::string_view name) const { return table_.index(name) >= 0; }
+  bool has_column(std::string_view name) const { return index(name) >= 0; }
+  int index(std::string_view name) const;  // -1 when absent; constant time (a table may have 100k columns)
   // Value of a number column; nullopt when the column is absent or the cell blank.
   std::optional<double> number(const CsvRow& row, std::string_view column) const;
   double required_number(const CsvRow& row, std::string_view column) const;
   std::string text(const CsvRow& row, std::string_view column) const;  // "" when absent
   // Unknown numeric columns kept as covariates (when the schema allows them).
   const std::vector<std::string>& extra_columns() const { return extra_; }
+  const std::vector<int>& extra_indices() const { return extra_index_; }  // their columns, in the same order
 
  private:
   friend CheckedTable check_table(CsvTable table, const TableSchema& schema);
   CsvTable table_;
   std::vector<std::string> extra_;
+  std::vector<int> extra_index_;
+  std::unordered_map<std::string, int> index_;
 };
 
 // Checks a parsed table against a schema: required and unknown columns, duplicate headers, cell

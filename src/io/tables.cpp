@@ -8,8 +8,21 @@
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
 #include "src/io/csv.hpp"
+#include "src/io/number.hpp"
 
 namespace pumpsim {
+
+// The lubricating layer is the bulk's paste, without the coarse aggregate that gives the bulk its
+// yield stress: tau0_LL above tau0 is not a concrete (and eq. (13) then exceeds its own no-slip
+// ceiling). Refused, at the cell.
+static void check_layer_yield_stress(const CheckedTable& t, const CsvRow& row, const Rheology& r) {
+  if (!(r.tau0_ll_Pa > r.tau0_Pa)) return;
+  const auto& cell = row.fields[static_cast<std::size_t>(t.index("tau0_ll_Pa"))];
+  throw InputError(t.file(), cell.line, cell.column,
+                   fmt::format("tau0_ll_Pa = {:g} exceeds the bulk's tau0_Pa = {:g}: the lubricating layer is the "
+                               "bulk's paste without its coarse aggregate, so its yield stress cannot be the larger",
+                               r.tau0_ll_Pa, r.tau0_Pa));
+}
 
 std::string data_dir() {
   if (const char* env = std::getenv("PUMPSIM_DATA_DIR"); env && *env) return env;
@@ -57,6 +70,7 @@ static std::vector<MeasuredCase> measurements_from_table(CsvTable table) {
     m.flow_m3_s = units::m3h_to_m3s(t.required_number(row, "flow_m3h"));
     m.rheology = {t.required_number(row, "tau0_Pa"), t.required_number(row, "mu_Pas"),
                   t.required_number(row, "tau0_ll_Pa"), t.required_number(row, "mu_ll_Pas")};
+    check_layer_yield_stress(t, row, m.rheology);
     m.measured_Pa_per_m = units::mpa_to_pa(t.required_number(row, "measured_MPa_per_m"));
     if (auto v = t.number(row, "slump_mm")) m.slump_m = units::mm_to_m(*v);
     m.density_kg_m3 = t.number(row, "density_kg_m3");
@@ -66,8 +80,9 @@ static std::vector<MeasuredCase> measurements_from_table(CsvTable table) {
       errors.push_back({path, row.line, 0,
                         "a 'bend' row needs a value in column 'bend_radius_m' (centreline radius, m)"});
     m.source = t.text(row, "source");
-    for (const auto& column : t.extra_columns())
-      if (auto v = t.number(row, column)) m.covariates[column] = *v;
+    for (std::size_t k = 0; k < t.extra_columns().size(); ++k)
+      if (const auto& cell = row.fields[static_cast<std::size_t>(t.extra_indices()[k])].text; !cell.empty())
+        if (auto v = parse_number(cell)) m.covariates.emplace_hint(m.covariates.end(), t.extra_columns()[k], *v);
     m.file = path;
     m.line = row.line;
     out.push_back(std::move(m));
@@ -137,6 +152,7 @@ static std::vector<Mix> mixes_from_table(CsvTable table) {
     if (auto v = t.number(row, "slump_flow_mm")) m.slump_flow_m = units::mm_to_m(*v);
     m.rheology = {t.required_number(row, "tau0_Pa"), t.required_number(row, "mu_Pas"),
                   t.required_number(row, "tau0_ll_Pa"), t.required_number(row, "mu_ll_Pas")};
+    check_layer_yield_stress(t, row, m.rheology);
     m.surface_energy_J_m2 = t.number(row, "surface_energy_J_m2");
     m.source = t.text(row, "source");
     out.push_back(std::move(m));
@@ -227,7 +243,7 @@ static Circuit circuit_from_table(CsvTable table) {
     s.label = t.text(row, "label");
     if (s.label.empty()) s.label = t.text(row, "kind");
     const auto cell = [&](const char* column) -> const CsvField& {
-      return row.fields[t.raw().index(column)];
+      return row.fields[static_cast<std::size_t>(t.index(column))];
     };
     if (std::abs(s.rise_m) > s.length_m * (1 + 1e-9) + 1e-12)
       errors.push_back({path, cell("rise_m").line, cell("rise_m").column,
