@@ -72,7 +72,8 @@ struct Eq13Result {
   double wall_shear_stress_Pa = 0;  // R / 2 * loss (force balance)
   double interface_stress_Pa = 0;   // tau0_LL + eta U, the regime criterion
   double ceiling_Pa_per_m = 0;      // no-slip Bingham ceiling at the same U
-  bool near_ceiling = false;        // sheared and >= kCeilingWarningFraction * ceiling
+  bool near_ceiling = false;        // sheared and within [kCeilingWarningFraction, 1] x ceiling
+  bool above_ceiling = false;       // above the ceiling: only when the inputs leave eq. (13)'s range
 };
 
 // Eq. (13): the loss per metre of straight pipe, regime chosen by tau0_LL + eta U against tau0.
@@ -87,7 +88,8 @@ inline Eq13Result eq13(const Rheology& r, double flow_m3_s, double pipe_radius_m
                                : sheared_loss_Pa_per_m(r, eta, out.velocity_m_s, pipe_radius_m);
   out.wall_shear_stress_Pa = 0.5 * pipe_radius_m * out.loss_Pa_per_m;
   out.ceiling_Pa_per_m = no_slip_bingham_ceiling_Pa_per_m(r.tau0_Pa, r.mu_Pas, out.velocity_m_s, pipe_radius_m);
-  out.near_ceiling = !out.plug && out.loss_Pa_per_m >= kCeilingWarningFraction * out.ceiling_Pa_per_m;
+  out.above_ceiling = out.loss_Pa_per_m > out.ceiling_Pa_per_m * (1 + 1e-9);
+  out.near_ceiling = !out.plug && !out.above_ceiling && out.loss_Pa_per_m >= kCeilingWarningFraction * out.ceiling_Pa_per_m;
   return out;
 }
 

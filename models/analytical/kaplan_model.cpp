@@ -59,6 +59,14 @@ StraightLoss KaplanModel::straight_loss(const Concrete& concrete, double diamete
         "ceiling {:.4f} MPa/m, which eq. (13) cannot exceed",
         units::pa_to_mpa(result.loss_Pa_per_m), 100 * (1 - kaplan::kCeilingWarningFraction),
         units::pa_to_mpa(result.ceiling_Pa_per_m)));
+  if (result.above_ceiling)
+    out.notes.push_back(fmt::format(
+        "kaplan: the loss {:.4f} MPa/m is above the no-slip Bingham ceiling {:.4f} MPa/m{}: the inputs are outside "
+        "eq. (13)'s range",
+        units::pa_to_mpa(result.loss_Pa_per_m), units::pa_to_mpa(result.ceiling_Pa_per_m),
+        r.tau0_ll_Pa > r.tau0_Pa ? fmt::format(" (tau0_LL = {:g} Pa exceeds the bulk's tau0 = {:g} Pa; the layer is "
+                                               "the bulk's paste and yields first)", r.tau0_ll_Pa, r.tau0_Pa)
+                                 : std::string()));
   return out;
 }
 

@@ -11,6 +11,7 @@
 #include "models/dem/cases/bench.hpp"
 #include "models/dem/cases/calibration.hpp"
 #include "models/dem/cases/impact.hpp"
+#include "models/dem/engine/simulation.hpp"
 #include "src/cli/cli.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
@@ -115,12 +116,28 @@ int cmd_dem_impact(const Args& args) {
     }
     return kExitOk;
   }
-  const auto r = dem::run_impact(in);
   const double approach = in.wall ? in.velocity_m_s : 2 * in.velocity_m_s;
   const dem::ElasticMaterial m{"sphere", in.density_kg_m3, in.youngs_modulus_Pa, in.poisson_ratio};
   const double mass = in.density_kg_m3 * 4.0 / 3.0 * units::pi * std::pow(in.radius_m, 3);
   const auto th = dem::hertz_impact_theory(dem::effective_youngs_modulus(m, m), in.wall ? in.radius_m : in.radius_m / 2,
                                            in.wall ? mass : mass / 2, approach);
+  // Refused by the overlap the inputs imply: Hertz theory holds for overlaps small against the
+  // radius, and the engine stops a run past SimulationConfig's max_overlap_fraction (0.2 of a
+  // radius); a softer, heavier or faster sphere would pass through the other one.
+  const double overlap_fraction = th.max_overlap_m / in.radius_m;
+  const double overlap_limit = dem::SimulationConfig{}.max_overlap_fraction;
+  if (!(overlap_fraction <= overlap_limit))
+    throw InfeasibleError(fmt::format(
+        "these inputs imply a Hertz overlap of {:.3g} m, {:.3g} x the radius {:g} m (limit {:g}: the contact law "
+        "holds for small overlaps, and the spheres would pass through each other); use a stiffer, lighter or "
+        "slower sphere",
+        th.max_overlap_m, overlap_fraction, in.radius_m, overlap_limit));
+  const auto r = dem::run_impact(in);
+  if (!std::isfinite(r.restitution) || r.restitution < 0 || r.restitution > 1 + 1e-9 ||
+      !std::isfinite(r.max_overlap_m) || !std::isfinite(r.contact_duration_s))
+    throw std::runtime_error(fmt::format("the impact run is invalid: restitution {:.6g} (must lie in [0, 1]), largest "
+                                         "overlap {:.3g} m; the result is not printed",
+                                         r.restitution, r.max_overlap_m));
   if (vm["json"].as<bool>()) {
     nlohmann::json j = {{"contact_duration_s", r.contact_duration_s}, {"max_overlap_m", r.max_overlap_m},
                         {"max_force_N", r.max_force_N}, {"rebound_velocity_m_s", r.rebound_velocity_m_s},
@@ -215,9 +232,10 @@ int cmd_dem_oblique(const Args& args) {
   PlotSeries rigid{"no slip (Psi2 = 0 in rigid-body theory)", {0, 4 * chi}, {0, 0}, "lines", 7};
   plot.series = {reference, sliding, rigid, engine};
   plot.key_position = "top left";
-  ensure_directory(out);
-  write_file_atomic(join_path(out, "oblique_impact.csv"), csv);
-  render_plot(plot, join_path(out, "oblique_impact"));
+  OutputFolder folder(out);  // written whole or not at all; a second run into it is refused
+  write_file_atomic(join_path(folder.path(), "oblique_impact.csv"), csv);
+  const bool drawn = render_plot(plot, join_path(folder.path(), "oblique_impact"));
+  folder.commit();
   fmt::print("{} impacts, Psi1 0 .. {:.3g}; engine vs reference solution: largest |dPsi2| {:.3g} ({:.2f} % of 4 chi)\n",
              sweep.size(), psi_max, worst_reference, 100 * worst_reference / (4 * chi));
   fmt::print("above Psi1 = 4 chi - 2/3: largest |Psi2 - (Psi1 - 4 chi)| {:.3g} ({:.2f} % of 4 chi)\n", worst_sliding,
@@ -226,7 +244,10 @@ int cmd_dem_oblique(const Args& args) {
              "({:+.2f} %); Maw et al.'s 4 chi - 1 = {:.5g} for Mindlin's incremental law\n",
              threshold, threshold_law, 100 * (threshold - threshold_law) / threshold_law,
              dem::maw_gross_sliding_threshold(chi));
-  fmt::print("wrote {}/oblique_impact.csv and {}/oblique_impact.svg/.png\n", out, out);
+  if (drawn)
+    fmt::print("wrote {}/oblique_impact.csv and {}/oblique_impact.svg/.png\n", out, out);
+  else
+    fmt::print("wrote {}/oblique_impact.csv; the plot oblique_impact.svg/.png is missing (gnuplot failed)\n", out);
   return kExitOk;
 }
 

@@ -34,4 +34,8 @@ struct PressureBreakdown {
   void finalize();
 };
 
+// What is physically impossible in a breakdown, or "" when nothing is: a number that is not
+// finite, a wall friction or a bend loss below zero (a lift may be negative: a pipe going down).
+std::string impossible_result(const PressureBreakdown& b);
+
 }  // namespace pumpsim

@@ -20,7 +20,15 @@ class SavedCorrectedModel : public PressureModel {
       : path_(std::move(path)), model_(std::move(model)) {}
   std::string name() const override { return model_->name(); }
   std::string summary() const override { return fmt::format("{} (saved in {})", model_->summary(), path_); }
-  PressureBreakdown predict(const Case& c) const override { return model_->predict(c); }
+  // A saved file is data: its parameters may be anything (c = 1e308, c = -1000). A result that is
+  // not finite or physically impossible is refused, naming the file.
+  PressureBreakdown predict(const Case& c) const override {
+    PressureBreakdown b = model_->predict(c);
+    if (const std::string what = impossible_result(b); !what.empty())
+      throw InputError(path_, 0, 0,
+                       fmt::format("the corrected model gives an impossible result: {}; check its parameters", what));
+    return b;
+  }
 
  private:
   std::string path_;
@@ -55,7 +63,36 @@ std::string corrected_model_json(const std::string& base_model, const std::vecto
   return j.dump(2) + "\n";
 }
 
+namespace {
+// The files being loaded on this thread, outermost first: a base_model naming one of them is a cycle.
+thread_local std::vector<std::string> t_loading;
+// Assumption (not from the paper): a chain of corrected models deeper than this is a mistake, not
+// a model; the bound keeps a long chain from exhausting the stack.
+constexpr std::size_t kMaxCorrectedModelDepth = 16;
+
+struct LoadingGuard {
+  explicit LoadingGuard(std::string key) { t_loading.push_back(std::move(key)); }
+  ~LoadingGuard() { t_loading.pop_back(); }
+  LoadingGuard(const LoadingGuard&) = delete;
+  LoadingGuard& operator=(const LoadingGuard&) = delete;
+};
+}  // namespace
+
 std::unique_ptr<PressureModel> load_corrected_model(const std::string& path, const ModelRegistry& registry) {
+  std::error_code ec;
+  std::string canonical = std::filesystem::weakly_canonical(path, ec).string();
+  if (ec || canonical.empty()) canonical = path;
+  for (std::size_t k = 0; k < t_loading.size(); ++k)
+    if (t_loading[k] == canonical) {
+      std::string chain;
+      for (std::size_t m = k; m < t_loading.size(); ++m) chain += t_loading[m] + " -> ";
+      throw InputError(path, 0, 0, fmt::format("'base_model' refers back to this file: the corrected models form a "
+                                               "cycle ({}{}); a base model must be a model, not itself", chain, canonical));
+    }
+  if (t_loading.size() >= kMaxCorrectedModelDepth)
+    throw InputError(path, 0, 0, fmt::format("more than {} corrected models built on each other (base_model chain "
+                                             "starting at {}); refused", kMaxCorrectedModelDepth, t_loading.front()));
+  const LoadingGuard guard(canonical);
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, 0, "cannot open the corrected-model file");
   std::stringstream text;
