@@ -22,7 +22,9 @@ void add_reduction_options(po::options_description& options, const dem::DemReduc
        "write OUT/checkpoint every this many minutes of wall time and on SIGINT/SIGTERM (0: off); "
        "`pumpsim dem resume OUT` continues a stopped run")
       ("stop-at-step", po::value<std::string>(), "write a checkpoint at this step and stop (exit 5), as on SIGINT")
-      ("resume", po::bool_switch(), "continue from OUT/checkpoint (what `pumpsim dem resume OUT` runs)");
+      ("resume", po::bool_switch(), "continue from OUT/checkpoint (what `pumpsim dem resume OUT` runs)")
+      ("replace", po::bool_switch(), "start afresh in OUT even when it holds the checkpoint of a stopped run "
+       "(which is deleted); without it such a run is refused");
 }
 
 dem::DemReduction read_reduction(const po::variables_map& vm) {
@@ -73,8 +75,12 @@ dem::CheckpointOptions checkpoint_options(const po::variables_map& vm, const std
     c.stop_at_step = static_cast<std::int64_t>(*step);
   }
   c.resume = vm["resume"].as<bool>();
+  c.replace = vm["replace"].as<bool>();
+  c.lock_folder = true;  // one run at a time in OUT
+  if (c.resume && c.replace) throw UsageError("--resume continues the checkpoint, --replace deletes it: give one");
   c.command = {"dem", subcommand};
-  for (const auto& word : without_flag(without_flag(args, "resume", false), "stop-at-step", true))
+  for (const auto& word :
+       without_flag(without_flag(without_flag(args, "resume", false), "stop-at-step", true), "replace", false))
     c.command.push_back(word);
   return c;
 }

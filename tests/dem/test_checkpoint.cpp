@@ -262,10 +262,12 @@ TEST_CASE("Checkpoint: a missing or damaged checkpoint is refused naming the fil
   }
   const std::string folder = checkpoint_folder(dir);
   write_file_atomic(join_path(folder, "case-000000000000.bin"), "abc");  // 3 bytes, not 8
-  RunControl control(opt);
-  StateReader state = control.case_state();
+  CHECK_THROWS_WITH(RunControl(opt), Catch::Contains("case-000000000000.bin") && Catch::Contains("checksum"));
+  StateReader state(std::string("abc"), "case.bin");
   CHECK_THROWS_AS(state.pod<std::int64_t>(), InputError);
   write_file_atomic(join_path(folder, "checkpoint.json"), "{\"format\": \"pumpsim-dem-checkpoint-1\"}");
+  CHECK_THROWS_WITH(RunControl(opt), Catch::Contains("pumpsim-dem-checkpoint-2") && Catch::Contains("another pumpsim version"));
+  write_file_atomic(join_path(folder, "checkpoint.json"), "{\"format\": \"pumpsim-dem-checkpoint-2\"}");
   CHECK_THROWS_WITH(RunControl(opt), Catch::Contains("expected the fields of a pumpsim checkpoint"));
   std::filesystem::remove_all(dir);
 }
@@ -357,4 +359,145 @@ TEST_CASE("Progress after a resume: the observer's line counts the steps of the 
   };
   CHECK_THAT(line_after_64_steps(0), Catch::StartsWith("bed: 6% t="));
   CHECK_THAT(line_after_64_steps(600), Catch::StartsWith("bed: 66% t="));
+}
+
+namespace {
+std::string bytes_of(const std::string& path) { return output_compare::read_file(path); }
+void put_bytes(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << bytes;
+}
+}  // namespace
+
+TEST_CASE("Checkpoint integrity: one flipped byte anywhere in any file is refused, never resumed", "[dem][checkpoint][security]") {
+  const std::string dir = fresh_folder("flip");
+  Simulation sim = small_bed(1);
+  sim.run(30);
+  {
+    RunControl control(options_for(dir));
+    control.write_checkpoint(sim, [](StateWriter& w) { w.pod(4.25); w.str("B1"); }, "interval");
+  }
+  const std::string folder = checkpoint_folder(dir);
+  CheckpointOptions opt = options_for(dir);
+  opt.resume = true;
+  { RunControl ok(opt); CHECK(same_particles(ok.load_simulation(), sim)); }  // the intact checkpoint resumes
+  for (const char* name : {"simulation-000000000030.bin", "case-000000000030.bin", "checkpoint.json", "../run.json"}) {
+    const std::string path = join_path(folder, name);
+    const std::string good = bytes_of(path);
+    REQUIRE(!good.empty());
+    // Every byte of the small files; about 400 offsets spread over the state file.
+    const std::size_t stride = good.size() > 4000 ? good.size() / 400 : 1;
+    int refused = 0, tried = 0;
+    for (std::size_t at = 0; at < good.size(); at += stride) {
+      std::string bad = good;
+      bad[at] = static_cast<char>(bad[at] ^ 0x10);
+      put_bytes(path, bad);
+      ++tried;
+      try {
+        RunControl control(opt);
+        (void)control.load_simulation();
+        StateReader state = control.case_state();
+        (void)state;
+      } catch (const InputError&) {
+        ++refused;
+      }
+    }
+    put_bytes(path, good);
+    INFO(name);
+    CHECK(refused == tried);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("Checkpoint integrity: another run's checkpoint copied into a folder is refused with what differs",
+          "[dem][checkpoint][security]") {
+  const std::string a = fresh_folder("ident-a"), b = fresh_folder("ident-b");
+  Simulation sim = small_bed(1);
+  sim.run(10);
+  const auto options = [](const std::string& dir, const std::string& mix) {
+    CheckpointOptions o = options_for(dir);
+    o.command = {"dem", "pump", "--mix", mix, "--speed-m-s", "0.53", "--out", dir};
+    return o;
+  };
+  { RunControl ca(options(a, "A1")); ca.write_checkpoint(sim, nullptr, "interval"); }
+  { RunControl cb(options(b, "B1")); cb.write_checkpoint(sim, nullptr, "interval"); }
+  // A1's checkpoint folder copied over B1's.
+  std::filesystem::remove_all(checkpoint_folder(b));
+  std::filesystem::copy(checkpoint_folder(a), checkpoint_folder(b));
+  CheckpointOptions resume_b = options(b, "A1");  // what `dem resume` runs: the checkpoint's own command
+  resume_b.resume = true;
+  CHECK_THROWS_WITH(RunControl(resume_b), Catch::Contains("not of this folder's run") && Catch::Contains("mix 'A1' against 'B1'"));
+  // B1's own checkpoint, resumed by a command of another mix.
+  CheckpointOptions resume_a = options(a, "B1");
+  resume_a.resume = true;
+  CHECK_THROWS_WITH(RunControl(resume_a), Catch::Contains("not of the run being resumed") && Catch::Contains("mix 'A1' against 'B1'"));
+  // A state file of another particle count under the manifest's name is refused by its checksum.
+  Simulation other = small_bed(1);
+  other.remove_particles([](std::size_t i) { return i != 5; });
+  const std::string sim_file = join_path(checkpoint_folder(a), "simulation-000000000010.bin");
+  other.save(sim_file);
+  CheckpointOptions again = options(a, "A1");
+  again.resume = true;
+  CHECK_THROWS_WITH(RunControl(again), Catch::Contains("checksum"));
+  std::filesystem::remove_all(a);
+  std::filesystem::remove_all(b);
+}
+
+TEST_CASE("Checkpoint integrity: a fresh run into a folder holding a checkpoint is refused unless told to replace it",
+          "[dem][checkpoint][security]") {
+  const std::string dir = fresh_folder("replace");
+  Simulation sim = small_bed(1);
+  { RunControl control(options_for(dir)); control.write_checkpoint(sim, nullptr, "SIGTERM"); }
+  CHECK_THROWS_AS(RunControl(options_for(dir)), InfeasibleError);
+  CHECK_THROWS_WITH(RunControl(options_for(dir)), Catch::Contains("--replace") && Catch::Contains("dem resume"));
+  CHECK(std::filesystem::exists(join_path(checkpoint_folder(dir), "checkpoint.json")));
+  CheckpointOptions replace = options_for(dir);
+  replace.replace = true;
+  { RunControl control(replace); }
+  CHECK_FALSE(std::filesystem::exists(checkpoint_folder(dir)));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("Checkpoint integrity: a state file with 4 bytes changed in its neighbour list is refused, not followed",
+          "[dem][checkpoint][security]") {
+  Simulation sim = small_bed(1);
+  sim.run(50);  // a built list with contacts
+  const std::string path = scratch_name("neighbours.bin");
+  sim.save(path);
+  const std::string good = bytes_of(path);
+  // The half list is saved as three arrays of the same length nn, each after its uint64 length:
+  // neighbours (int32), shear and rolling histories (3 doubles each). Found by that pattern.
+  const auto u64 = [&](std::size_t at) {
+    std::uint64_t v = 0;
+    if (at + 8 <= good.size()) std::memcpy(&v, good.data() + at, 8);
+    return v;
+  };
+  std::size_t list = 0;
+  std::uint64_t nn = 0;
+  for (std::size_t at = 0; at + 8 < good.size() && !list; ++at) {
+    const std::uint64_t n = u64(at);
+    if (n < 10 || n > good.size() / 28) continue;
+    if (u64(at + 8 + 4 * n) == n && u64(at + 16 + 28 * n) == n) {
+      list = at + 8;
+      nn = n;
+    }
+  }
+  REQUIRE(list > 0);
+  int refused = 0;
+  for (std::uint64_t k = 0; k < nn; k += std::max<std::uint64_t>(1, nn / 50)) {
+    for (const std::int32_t value : {std::int32_t{-7}, std::int32_t{1 << 30}, std::int32_t{100000}}) {
+      std::string bad = good;
+      std::memcpy(bad.data() + list + 4 * k, &value, 4);
+      put_bytes(path, bad);
+      try {
+        (void)Simulation::load(path);
+      } catch (const InputError& e) {
+        ++refused;
+        CHECK_THAT(std::string(e.what()), Catch::Contains("neighbour"));
+      }
+    }
+  }
+  CHECK(refused > 0);
+  CHECK(refused == 3 * static_cast<int>((nn + std::max<std::uint64_t>(1, nn / 50) - 1) / std::max<std::uint64_t>(1, nn / 50)));
+  std::filesystem::remove(path);
 }

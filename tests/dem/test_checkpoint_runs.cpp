@@ -8,11 +8,13 @@
 #include <cstring>
 #include <filesystem>
 #include <thread>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "models/dem/engine/simulation.hpp"
 #include "models/dem/io/checkpoint.hpp"
 #include "src/core/errors.hpp"
+#include "src/io/process.hpp"
 #include "tests/dem/test_checkpoint_compare.hpp"
 
 using namespace output_compare;
@@ -115,24 +117,20 @@ TEST_CASE("Checkpoint runs: SIGTERM stops dem pump with a checkpoint, exit code 
           "[dem][checkpoint]") {
   const std::string dir = fresh("sigterm");
   // A longer run, so that the signal arrives while it steps.
-  const std::string command = std::string(PUMPSIM_BINARY) + " " +
-                              "dem pump --mix B1 --speed-m-s 0.53 --plug-length-m 0.05 --piston-start-m 3.0 "
-                              "--end-time-s 5 --threads 1 --out " + dir + " > " + dir + ".log 2>&1 & echo $!";
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe);
-  char pid_text[32] = {};
-  REQUIRE(fgets(pid_text, sizeof pid_text, pipe));
-  pclose(pipe);
-  const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
+  std::vector<std::string> argv = words("dem pump --mix B1 --speed-m-s 0.53 --plug-length-m 0.05 --piston-start-m 3.0 "
+                                        "--end-time-s 5 --threads 1 --out " + dir);
+  argv.insert(argv.begin(), PUMPSIM_BINARY);
+  const pid_t pid = pumpsim::spawn_process(argv, dir + ".log");
+  REQUIRE(pid > 0);
   // Wait until it steps (its vtk/ folder appears once the set-up is done), then stop it.
   for (int i = 0; i < 200 && !std::filesystem::exists(dir + "/vtk"); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   REQUIRE(kill(pid, SIGTERM) == 0);
-  // The shell's child is not ours to wait for: poll until it has said how to resume (its last words).
-  for (int i = 0; i < 400 && read_file(dir + ".log").find("resume with:") == std::string::npos; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  int status = 0;
+  REQUIRE(::waitpid(pid, &status, 0) == pid);
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == pumpsim::kExitInterrupted);
   const std::string log = read_file(dir + ".log");
   CHECK_THAT(log, Catch::Contains("stopped by SIGTERM at step"));
   CHECK_THAT(log, Catch::Contains("resume with: pumpsim dem resume " + dir));
@@ -154,5 +152,54 @@ TEST_CASE("Checkpoint runs: dem resume without a checkpoint is refused naming th
   const auto r = run_pumpsim("dem resume " + dir);
   CHECK(r.exit_code == pumpsim::kExitInput);
   CHECK_THAT(r.output, Catch::Contains("checkpoint/checkpoint.json") && Catch::Contains("nothing to resume"));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("Checkpoint runs: SIGTERM during a long set-up (1 mm MPs) ends dem pump within a second",
+          "[dem][checkpoint][security]") {
+  const std::string dir = fresh("setup-signal");
+  std::vector<std::string> argv = words("dem pump --mix B1 --speed-m-s 0.53 --mp-diameter-mm 1 --threads 1 --out " + dir);
+  argv.insert(argv.begin(), PUMPSIM_BINARY);
+  const std::string log = dir + ".log";
+  const pid_t pid = pumpsim::spawn_process(argv, log);
+  REQUIRE(pid > 0);
+  // The line saying what the set-up does comes first; then the packing runs for minutes.
+  for (int i = 0; i < 200 && read_file(log).find("setting up the case") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  CHECK_THAT(read_file(log), Catch::Contains("setting up the case: packing"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  REQUIRE(kill(pid, SIGTERM) == 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  int status = 0;
+  pid_t done = 0;
+  while ((done = ::waitpid(pid, &status, WNOHANG)) == 0 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (done == 0) {  // not honoured: stop it for good, and fail
+    kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+  }
+  CHECK(done == pid);
+  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(1));
+  CHECK(WIFSIGNALED(status));
+  CHECK_THAT(read_file(log), Catch::Contains("stopped by a signal during the set-up"));
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(log);
+}
+
+TEST_CASE("Checkpoint runs: a fresh dem pump into a folder with a checkpoint is refused unless --replace",
+          "[dem][checkpoint][security]") {
+  const std::string dir = fresh("replace-cli");
+  const std::string pump = "dem pump --mix B1 --speed-m-s 0.53 --plug-length-m 0.05 --piston-start-m 3.0 "
+                           "--end-time-s 0.002 --threads 1 --out " + dir;
+  REQUIRE(run_pumpsim(pump + " --stop-at-step 3").exit_code == pumpsim::kExitInterrupted);
+  const auto refused = run_pumpsim(pump);
+  CHECK(refused.exit_code == pumpsim::kExitInfeasible);
+  CHECK_THAT(refused.output, Catch::Contains("holds the checkpoint of a stopped run") && Catch::Contains("--replace"));
+  CHECK(std::filesystem::exists(dir + "/checkpoint/checkpoint.json"));
+  const auto replaced = run_pumpsim(pump + " --replace");
+  INFO(replaced.output);
+  CHECK(replaced.exit_code == 0);
+  CHECK_FALSE(std::filesystem::exists(dir + "/checkpoint"));
+  CHECK(std::filesystem::exists(dir + "/summary.json"));
   std::filesystem::remove_all(dir);
 }

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fmt/format.h>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -1222,6 +1223,47 @@ Simulation Simulation::load(const std::string& path) {
   const double max_radius = has_scales ? r.pod<double>() : 0, skin = has_scales ? r.pod<double>() : 0,
                range = has_scales ? r.pod<double>() : 0;
   if (r.at != data.size()) throw InputError(path, 0, 0, "DEM state file has trailing bytes (corrupt?)");
+  // Every index the engine follows must point inside its array: a damaged file is refused here,
+  // never followed out of bounds.
+  {
+    const auto bad = [&](const std::string& what) {
+      throw InputError(path, 0, 0, "corrupt DEM state file: " + what);
+    };
+    const std::size_t n = p.position.size(), nph = sim.materials_.phases.size(),
+                      nwm = sim.materials_.walls.size(), nwalls = sim.walls_.size();
+    for (const std::size_t size : {p.velocity.size(), p.angular_velocity.size(), p.force.size(), p.torque.size(),
+                                   p.radius.size(), p.mass.size(), p.inertia.size(), p.phase.size(), p.id.size(),
+                                   p.clump.size(), p.contact_count.size()})
+      if (size != n) bad(fmt::format("particle arrays of different lengths ({} and {})", n, size));
+    if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) bad("too many particles");
+    if (sim.materials_.pair_table.size() != nph * nph || sim.materials_.wall_pair_table.size() != nph * nwm)
+      bad("material tables of the wrong size");
+    for (std::size_t i = 0; i < n; ++i) {
+      if (p.phase[i] >= nph) bad(fmt::format("particle {} has phase {} of {}", i, p.phase[i], nph));
+      if (p.clump[i] < -1 || p.clump[i] >= static_cast<std::int64_t>(nc)) bad(fmt::format("particle {} in clump {}", i, p.clump[i]));
+    }
+    for (const auto& wall : sim.walls_)
+      if (wall.material < 0 || static_cast<std::size_t>(wall.material) >= nwm) bad("a wall with an unknown material");
+    for (const auto& c : im.clumps) {
+      if (c.offsets.size() != c.members.size()) bad("a clump's offsets and members differ in number");
+      for (const auto m : c.members)
+        if (m >= n) bad(fmt::format("a clump member {} beyond the {} particles", m, n));
+    }
+    if (!im.wall_shear.empty() && im.wall_shear.size() != n * nwalls) bad("wall contact histories of the wrong size");
+    if (!im.wall_rolling.empty() && im.wall_rolling.size() != n * nwalls) bad("wall rolling histories of the wrong size");
+    if (list_valid) {
+      if (im.row_start.size() != n + 1 || im.row_start.front() != 0 ||
+          static_cast<std::size_t>(im.row_start.back()) != im.neighbours.size())
+        bad("the neighbour list's rows do not match the particles");
+      for (std::size_t i = 0; i < n; ++i)
+        if (im.row_start[i + 1] < im.row_start[i]) bad(fmt::format("the neighbour list's row {} ends before it starts", i));
+      for (const auto j : im.neighbours)
+        if (j < 0 || static_cast<std::size_t>(j) >= n) bad(fmt::format("a neighbour {} beyond the {} particles", j, n));
+      if (im.shear.size() != im.neighbours.size() || im.rolling.size() != im.neighbours.size())
+        bad("contact histories and neighbour list of different lengths");
+      if (im.position_at_build.size() != n) bad("the list's build positions do not match the particles");
+    }
+  }
   if (initialized) {
     // Mix and select the kernel again; keep the saved time step, list and energy scale.
     const double dt = sim.dt_, rayleigh_dt = sim.rayleigh_dt_;

@@ -13,7 +13,9 @@
 //                          and the observers), its working directory, step, time, wall time, reason
 //   simulation-<step>.bin  Simulation::save (particles, walls, contact histories, time, step)
 //   case-<step>.bin        the case's own state (observers' samples and sums, stage, monitors)
-// Each file is written atomically (temporary name + rename) and flushed to the disk (fsync of the
+// checkpoint.json holds a checksum of each of the two files and of itself, and the run's identity
+// (case, mix, particle count, key of the case spec); OUT/run.json holds the identity of the run
+// the folder belongs to. Each file is written atomically (temporary name + rename) and flushed to the disk (fsync of the
 // file and of the folder), checkpoint.json last, naming the two others: it is the commit. Files of
 // older checkpoints are removed only after it, so a kill or a power loss during a write leaves the
 // previous checkpoint whole. A finished run removes the folder.
@@ -23,11 +25,14 @@
 #include <cstdint>
 #include <cstring>
 #include <functional>
+#include <memory>
+#include <string_view>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "models/dem/engine/simulation.hpp"
+#include "src/io/output.hpp"
 
 namespace pumpsim::dem {
 
@@ -95,7 +100,24 @@ struct CheckpointOptions {
   std::int64_t stop_at_step = -1;   // >= 0: write a checkpoint at this step and stop
   std::vector<std::string> command; // the words after `pumpsim` that started the run
   bool resume = false;              // continue from out_dir/checkpoint
+  bool replace = false;             // a fresh run may delete a checkpoint found in out_dir
+  bool lock_folder = false;         // hold out_dir's lock (".NAME.lock" beside it) while the control lives
 };
+
+// What a checkpoint belongs to: the case (pump, slump), the mix, the particle count and a key of the
+// case's spec (a hash of the command's words without the run-control flags --out, --resume,
+// --replace, --stop-at-step, --checkpoint-minutes, --quiet). A checkpoint whose identity differs
+// from its folder's run (OUT/run.json) or from the command resuming it is refused.
+struct CheckpointIdentity {
+  std::string case_name, mix;
+  std::uint64_t particles = 0;
+  std::string case_key;
+};
+std::string case_key(const std::vector<std::string>& command);
+
+// A 64-bit checksum (FNV-1a) of bytes, as 16 hex digits: each file of a checkpoint carries one in
+// checkpoint.json, and checkpoint.json one of itself.
+std::string checksum_hex(std::string_view bytes);
 
 // The checkpoint folder of an output folder: join_path(out_dir, "checkpoint").
 std::string checkpoint_folder(const std::string& out_dir);
@@ -110,15 +132,21 @@ struct CheckpointManifest {
   std::string reason;       // "interval", "SIGINT", "SIGTERM", "stop-at-step"
   std::string label;        // the case being run (a batch: which mix), set_label()
   std::string simulation_file, case_file;  // names inside the checkpoint folder
+  std::string simulation_checksum, case_checksum;
+  CheckpointIdentity identity;
 };
-// Reads folder/checkpoint.json. Throws InputError (file, what is wrong) when it is missing or bad.
+// Reads folder/checkpoint.json and checks its own checksum. Throws InputError (file, what is wrong)
+// when it is missing, damaged or of another format.
 CheckpointManifest read_checkpoint_manifest(const std::string& folder);
 
 class RunControl {
  public:
   RunControl() = default;  // no checkpoints, no signal handling (library use, tests)
-  // Installs the SIGINT/SIGTERM handlers when checkpoints are on (restored by the destructor).
-  // With options.resume, reads the checkpoint (InputError when there is none or it is damaged).
+  // Installs the SIGINT/SIGTERM handlers when checkpoints are on (restored by the destructor); until
+  // the first between_steps() (the set-up) a signal ends the program at once, there being nothing to
+  // save. With options.resume, reads and verifies the checkpoint: InputError when there is none,
+  // when a file's checksum differs or its identity is not this folder's run. A fresh run into a
+  // folder holding a checkpoint is refused (InfeasibleError) unless options.replace.
   explicit RunControl(CheckpointOptions options);
   ~RunControl();
   RunControl(const RunControl&) = delete;
@@ -160,6 +188,7 @@ class RunControl {
  private:
   CheckpointOptions options_;
   CheckpointManifest manifest_;  // of the checkpoint resumed from
+  std::unique_ptr<FolderLock> lock_;
   std::string label_;
   double start_clock_s_ = 0;     // steady clock at construction
   double last_checkpoint_s_ = 0;
@@ -172,6 +201,10 @@ class RunControl {
 // time of the stepping, including the sessions before a resume.
 double run_steps(Simulation& sim, std::int64_t total_steps, const std::vector<Observer*>& observers,
                  RunControl& control, const std::function<void(StateWriter&)>& save_case);
+
+// The set-up of a case is long (packing a plug of 1 mm particles takes minutes): a line on stderr
+// says what it does, and a signal then stops the program at once.
+void announce_setup(const std::string& what);
 
 // The signal that arrived since the handlers were installed (0 if none). For tests: raise(SIGINT)
 // then between_steps() writes the checkpoint and throws.

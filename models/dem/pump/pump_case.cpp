@@ -320,6 +320,10 @@ PumpResult run_pump_case(const PumpCaseSpec& spec, RunControl& control) {
   if (!(spec.rayleigh_safety > 0 && spec.rayleigh_safety <= kMaxTimeStepRayleighFraction))
     throw UsageError(fmt::format("--rayleigh-safety must lie in (0, {:g}] (EDEM's guidance, models/dem/engine/limits.hpp), got {:g}",
                                  kMaxTimeStepRayleighFraction, spec.rayleigh_safety));
+  if (control.enabled())  // a CLI run: the packing can take minutes (--mp-diameter-mm 1), say so
+    announce_setup(fmt::format("dem pump {}: setting up the case: packing a {:g} m plug of CAP and {:g} mm MP spheres "
+                               "(long with small MPs; SIGINT/SIGTERM stop it)",
+                               spec.setup.mix_id, spec.setup.plug_length_m, spec.setup.reduction.mp_diameter_m * 1e3));
   const PumpSetup setup = make_pump_setup(spec.setup);
   const PipePath path = setup.path;
   const double g_scale = spec.setup.reduction.shear_modulus_scale;

@@ -149,6 +149,10 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
                                    largest->kind == ParticleKind::CAP ? ": aggregate with its paste layer" : ""),
                        2 * spec.cone.top_radius_m, "the slump cone's top opening");
 
+  if (control.enabled())  // a CLI run: the packing can take minutes (--mp-diameter-mm 1), say so
+    announce_setup(fmt::format("dem slump {}: setting up the case: packing the cone with CAP and {:g} mm MP spheres "
+                               "(long with small MPs; SIGINT/SIGTERM stop it)",
+                               spec.mix_id, spec.reduction.mp_diameter_m * 1e3));
   // Filling: a random packing in the cone continued upwards (the collar).
   const SlumpCone& cone = spec.cone;
   const double fill_height = cone.height_m * spec.fill_height_factor;
