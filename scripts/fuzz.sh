@@ -3,7 +3,7 @@
 # set time, seeded from data/. Not part of the test suite (see README, section reliability).
 #
 #   scripts/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]      default: 300 s each, all targets
-#   targets: measurements mixes circuit number
+#   targets: measurements mixes circuit number corrected_model checkpoint
 #
 # The corpus grows in build-fuzz/corpus/<target>/ (kept between runs). A crash, leak, sanitizer
 # report or broken property stops that target and leaves the input in build-fuzz/crashes/<target>/;
@@ -15,7 +15,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-300}
 shift || true
 targets=("$@")
-if ((${#targets[@]} == 0)); then targets=(measurements mixes circuit number); fi
+if ((${#targets[@]} == 0)); then targets=(measurements mixes circuit number corrected_model checkpoint); fi
 build=${PUMPSIM_FUZZ_BUILD:-build-fuzz}
 
 PUMPSIM_FUZZ=1 ./scripts/setup.sh
@@ -33,6 +33,14 @@ seed() {  # seed TARGET FILES...
 seed measurements data/pumping_test.csv
 seed mixes data/mixes.csv
 seed circuit data/circuits/*.csv
+# A corrected model as diagnose writes it, and one naming itself; a small engine state and a manifest.
+mkdir -p "$build/corpus/corrected_model" "$build/corpus/checkpoint"
+printf '%s' '{"pumpsim_corrected_model": 1, "base_model": "kaplan", "base_options": {}, "effects": [{"kind": "yield_wall_stress", "parameters": {"c": 28.1}}]}' \
+  >"$build/corpus/corrected_model/seed_wall"
+printf '%s' '{"pumpsim_corrected_model": 1, "base_model": "/tmp/pumpsim_fuzz_model.json", "effects": []}' \
+  >"$build/corpus/corrected_model/seed_other"
+[[ -f "$build/corpus/checkpoint/seed_state" ]] ||
+  PUMPSIM_FUZZ_SEED_DIR="$build/corpus/checkpoint" "$build/fuzz/fuzz_checkpoint" -runs=0 "$build/corpus/checkpoint" >/dev/null 2>&1 || true
 mkdir -p "$build/corpus/number"
 i=0
 for text in '15' '15 m3/h' '-2.5e3' '.5' '1e308' '100mm' '3.2 m' '0.000001' '7E-3 MPa'; do
@@ -45,14 +53,16 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-halt_on_error=1:abort_on_error=1:print_sta
 status=0
 for t in "${targets[@]}"; do
   exe="$build/fuzz/fuzz_$t"
-  [[ -x "$exe" ]] || { echo "fuzz: no target '$t' (have: measurements mixes circuit number)"; exit 2; }
+  [[ -x "$exe" ]] || { echo "fuzz: no target '$t' (have: measurements mixes circuit number corrected_model checkpoint)"; exit 2; }
   crashes="$build/crashes/$t"
   mkdir -p "$crashes"
   dict=()
   [[ -f "bench/fuzz/$t.dict" ]] && dict=(-dict="bench/fuzz/$t.dict")
   echo "fuzz: $t for ${seconds} s (corpus $build/corpus/$t, crashes $crashes)"
+  max_len=4096
+  [[ "$t" == checkpoint ]] && max_len=32768  # an engine state of a few spheres is a few kB
   if ! nice -n 19 "$exe" "$build/corpus/$t" "${dict[@]}" -max_total_time="$seconds" \
-      -max_len=4096 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+      -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
       -artifact_prefix="$crashes/" >"$build/fuzz_$t.log" 2>&1; then
     echo "fuzz: $t FAILED; see $build/fuzz_$t.log and $crashes/"
     grep -E "ERROR|property broken|SUMMARY" "$build/fuzz_$t.log" | head -5 || true

@@ -1,5 +1,6 @@
-# libFuzzer targets for pumpsim's input parsing (issue 7): the CSV loaders of the measurement, mix
-# and circuit tables, and the number-with-unit parsing of command-line flags. A benchmark-style
+# libFuzzer targets for pumpsim's input parsing: the CSV loaders of the measurement, mix and
+# circuit tables, the number-with-unit parsing of command-line flags, the corrected-model JSON and
+# the DEM checkpoint readers (state file and checkpoint.json). A benchmark-style
 # tool, not part of the test suite; scripts/fuzz.sh configures, builds and runs them:
 #   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DPUMPSIM_FUZZ=ON -DPUMPSIM_BUILD_TESTS=OFF
 #   cmake --build build-fuzz --target pumpsim_fuzzers
@@ -27,12 +28,23 @@ target_link_libraries(pumpsim_core_fuzzing
   PRIVATE pumpsim_warnings)
 target_compile_definitions(pumpsim_core_fuzzing PUBLIC PUMPSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# The readers of model files and checkpoints (issue 21): the analytical models, the effects and the
+# corrected-model loader, and the DEM engine with its checkpoint code, instrumented the same way.
+file(GLOB FUZZ_MODEL_SOURCES CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/models/analytical/*.cpp ${PROJECT_SOURCE_DIR}/validation/effects/*.cpp
+     ${PROJECT_SOURCE_DIR}/validation/diagnose/corrected_model.cpp
+     ${PROJECT_SOURCE_DIR}/models/dem/engine/*.cpp ${PROJECT_SOURCE_DIR}/models/dem/contact/*.cpp
+     ${PROJECT_SOURCE_DIR}/models/dem/io/checkpoint.cpp)
+add_library(pumpsim_models_fuzzing STATIC ${FUZZ_MODEL_SOURCES})
+target_compile_options(pumpsim_models_fuzzing PRIVATE -fsanitize=fuzzer-no-link -fno-math-errno)
+target_link_libraries(pumpsim_models_fuzzing PUBLIC pumpsim_core_fuzzing OpenMP::OpenMP_CXX PRIVATE pumpsim_warnings)
+
 add_custom_target(pumpsim_fuzzers)
-foreach(name measurements mixes circuit number)
+foreach(name measurements mixes circuit number corrected_model checkpoint)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
-  target_link_libraries(fuzz_${name} PRIVATE pumpsim_core_fuzzing pumpsim_warnings)
+  target_link_libraries(fuzz_${name} PRIVATE pumpsim_models_fuzzing pumpsim_core_fuzzing pumpsim_warnings)
   set_target_properties(fuzz_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
   add_dependencies(pumpsim_fuzzers fuzz_${name})
 endforeach()
