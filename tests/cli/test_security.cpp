@@ -3,6 +3,7 @@
 // refused. Each case is a reproducer of issue 21.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <fcntl.h>
 #include <filesystem>
@@ -103,19 +104,26 @@ std::vector<std::string> hostile_strings(const fs::path& marker) {
 TEST_CASE("Security: a mix id that would run a command reaches no shell; every plot is drawn", "[cli][security]") {
   const fs::path dir = scratch_dir("mix-id");
   const fs::path marker = dir / "PWNED";
-  int k = 0;
-  for (const std::string& id : hostile_strings(marker)) {
-    INFO("mix id: " << id);
-    const fs::path data = dir / ("data" + std::to_string(k) + ".csv");
-    const fs::path out = dir / ("report" + std::to_string(k++));
-    write_text(data, measurement_table([&](std::vector<std::string>& f) {
-                 if (f[1] == "B1") f[1] = id;  // the mix_id column
-               }));
-    const ProgramRun r = run_pumpsim_args({"validate", "--data", data.string(), "--models", "kaplan", "--out", out.string()});
-    INFO(r.out);
-    CHECK(r.exit_code == 0);
-    CHECK_FALSE(fs::exists(marker));
-    check_plots(out, read_text(out / "report.md"), ".svg");
+  // The nine mixes of the bundled table, each renamed to one of the nine hostile strings.
+  const std::vector<std::string> ids = hostile_strings(marker);
+  const std::vector<std::string> mixes = {"A1", "A2", "A3", "B1", "B2", "B3", "C1", "C2", "C3"};
+  REQUIRE(ids.size() == mixes.size());
+  const fs::path data = dir / "data.csv", out = dir / "report";
+  write_text(data, measurement_table([&](std::vector<std::string>& f) {
+               for (std::size_t k = 0; k < mixes.size(); ++k)
+                 if (f[1] == mixes[k]) f[1] = ids[k];  // the mix_id column
+             }));
+  const ProgramRun r = run_pumpsim_args({"validate", "--data", data.string(), "--models", "kaplan", "--out", out.string()});
+  INFO(r.out);
+  CHECK(r.exit_code == 0);
+  CHECK_FALSE(fs::exists(marker));
+  const std::string report = read_text(out / "report.md");
+  check_plots(out, report, ".svg");
+  if (pumpsim::gnuplot_available()) {
+    int loss_plots = 0;
+    for (const auto& e : fs::directory_iterator(out))
+      loss_plots += e.path().extension() == ".svg" && e.path().filename().string().rfind("loss_vs_flow_", 0) == 0;
+    CHECK(loss_plots == 9);  // one per mix, each under its own sanitised name
   }
   fs::remove_all(dir);
 }
@@ -151,18 +159,23 @@ TEST_CASE("Security: a column name that would run a command reaches no shell in 
                             "b=400", "--random-covariate", "zz=0:10", "--seed", "3", "--out", base.string()})
               .exit_code == 0);
   const std::string table = read_text(base);
-  std::vector<std::string> names = hostile_strings(marker);
-  names.push_back("w/c");  // a covariate named like a path must not make diagnose fail on a file name
+  // The issue's column, a backquoted command, the other characters together, and a covariate
+  // named like a path (`w/c` made diagnose fail on a file name).
+  const std::vector<std::string> names = {"s$(touch " + marker.string() + ")", "A1`touch " + marker.string() + "`",
+                                          "x';touch " + marker.string() + ";\"$5\nnl", "w/c"};
   int k = 0;
   for (const std::string& name : names) {
     INFO("column name: " << name);
+    // The header is the first line that is not a comment.
     std::string renamed = table;
-    const auto header_end = renamed.find('\n');
-    std::string header = renamed.substr(0, header_end);
+    std::size_t start = 0;
+    while (renamed[start] == '#') start = renamed.find('\n', start) + 1;
+    const std::size_t header_end = renamed.find('\n', start);
+    std::string header = renamed.substr(start, header_end - start);
     const auto at = header.find(",zz");
     REQUIRE(at != std::string::npos);
     header.replace(at + 1, 2, csv_field(name));
-    renamed.replace(0, header_end, header);
+    renamed.replace(start, header_end - start, header);
     const fs::path data = dir / ("data" + std::to_string(k) + ".csv");
     const fs::path out = dir / ("diag" + std::to_string(k++));
     write_text(data, renamed);
@@ -175,12 +188,13 @@ TEST_CASE("Security: a column name that would run a command reaches no shell in 
     const std::string md = read_text(out / "diagnosis.md");
     check_plots(out, md, ".png");
     // The residual against the column is among the plots, under a sanitised file name.
+    const std::string title = pumpsim::gnuplot_quote("Residual of kaplan against " + name);
     bool plotted = false;
     for (const auto& e : fs::directory_iterator(out)) {
       const std::string f = e.path().filename().string();
-      plotted = plotted || (f.rfind("residual_vs_", 0) == 0 && f.find_first_of("$`'\";\n/ ") == std::string::npos &&
-                            e.path().extension() == ".gp" && read_text(e.path()).find("against") != std::string::npos &&
-                            f.find(name.substr(0, 1)) != std::string::npos);
+      CHECK(f.find_first_of("$`'\";\n/ ") == std::string::npos);
+      plotted = plotted || (f.rfind("residual_vs_", 0) == 0 && e.path().extension() == ".gp" &&
+                            read_text(e.path()).find("set title " + title) != std::string::npos);
     }
     CHECK(plotted);
   }
@@ -321,6 +335,7 @@ TEST_CASE("Security: an output folder is replaced whole; a second run into it is
   // Nothing is left beside it (no staging folder, no lock, no temporaries).
   std::vector<std::string> beside;
   for (const auto& e : fs::directory_iterator(dir)) beside.push_back(e.path().filename().string());
+  std::sort(beside.begin(), beside.end());
   CHECK(beside == std::vector<std::string>{"bad.csv", "report"});
   for (const auto& e : fs::recursive_directory_iterator(out))
     CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);

@@ -461,7 +461,7 @@ TEST_CASE("Checkpoint integrity: a fresh run into a folder holding a checkpoint 
 TEST_CASE("Checkpoint integrity: a state file with 4 bytes changed in its neighbour list is refused, not followed",
           "[dem][checkpoint][security]") {
   Simulation sim = small_bed(1);
-  sim.run(50);  // a built list with contacts
+  sim.run(4000);  // fallen onto each other: a list with pairs (the lattice starts 1.2 mm apart)
   const std::string path = scratch_name("neighbours.bin");
   sim.save(path);
   const std::string good = bytes_of(path);
@@ -476,7 +476,7 @@ TEST_CASE("Checkpoint integrity: a state file with 4 bytes changed in its neighb
   std::uint64_t nn = 0;
   for (std::size_t at = 0; at + 8 < good.size() && !list; ++at) {
     const std::uint64_t n = u64(at);
-    if (n < 10 || n > good.size() / 28) continue;
+    if (n < 4 || n > good.size() / 28) continue;
     if (u64(at + 8 + 4 * n) == n && u64(at + 16 + 28 * n) == n) {
       list = at + 8;
       nn = n;
