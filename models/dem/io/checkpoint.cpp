@@ -296,9 +296,9 @@ RunControl::RunControl(CheckpointOptions options) : options_(std::move(options))
     std::filesystem::remove_all(folder, ec);
     std::filesystem::remove(run_file, ec);
   }
-  if (!options_.resume && !options_.out_dir.empty() && enabled()) {
-    ensure_directory(options_.out_dir);
-    write_file_atomic(run_file, identity_json(identity_of(options_.command), false).dump(2) + "\n");
+  if (!options_.resume && !options_.out_dir.empty()) {  // a fresh run: its identity goes with its first checkpoint
+    std::error_code ec;
+    std::filesystem::remove(run_file, ec);  // of an earlier run that left no checkpoint
   }
   if (options_.interval_s > 0 || options_.stop_at_step >= 0) {
     g_stop_signal = 0;
@@ -356,6 +356,10 @@ void RunControl::write_checkpoint(const Simulation& sim, const std::function<voi
   write_file_atomic(join_path(folder, case_file), writer.bytes(), Durability::power_loss);
   CheckpointIdentity id = identity_of(options_.command);
   id.particles = sim.particles().size();
+  // The folder's run, written with its first checkpoint (a refused run leaves no folder behind);
+  // never replaced, so that another run's checkpoint copied in does not match it.
+  if (const std::string run_file = join_path(options_.out_dir, kRunFile); !std::filesystem::exists(run_file))
+    write_file_atomic(run_file, identity_json(id, false).dump(2) + "\n", Durability::power_loss);
   std::error_code ec;
   const std::string cwd = std::filesystem::current_path(ec).string();
   nlohmann::json manifest = {

@@ -14,8 +14,8 @@
 //   simulation-<step>.bin  Simulation::save (particles, walls, contact histories, time, step)
 //   case-<step>.bin        the case's own state (observers' samples and sums, stage, monitors)
 // checkpoint.json holds a checksum of each of the two files and of itself, and the run's identity
-// (case, mix, particle count, key of the case spec); OUT/run.json holds the identity of the run
-// the folder belongs to. Each file is written atomically (temporary name + rename) and flushed to the disk (fsync of the
+// (case, mix, particle count, key of the case spec); OUT/run.json (written with the first checkpoint)
+// holds the identity of the run the folder belongs to. Each file is written atomically (temporary name + rename) and flushed to the disk (fsync of the
 // file and of the folder), checkpoint.json last, naming the two others: it is the commit. Files of
 // older checkpoints are removed only after it, so a kill or a power loss during a write leaves the
 // previous checkpoint whole. A finished run removes the folder.
