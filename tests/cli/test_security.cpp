@@ -101,7 +101,7 @@ std::vector<std::string> hostile_strings(const fs::path& marker) {
 
 }  // namespace
 
-TEST_CASE("Security: a mix id that would run a command reaches no shell; every plot is drawn", "[cli][security]") {
+TEST_CASE("Security: a mix id that would run a command reaches no shell, and every plot is drawn", "[cli][security]") {
   const fs::path dir = scratch_dir("mix-id");
   const fs::path marker = dir / "PWNED";
   // The nine mixes of the bundled table, each renamed to one of the nine hostile strings.
@@ -201,7 +201,7 @@ TEST_CASE("Security: a column name that would run a command reaches no shell in 
   fs::remove_all(dir);
 }
 
-TEST_CASE("Security: gnuplot strings are single-quoted; nothing inside is expanded", "[cli][security]") {
+TEST_CASE("Security: gnuplot strings are single-quoted, nothing inside is expanded", "[cli][security]") {
   CHECK(pumpsim::gnuplot_quote("a`id`$(x)@m") == "'a`id`$(x)@m'");
   CHECK(pumpsim::gnuplot_quote("it's") == "'it''s'");
   CHECK(pumpsim::gnuplot_quote("two\nlines") == "'two lines'");
@@ -316,7 +316,7 @@ TEST_CASE("Security: dem impact refuses inputs whose overlap would pass the sphe
   CHECK_THAT(r.out, !Contains("\"restitution\""));
 }
 
-TEST_CASE("Security: an output folder is replaced whole; a second run into it is refused", "[cli][security]") {
+TEST_CASE("Security: an output folder is replaced whole, and a second run into it is refused", "[cli][security]") {
   const fs::path dir = scratch_dir("whole");
   const fs::path out = dir / "report";
   REQUIRE(run_pumpsim_args({"validate", "--models", "kaplan", "--out", out.string()}).exit_code == 0);
@@ -373,4 +373,18 @@ TEST_CASE("Security: a table of 100,000 columns loads in linear time", "[cli][se
   write_text(data, header + ",one_more\n");
   CHECK_THROWS_WITH(pumpsim::load_measurements(data.string()), Contains("the limit is 100000 columns"));
   fs::remove_all(dir);
+}
+
+TEST_CASE("Security: the no-slip-ceiling warning only when it is true", "[cli][security]") {
+  // tau0_LL far above tau0: eq. (13) is far above its ceiling; the warning must not say "within 10 %".
+  const ProgramRun high = run_pumpsim_args(words("predict --tau0-pa 28 --mu-pas 20.1 --tau0-ll-pa 5e4 --mu-ll-pas 2.2 "
+                                                 "--diameter-mm 100 --length-m 50 --flow-m3h 20"));
+  INFO(high.out);
+  CHECK(high.exit_code == 0);
+  CHECK_THAT(high.out, !Contains("within 10 % of the no-slip"));
+  CHECK_THAT(high.out, Contains("above the no-slip Bingham ceiling") && Contains("exceeds the bulk's tau0"));
+  // B1 at 15 m3/h is far below its ceiling: neither note.
+  const ProgramRun b1 = run_pumpsim_args(words("predict --mix B1 --flow-m3h 15 --diameter-mm 100 --length-m 50"));
+  CHECK(b1.exit_code == 0);
+  CHECK_THAT(b1.out, !Contains("ceiling"));
 }
