@@ -11,6 +11,7 @@
 #include "src/cli/cli.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/pressure_model.hpp"
+#include "src/io/csv.hpp"
 #include "src/io/number.hpp"
 
 namespace pumpsim::cli {
@@ -78,6 +79,13 @@ int run(const Args& words) {
   }
   for (const auto& c : commands()) {
     if (c.name != words[0]) continue;
+    // Every word goes into JSON outputs (the command line is their provenance): it must be UTF-8.
+    for (std::size_t i = 1; i < words.size(); ++i)
+      if (const std::size_t at = invalid_utf8_at(words[i]); at != std::string::npos) {
+        std::fprintf(stderr, "pumpsim %s: argument %zu has byte 0x%02X at position %zu, which is not UTF-8 text\n",
+                     c.name.c_str(), i, static_cast<unsigned>(static_cast<unsigned char>(words[i][at])), at + 1);
+        return kExitUsage;
+      }
     try {
       register_all_models();
       return c.run(Args(words.begin() + 1, words.end()));

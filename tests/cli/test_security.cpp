@@ -388,3 +388,13 @@ TEST_CASE("Security: the no-slip-ceiling warning only when it is true", "[cli][s
   CHECK(b1.exit_code == 0);
   CHECK_THAT(b1.out, !Contains("ceiling"));
 }
+
+TEST_CASE("Security: a command-line word that is not UTF-8 is exit 2, nothing written", "[cli][security]") {
+  const fs::path dir = scratch_dir("argv-utf8");
+  const fs::path out = dir / "r\xff";
+  const ProgramRun r = run_pumpsim_args({"validate", "--models", "kaplan", "--out", out.string()});
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.out, Contains("not UTF-8"));
+  CHECK_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}
