@@ -217,7 +217,16 @@ void remove_stale_staging(const std::string& final_path) {
 
 }  // namespace
 
-OutputFolder::OutputFolder(const std::string& final_path) : final_(trimmed(final_path)) {
+OutputFolder::OutputFolder(const std::string& final_path) {
+  std::error_code cwd_error;
+  const fs::path cwd = fs::current_path(cwd_error);
+  const fs::path normal = trimmed(fs::absolute(final_path).lexically_normal().string());
+  // The folder is replaced whole: never the folder this process (or its shell) stands in, nor /.
+  const fs::path from_out = cwd_error ? fs::path() : cwd.lexically_relative(normal);  // "." or "a/b": inside it
+  if (normal == normal.root_path() || (!from_out.empty() && from_out.native().rfind("..", 0) != 0))
+    throw InfeasibleError(fmt::format("--out: '{}' is the current folder or holds it; the output folder is replaced "
+                                      "whole, so give a folder of its own (e.g. out/report)", final_path));
+  final_ = trimmed(final_path);
   const fs::path parent = fs::path(final_).parent_path();
   if (!parent.empty()) ensure_directory(parent.string());
   std::error_code ec;
