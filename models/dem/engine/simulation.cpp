@@ -1086,11 +1086,29 @@ struct Reader {
       throw InputError(path, 0, 0, fmt::format("truncated DEM state file: needed {} more bytes at offset {}", n, at));
   }
   template <class T> T pod() {
+    static_assert(!std::is_same_v<T, bool> && !std::is_enum_v<T>, "flags and kinds are read with flag() / kind()");
     need(sizeof(T));
     T v;
     std::memcpy(&v, in.data() + at, sizeof(T));
     at += sizeof(T);
     return v;
+  }
+  // A bool as saved (one byte), refused unless 0 or 1: another byte is no bool (undefined to load).
+  bool flag() {
+    need(1);
+    const auto b = static_cast<unsigned char>(in[at++]);
+    if (b > 1) throw InputError(path, 0, 0, fmt::format("corrupt DEM state file: byte {} at offset {} is not a flag", b, at - 1));
+    return b == 1;
+  }
+  // An enum as saved (its underlying int), refused unless one of its `count` values.
+  template <class E> E kind(int count) {
+    need(sizeof(E));
+    std::underlying_type_t<E> raw;
+    std::memcpy(&raw, in.data() + at, sizeof raw);
+    at += sizeof(E);
+    if (raw < 0 || raw >= count)
+      throw InputError(path, 0, 0, fmt::format("corrupt DEM state file: {} at offset {} is not a valid kind", raw, at - sizeof(E)));
+    return static_cast<E>(raw);
   }
   template <class T> void vec(std::vector<T>& v) {
     const auto n = pod<std::uint64_t>();
@@ -1176,8 +1194,9 @@ Simulation Simulation::load(const std::string& path) {
     throw InputError(path, 0, 0, fmt::format("not a DEM state file (expected header {})", kMagic));
   const auto config = r.pod<SimulationConfig>();
   ContactModel model;
-  model.normal = r.pod<NormalLaw>(); model.damping = r.pod<DampingLaw>(); model.tangential = r.pod<TangentialLaw>();
-  model.rolling = r.pod<RollingLaw>(); model.cohesion = r.pod<CohesionLaw>();
+  model.normal = r.kind<NormalLaw>(2); model.damping = r.kind<DampingLaw>(2);
+  model.tangential = r.kind<TangentialLaw>(2); model.rolling = r.kind<RollingLaw>(3);
+  model.cohesion = r.kind<CohesionLaw>(2);
   MaterialSet mats;
   const auto nph = r.pod<std::uint64_t>();
   for (std::uint64_t k = 0; k < nph; ++k) mats.phases.push_back(read_material(r));
@@ -1194,10 +1213,10 @@ Simulation Simulation::load(const std::string& path) {
   for (std::uint64_t k = 0; k < nw; ++k) {
     Wall wall;
     wall.name = r.str();
-    wall.shape = r.pod<WallShape>(); wall.material = r.pod<int>(); wall.origin = r.pod<Vec3>();
+    wall.shape = r.kind<WallShape>(5); wall.material = r.pod<int>(); wall.origin = r.pod<Vec3>();
     wall.axis = r.pod<Vec3>(); wall.reference = r.pod<Vec3>(); wall.radius = r.pod<double>();
     wall.tube_radius = r.pod<double>(); wall.top_radius = r.pod<double>(); wall.length = r.pod<double>();
-    wall.sweep_rad = r.pod<double>(); wall.inside = r.pod<bool>(); wall.velocity = r.pod<Vec3>();
+    wall.sweep_rad = r.pod<double>(); wall.inside = r.flag(); wall.velocity = r.pod<Vec3>();
     wall.angular_velocity = r.pod<Vec3>(); wall.force = r.pod<Vec3>(); wall.torque = r.pod<Vec3>();
     sim.walls_.push_back(wall);
     sim.wall_motions_.push_back(nullptr);
@@ -1205,11 +1224,11 @@ Simulation Simulation::load(const std::string& path) {
   sim.time_ = r.pod<double>(); sim.dt_ = r.pod<double>(); sim.rayleigh_dt_ = r.pod<double>();
   sim.step_count_ = r.pod<std::int64_t>(); sim.builds_ = r.pod<std::int64_t>();
   auto& im = *sim.impl_;
-  const bool list_valid = r.pod<bool>();
+  const bool list_valid = r.flag();
   r.vec(im.row_start); r.vec(im.neighbours); r.vec(im.shear); r.vec(im.rolling); r.vec(im.position_at_build);
   r.vec(im.wall_shear); r.vec(im.wall_rolling);
   const double energy_scale = r.pod<double>(), wall_speed = r.pod<double>();
-  const bool initialized = r.pod<bool>();
+  const bool initialized = r.flag();
   const auto nc = r.pod<std::uint64_t>();
   for (std::uint64_t k = 0; k < nc; ++k) {
     Clump c;
@@ -1229,21 +1248,21 @@ Simulation Simulation::load(const std::string& path) {
     const auto bad = [&](const std::string& what) {
       throw InputError(path, 0, 0, "corrupt DEM state file: " + what);
     };
-    const std::size_t n = p.position.size(), nph = sim.materials_.phases.size(),
-                      nwm = sim.materials_.walls.size(), nwalls = sim.walls_.size();
+    const std::size_t n = p.position.size(), n_phases = sim.materials_.phases.size(),
+                      n_wall_materials = sim.materials_.walls.size(), nwalls = sim.walls_.size();
     for (const std::size_t size : {p.velocity.size(), p.angular_velocity.size(), p.force.size(), p.torque.size(),
                                    p.radius.size(), p.mass.size(), p.inertia.size(), p.phase.size(), p.id.size(),
                                    p.clump.size(), p.contact_count.size()})
       if (size != n) bad(fmt::format("particle arrays of different lengths ({} and {})", n, size));
     if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) bad("too many particles");
-    if (sim.materials_.pair_table.size() != nph * nph || sim.materials_.wall_pair_table.size() != nph * nwm)
+    if (sim.materials_.pair_table.size() != n_phases * n_phases || sim.materials_.wall_pair_table.size() != n_phases * n_wall_materials)
       bad("material tables of the wrong size");
     for (std::size_t i = 0; i < n; ++i) {
-      if (p.phase[i] >= nph) bad(fmt::format("particle {} has phase {} of {}", i, p.phase[i], nph));
+      if (p.phase[i] >= n_phases) bad(fmt::format("particle {} has phase {} of {}", i, p.phase[i], n_phases));
       if (p.clump[i] < -1 || p.clump[i] >= static_cast<std::int64_t>(nc)) bad(fmt::format("particle {} in clump {}", i, p.clump[i]));
     }
     for (const auto& wall : sim.walls_)
-      if (wall.material < 0 || static_cast<std::size_t>(wall.material) >= nwm) bad("a wall with an unknown material");
+      if (wall.material < 0 || static_cast<std::size_t>(wall.material) >= n_wall_materials) bad("a wall with an unknown material");
     for (const auto& c : im.clumps) {
       if (c.offsets.size() != c.members.size()) bad("a clump's offsets and members differ in number");
       for (const auto m : c.members)
