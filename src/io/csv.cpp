@@ -191,9 +191,18 @@ CsvTable parse_csv(std::string_view text, const std::string& file, const CsvLimi
   if (text.size() > limits.max_bytes)
     throw InputError(file, 0, 0, fmt::format("the table has {} bytes; the limit is {} bytes", text.size(), limits.max_bytes));
   if (const std::size_t bad = invalid_utf8_at(text); bad != std::string_view::npos) {
-    const std::size_t line_start = text.rfind('\n', bad == 0 ? 0 : bad - 1);
-    const std::size_t from = line_start == std::string_view::npos || bad == 0 ? 0 : line_start + 1;
-    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(from), '\n'));
+    // Its line and column, with the line ends the parser knows ("\n", "\r\n", a lone "\r").
+    int line = 1;
+    std::size_t from = 0;
+    for (std::size_t at = 0; at < bad;) {
+      if (const std::size_t end = line_end_length(text, at)) {
+        at += end;
+        from = at;
+        ++line;
+      } else {
+        ++at;
+      }
+    }
     throw InputError(file, line, static_cast<int>(bad - from) + 1,
                      fmt::format("byte 0x{:02X} is not UTF-8 text (save the file as UTF-8)",
                                  static_cast<unsigned char>(text[bad])));

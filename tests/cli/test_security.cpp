@@ -16,6 +16,7 @@
 #include <unistd.h>
 #include <vector>
 
+#include "src/io/csv.hpp"
 #include "src/io/plot.hpp"
 #include "src/io/tables.hpp"
 #include "tests/run_program.hpp"
@@ -397,4 +398,11 @@ TEST_CASE("Security: a command-line word that is not UTF-8 is exit 2, nothing wr
   CHECK_THAT(r.out, Contains("not UTF-8"));
   CHECK_FALSE(fs::exists(out));
   fs::remove_all(dir);
+}
+
+TEST_CASE("Security: a non-UTF-8 byte is located with every line end the parser knows (fuzz_measurements)",
+          "[cli][security]") {
+  // Lone CR line ends: the byte 0xAE is on line 3, column 3.
+  CHECK_THROWS_WITH(pumpsim::parse_csv("a,b\r1,2\r3,\xae\r", "f.csv"), Contains("f.csv:3:3:") && Contains("not UTF-8"));
+  CHECK_THROWS_WITH(pumpsim::parse_csv("a,b\r\n1,2\r\n3,\xae\r\n", "f.csv"), Contains("f.csv:3:3:"));
 }
