@@ -1257,6 +1257,22 @@ Simulation Simulation::load(const std::string& path) {
     if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) bad("too many particles");
     if (sim.materials_.pair_table.size() != n_phases * n_phases || sim.materials_.wall_pair_table.size() != n_phases * n_wall_materials)
       bad("material tables of the wrong size");
+    // Assumption (not from the paper): a DEM case spans metres; a coordinate beyond 1e6 m, or a
+    // radius outside (0, 1e3] m, is a damaged file (the cell grid would overflow its counts).
+    constexpr double kMaxCoordinate_m = 1e6, kMaxRadius_m = 1e3;
+    const auto finite = [](const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3& x = p.position[i];
+      if (!finite(x) || std::fabs(x.x) > kMaxCoordinate_m || std::fabs(x.y) > kMaxCoordinate_m ||
+          std::fabs(x.z) > kMaxCoordinate_m)
+        bad(fmt::format("particle {} at a position beyond {:g} m or not finite", i, kMaxCoordinate_m));
+      if (!(p.radius[i] > 0 && p.radius[i] <= kMaxRadius_m) || !(p.mass[i] > 0) || !std::isfinite(p.mass[i]) ||
+          !(p.inertia[i] > 0) || !std::isfinite(p.inertia[i]))
+        bad(fmt::format("particle {} with an impossible radius, mass or inertia", i));
+      if (!finite(p.velocity[i]) || !finite(p.angular_velocity[i]) || !finite(p.force[i]) || !finite(p.torque[i]))
+        bad(fmt::format("particle {} with a velocity, force or torque that is not finite", i));
+    }
+    if (!(sim.dt_ >= 0) || !std::isfinite(sim.dt_) || !std::isfinite(sim.time_)) bad("a time or time step that is not finite");
     for (std::size_t i = 0; i < n; ++i) {
       if (p.phase[i] >= n_phases) bad(fmt::format("particle {} has phase {} of {}", i, p.phase[i], n_phases));
       if (p.clump[i] < -1 || p.clump[i] >= static_cast<std::int64_t>(nc)) bad(fmt::format("particle {} in clump {}", i, p.clump[i]));
