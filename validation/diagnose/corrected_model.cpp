@@ -23,8 +23,13 @@ class SavedCorrectedModel : public PressureModel {
   std::string summary() const override {
     return fmt::format("{} (saved in {})", model_->summary(), info_.path);
   }
+  // A saved file is data: its parameters may be anything (c = 1e308, c = -1000). A result that is
+  // not finite or physically impossible is refused, naming the file.
   PressureBreakdown predict(const Case& c) const override {
     PressureBreakdown b = model_->predict(c);
+    if (const std::string what = impossible_result(b); !what.empty())
+      throw InputError(info_.path, 0, 0,
+                       fmt::format("the corrected model gives an impossible result: {}; check its parameters", what));
     if (!info_.domain) {
       b.warnings.push_back(fmt::format("{} records no domain (the inputs it was fitted on): how far it "
                                        "extrapolates is unknown; rewrite it with `pumpsim diagnose`", info_.path));
@@ -117,7 +122,36 @@ std::string corrected_model_json(const std::string& base_model, const std::vecto
   return j.dump(2) + "\n";
 }
 
+namespace {
+// The files being loaded on this thread, outermost first: a base_model naming one of them is a cycle.
+thread_local std::vector<std::string> t_loading;
+// Assumption (not from the paper): a chain of corrected models deeper than this is a mistake, not
+// a model; the bound keeps a long chain from exhausting the stack.
+constexpr std::size_t kMaxCorrectedModelDepth = 16;
+
+struct LoadingGuard {
+  explicit LoadingGuard(std::string key) { t_loading.push_back(std::move(key)); }
+  ~LoadingGuard() { t_loading.pop_back(); }
+  LoadingGuard(const LoadingGuard&) = delete;
+  LoadingGuard& operator=(const LoadingGuard&) = delete;
+};
+}  // namespace
+
 std::unique_ptr<PressureModel> load_corrected_model(const std::string& path, const ModelRegistry& registry) {
+  std::error_code ec;
+  std::string canonical = std::filesystem::weakly_canonical(path, ec).string();
+  if (ec || canonical.empty()) canonical = path;
+  for (std::size_t k = 0; k < t_loading.size(); ++k)
+    if (t_loading[k] == canonical) {
+      std::string chain;
+      for (std::size_t m = k; m < t_loading.size(); ++m) chain += t_loading[m] + " -> ";
+      throw InputError(path, 0, 0, fmt::format("'base_model' refers back to this file: the corrected models form a "
+                                               "cycle ({}{}); a base model must be a model, not itself", chain, canonical));
+    }
+  if (t_loading.size() >= kMaxCorrectedModelDepth)
+    throw InputError(path, 0, 0, fmt::format("more than {} corrected models built on each other (base_model chain "
+                                             "starting at {}); refused", kMaxCorrectedModelDepth, t_loading.front()));
+  const LoadingGuard guard(canonical);
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, 0, "cannot open the corrected-model file");
   std::stringstream text;
