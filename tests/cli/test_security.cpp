@@ -248,17 +248,60 @@ TEST_CASE("Security: a corrected model naming itself or another in a cycle is re
 }
 
 TEST_CASE("Security: a corrected model giving an infinite or negative pressure is refused", "[cli][security]") {
+  // covariate_linear[x] is an empirical term: its parameters declare no physical range, so the file
+  // loads and its result is what is checked (a = 1e308 Pa/m over 50 m is not finite; -1e9 Pa/m is a
+  // friction pushing the concrete).
   const fs::path dir = scratch_dir("impossible");
-  for (const auto& [c, what] : {std::pair<std::string, std::string>{"1e308", "not a finite number"}, {"-1000", "negative"}}) {
+  for (const auto& [a, what] : {std::pair<std::string, std::string>{"1e308", "not a finite number"}, {"-1e9", "negative"}}) {
     const std::string file = (dir / "m.json").string();
     write_text(file, "{\"pumpsim_corrected_model\": 1, \"base_model\": \"kaplan\", \"effects\": [{\"kind\": "
-                     "\"yield_wall_stress\", \"parameters\": {\"c\": " + c + "}}]}");
+                     "\"covariate_linear\", \"covariate\": \"x\", \"covariate_reference\": 0, \"parameters\": "
+                     "{\"a\": " + a + ", \"b\": 0}}]}");
     const ProgramRun p = run_pumpsim_args({"predict", "--mix", "B1", "--flow-m3h", "15", "--diameter-mm", "100",
-                                           "--length-m", "50", "--model", file, "--json"});
+                                           "--length-m", "50", "--column", "x=0", "--model", file, "--json"});
     INFO(p.out);
     CHECK(p.exit_code == 3);
-    CHECK_THAT(p.out, Contains(what));
+    CHECK_THAT(p.out, Contains("impossible result") && Contains(what));
     CHECK_THAT(p.out, !Contains("inf MPa") && !Contains("null"));
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("Security: a corrected model whose parameter lies outside its declared physical range is refused, exit 3",
+          "[cli][security]") {
+  const fs::path dir = scratch_dir("range");
+  const std::string file = (dir / "m.json").string();
+  const auto model = [](const std::string& effects) {
+    return "{\"pumpsim_corrected_model\": 1, \"base_model\": \"kaplan\", \"effects\": [" + effects + "]}";
+  };
+  const auto predict = [&] {
+    return run_pumpsim_args({"predict", "--mix", "B1", "--flow-m3h", "15", "--diameter-mm", "100", "--length-m", "50",
+                             "--model", file});
+  };
+  const std::string wall = "{\"kind\": \"yield_wall_stress\", \"parameters\": {\"c\": ";
+  // Inside its range [0, 200] the file is a model.
+  write_text(file, model(wall + "28}}"));
+  CHECK(predict().exit_code == 0);
+  // Below and above it (c = -1000 is a friction pushing the concrete, 1e308 a runaway), and in the second
+  // effect of two (k of filling_coefficient, [0.5, 1]): refused, naming the effect, the parameter and the range.
+  const struct {
+    std::string effects, named;
+  } cases[] = {{wall + "-1000}}", "parameter 'c' = -1000 lies outside its declared physical range [0, 200]"},
+               {wall + "1e308}}", "parameter 'c' = 1e+308 lies outside its declared physical range [0, 200]"},
+               {wall + "28}}, {\"kind\": \"filling_coefficient\", \"parameters\": {\"k\": 1.5}}",
+                "effect 2 (filling_coefficient): parameter 'k' = 1.5 lies outside its declared physical range [0.5, 1]"}};
+  for (const auto& c : cases) {
+    write_text(file, model(c.effects));
+    const ProgramRun p = predict();
+    INFO(p.out);
+    CHECK(p.exit_code == 3);
+    CHECK_THAT(p.out, Contains(file) && Contains(c.named));
+    CHECK_THAT(p.out, !Contains("total:"));
+    // validate refuses it before writing anything.
+    const ProgramRun v = run_pumpsim_args({"validate", "--models", file, "--out", (dir / "v").string()});
+    CHECK(v.exit_code == 3);
+    CHECK_THAT(v.out, Contains(c.named));
+    CHECK_FALSE(fs::exists(dir / "v"));
   }
   fs::remove_all(dir);
 }

@@ -48,7 +48,13 @@ class SavedCorrectedModel : public PressureModel {
   std::shared_ptr<const PressureModel> model_;
 };
 
-std::unique_ptr<PressureModel> build(const std::string& path, const nlohmann::json& j, const ModelRegistry& registry);
+// A parameter outside its effect's declared physical range [lo, hi]: in a file, the file is refused
+// (InputError naming it); in a band's draw, the draw is (UsageError: the band leaves it out, so the
+// drawn parameters keep to their physical range).
+enum class OutOfRange { refuse_file, refuse_draw };
+
+std::unique_ptr<PressureModel> build(const std::string& path, const nlohmann::json& j, const ModelRegistry& registry,
+                                     OutOfRange out_of_range);
 
 }  // namespace
 
@@ -92,7 +98,7 @@ std::unique_ptr<PressureModel> with_parameter_values(const PressureModel& model,
   const CorrectedModelInfo& info = saved->info();
   for (std::size_t k = 0; k < values.size(); ++k)
     j["effects"][info.parameter_effect[k]]["parameters"][info.parameters[k].name] = values[k];
-  return build(saved->info().path, j, registry);
+  return build(saved->info().path, j, registry, OutOfRange::refuse_draw);
 }
 
 std::string corrected_model_json(const std::string& base_model, const std::vector<SavedEffect>& effects,
@@ -162,12 +168,13 @@ std::unique_ptr<PressureModel> load_corrected_model(const std::string& path, con
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(path, 0, 0, fmt::format("not valid JSON: {}", e.what()));
   }
-  return build(path, j, registry);
+  return build(path, j, registry, OutOfRange::refuse_file);
 }
 
 namespace {
 
-std::unique_ptr<PressureModel> build(const std::string& path, const nlohmann::json& j, const ModelRegistry& registry) {
+std::unique_ptr<PressureModel> build(const std::string& path, const nlohmann::json& j, const ModelRegistry& registry,
+                                     OutOfRange out_of_range) {
   const auto fail = [&](const std::string& what) {
     throw InputError(path, 0, 0, fmt::format("not a pumpsim corrected model: {}", what));
   };
@@ -227,6 +234,16 @@ std::unique_ptr<PressureModel> build(const std::string& path, const nlohmann::js
     if (item["parameters"].size() != values.size())
       where(fmt::format("{} parameters given, effect '{}' takes {}", item["parameters"].size(), effect->kind(),
                         values.size()));
+    const auto specs = effect->parameters();
+    for (std::size_t k = 0; k < specs.size(); ++k) {
+      if (within_physical_range(specs[k], values[k])) continue;
+      const std::string what =
+          fmt::format("effect {} ({}): parameter '{}' = {:g} lies outside its declared physical range [{:g}, {:g}] "
+                      "({})", index, effect->name(), specs[k].name, values[k], specs[k].lo, specs[k].hi,
+                      specs[k].range_reason);
+      if (out_of_range == OutOfRange::refuse_draw) throw UsageError("a drawn " + what);
+      throw InputError(path, 0, 0, what + "; refused");
+    }
     for (const auto& spec : effect->parameters()) {
       info.parameters.push_back(spec);
       info.parameter_effect.push_back(static_cast<std::size_t>(index - 1));

@@ -39,7 +39,8 @@ std::string corrected_model_json(const std::string& base_model, const std::vecto
                                  const std::string& extra_json_object = "{}");
 
 // Builds the model a saved file describes; base models come from `registry`. Throws InputError
-// naming the file and what is wrong.
+// naming the file and what is wrong: its format, a base_model cycle, a parameter outside the physical
+// range its effect declares (named, with the range and its reason).
 std::unique_ptr<PressureModel> load_corrected_model(const std::string& path, const ModelRegistry& registry);
 
 // The "domain" and "parameter_covariance" objects of the file format.
@@ -62,7 +63,8 @@ struct CorrectedModelInfo {
 const CorrectedModelInfo* corrected_model_info(const PressureModel& model);
 
 // The same corrected model with other parameter values (one per parameter, in order): what a band
-// samples (b). Throws std::invalid_argument for a model that is not a loaded corrected model.
+// samples (b). Throws std::invalid_argument for a model that is not a loaded corrected model, and
+// UsageError (a refused draw) for a value outside its parameter's declared physical range.
 std::unique_ptr<PressureModel> with_parameter_values(const PressureModel& model, const std::vector<double>& values,
                                                      const ModelRegistry& registry);
 
