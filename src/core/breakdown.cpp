@@ -20,11 +20,12 @@ std::string impossible_result(const PressureBreakdown& b) {
     const auto& s = b.sections[i];
     const std::string where = fmt::format("section {}{}", i + 1, s.label.empty() ? "" : " (" + s.label + ")");
     for (const auto& [name, v] : {std::pair<const char*, double>{"friction", s.friction_Pa}, {"bend loss", s.bend_Pa},
-                                  {"lift", s.lift_Pa}, {"pressure", s.pressure_Pa}})
+                                  {"fitting loss", s.fitting_Pa}, {"lift", s.lift_Pa}, {"pressure", s.pressure_Pa}})
       if (!std::isfinite(v)) return fmt::format("{}: {} {} Pa is not a finite number", where, name, v);
     if (s.friction_Pa < 0)
       return fmt::format("{}: wall friction {:.6g} Pa is negative (friction cannot push the concrete)", where, s.friction_Pa);
     if (s.bend_Pa < 0) return fmt::format("{}: bend loss {:.6g} Pa is negative", where, s.bend_Pa);
+    if (s.fitting_Pa < 0) return fmt::format("{}: fitting loss {:.6g} Pa is negative", where, s.fitting_Pa);
   }
   return {};
 }

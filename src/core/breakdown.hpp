@@ -43,7 +43,8 @@ struct PressureBreakdown {
 };
 
 // What is physically impossible in a breakdown, or "" when nothing is: a number that is not
-// finite, a wall friction or a bend loss below zero (a lift may be negative: a pipe going down).
+// finite, a wall friction, a bend or a fitting loss below zero (a lift may be negative: a pipe going
+// down).
 std::string impossible_result(const PressureBreakdown& b);
 
 }  // namespace pumpsim
