@@ -348,8 +348,10 @@ void print_guidance(const std::vector<Estimate>& estimates, const Guidance& g) {
     fmt::print("  recommendation: {}: {}\n", g.recommended, g.reason);
 }
 
-// The circuit breakdown chart (friction, bends, fittings, lift per section) for --out DIR.
-std::vector<std::string> write_breakdown_chart(const std::vector<Estimate>& estimates, const std::string& dir) {
+// The circuit breakdown chart (friction, bends, fittings, lift per section) for --out DIR: the files
+// written (names inside `dir`), and in `missing` the charts gnuplot did not draw (their .gp is written).
+std::vector<std::string> write_breakdown_chart(const std::vector<Estimate>& estimates, const std::string& dir,
+                                               std::vector<std::string>& missing) {
   std::vector<std::string> written;
   ensure_directory(dir);
   for (const auto& e : estimates) {
@@ -379,15 +381,21 @@ std::vector<std::string> write_breakdown_chart(const std::vector<Estimate>& esti
     for (std::size_t k = 0; k < 5; ++k) spec.series.push_back({titles[k], x, y[k], "linespoints", points[k]});
     spec.key_position = "outside right top";
     spec.width_px = 1100;
-    const std::string base = join_path(dir, "circuit_" + e.name.substr(e.name.find_last_of('/') + 1));
-    if (render_plot(spec, base)) written.push_back(base + ".svg");
+    // A corrected model's name holds its effects' data columns ("kaplan+group_factor[w/c]"): made safe.
+    const std::string name = "circuit_" + safe_file_name(e.name);
+    const std::string base = join_path(dir, name);
+    written.push_back(name + ".gp");
+    if (render_plot(spec, base))
+      written.insert(written.end(), {name + ".svg", name + ".png"});
+    else
+      missing.push_back(name);
     // The components, as a table beside the chart.
     std::string csv = "section,kind,length_m,friction_MPa,bend_MPa,fitting_MPa,lift_MPa,pressure_MPa\n";
     for (const auto& s : b.sections)
       csv += fmt::format("\"{}\",{},{:.4f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n", s.label, to_string(s.kind), s.length_m,
                          mpa(s.friction_Pa), mpa(s.bend_Pa), mpa(s.fitting_Pa), mpa(s.lift_Pa), mpa(s.pressure_Pa));
     write_file_atomic(base + ".csv", csv);
-    written.push_back(base + ".csv");
+    written.push_back(name + ".csv");
   }
   return written;
 }
@@ -603,11 +611,17 @@ int cmd_predict(const Args& args) {
                           {"recommended", guidance.recommended.empty() ? Json(nullptr) : Json(guidance.recommended)},
                           {"reason", guidance.reason}};
   }
-  std::vector<std::string> written;
+  std::vector<std::string> written, missing;
   if (!out.empty()) {
-    written = write_breakdown_chart(estimates, out);
-    write_file_atomic(join_path(out, "predict.json"), result.dump(2) + "\n");
+    OutputFolder folder(out);  // written whole or not at all; a second run into it is refused
+    for (const auto& name : write_breakdown_chart(estimates, folder.path(), missing))
+      written.push_back(join_path(out, name));
+    write_file_atomic(join_path(folder.path(), "predict.json"), result.dump(2) + "\n");
     written.push_back(join_path(out, "predict.json"));
+    folder.commit();
+    for (const auto& m : missing)
+      std::fprintf(stderr, "predict: the chart %s.svg/.png is missing (gnuplot failed; its script %s.gp is written)\n",
+                   join_path(out, m).c_str(), join_path(out, m).c_str());
   }
   if (vm.count("json")) {
     fmt::print("{}\n", result.dump(2));

@@ -232,6 +232,17 @@ TEST_CASE("Estimates: predict --out writes the circuit chart and the JSON", "[cl
   CHECK(fs::exists(out / "predict.json"));
   CHECK(fs::exists(out / "circuit_jgj.csv"));
   CHECK_THAT(read_text(out / "circuit_jgj.csv"), Contains("rubber end hose"));
+  CHECK_THAT(r.out, Contains("wrote " + (out / "predict.json").string()) && !Contains(".tmp-"));
+  // The folder is written whole (staged beside it, then swapped in): a file of an earlier run does not
+  // survive beside the new one, and no staging folder is left.
+  write_text(out / "stale.txt", "from an earlier run");
+  REQUIRE(cli_run("predict --model jgj --slump-mm 180 --density-kg-m3 2400 " + kSiteJob + " --out " + out.string())
+              .exit_code == 0);
+  CHECK(fs::exists(out / "predict.json"));
+  CHECK_FALSE(fs::exists(out / "stale.txt"));
+  for (const auto& entry : fs::directory_iterator(out.parent_path()))
+    CHECK(entry.path().filename().string().find("." + out.filename().string() + ".tmp-") == std::string::npos);
+  fs::remove_all(out);
 }
 
 TEST_CASE("Estimates: the small things of the command line", "[cli]") {
