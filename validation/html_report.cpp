@@ -61,6 +61,9 @@ std::vector<std::string> split_cells(const std::string& line) {
 
 std::string svg_of(const std::string& folder, std::string name) {
   if (const auto dot = name.rfind('.'); dot != std::string::npos) name = name.substr(0, dot);
+  // Only a plot of this folder, by the safe name pumpsim gives it: never a path out of it.
+  if (name.empty() || safe_file_name(name) != name)
+    return fmt::format("<p><i>(plot {} not inlined: not a plot file name)</i></p>", escape(name));
   std::ifstream in(join_path(folder, name + ".svg"));
   if (!in) return fmt::format("<p><i>(plot {}.svg not drawn: gnuplot missing?)</i></p>", escape(name));
   std::string svg{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -107,8 +110,9 @@ std::string markdown_to_html(const std::string& markdown, const std::string& tit
     }
     if (line.rfind("![", 0) == 0) {
       close_blocks();
-      const auto open = line.find("](");
-      const auto close = line.find(')', open);
+      // The target is the line's last "](...)": the text before it may be data (a mix id holding "](").
+      const auto open = line.rfind("](");
+      const auto close = open == std::string::npos ? open : line.find(')', open);
       if (open != std::string::npos && close != std::string::npos)
         html += svg_of(folder, line.substr(open + 2, close - open - 2)) + "\n";
       continue;
