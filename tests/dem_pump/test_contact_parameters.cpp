@@ -1,5 +1,7 @@
 // data/contact_parameters.csv: the paper's B1 values where it prints them, the stated orders.
 #include <catch2/catch.hpp>
+#include <string>
+#include <unistd.h>
 #include <cstdio>
 #include <fstream>
 
@@ -62,7 +64,7 @@ TEST_CASE("Contact parameters: every value not from the paper is labelled assume
 }
 
 TEST_CASE("Contact parameters: a missing pair and a bad value are reported with file and place", "[dem_pump]") {
-  const std::string path = "/tmp/pumpsim-dem-pump-contact-test.csv";
+  const std::string path = "/tmp/pumpsim-dem-pump-contact-test-" + std::to_string(::getpid()) + ".csv";
   {
     std::ofstream out(path);
     out << "mix_id,pair,restitution,static_friction,rolling_friction,surface_energy_J_m2,source\n"

@@ -1,5 +1,7 @@
 // The slump comparison table: rows, errors, the CSV and its checked loader.
 #include <catch2/catch.hpp>
+#include <string>
+#include <unistd.h>
 #include <cstdio>
 #include <fstream>
 
@@ -53,7 +55,7 @@ TEST_CASE("Slump comparison: B1 rows hold Table 5, Table 8 and the run, with err
 
 TEST_CASE("Slump comparison: the CSV reads back through its schema", "[dem_slump]") {
   const auto rows = b1_rows();
-  const std::string path = "/tmp/pumpsim_test_slump_table.csv";
+  const std::string path = "/tmp/pumpsim_test_slump_table-" + std::to_string(::getpid()) + ".csv";
   write(path, comparison_csv(rows));
   const auto back = load_slump_comparison(path);
   REQUIRE(back.size() == rows.size());
@@ -71,7 +73,7 @@ TEST_CASE("Slump comparison: the CSV reads back through its schema", "[dem_slump
 }
 
 TEST_CASE("Slump comparison: a bad cell is reported with file, line and column", "[dem_slump]") {
-  const std::string path = "/tmp/pumpsim_test_slump_table_bad.csv";
+  const std::string path = "/tmp/pumpsim_test_slump_table_bad-" + std::to_string(::getpid()) + ".csv";
   write(path,
         "mix_id,quantity,measured_mm,paper_dem_mm,pumpsim_dem_mm,pumpsim_error_percent,paper_dem_error_percent,"
         "particles,mp_diameter_mm,shear_modulus_scale,seed,cone_scale,flow_stopped,coarse_aggregate_kg_m3,binder_kg_m3,"

@@ -2,6 +2,8 @@
 // metrics by hand, a residual built linear in one mix column found in that column, the two
 // commands reading a table, and a bad table refused with nothing written.
 #include <catch2/catch.hpp>
+#include <string>
+#include <unistd.h>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -78,7 +80,7 @@ TEST_CASE("Slump report: metrics of both DEM columns by hand", "[dem_slump]") {
 }
 
 TEST_CASE("Slump report: the section shows measured, the paper's DEM and pumpsim's DEM with errors", "[dem_slump]") {
-  const std::string path = "/tmp/pumpsim_test_slump_section.csv";
+  const std::string path = "/tmp/pumpsim_test_slump_section-" + std::to_string(::getpid()) + ".csv";
   write_file_atomic(path, comparison_csv(ten_percent_high()));
   const SlumpSection s = load_slump_section(path);
   const std::string md = slump_section_markdown(s);
@@ -94,7 +96,7 @@ TEST_CASE("Slump report: the section shows measured, the paper's DEM and pumpsim
 }
 
 TEST_CASE("Slump table: a hand-edited error, a scaled cone alone and a blank paper value", "[dem_slump]") {
-  const std::string path = "/tmp/pumpsim_test_slump_checks.csv";
+  const std::string path = "/tmp/pumpsim_test_slump_checks-" + std::to_string(::getpid()) + ".csv";
   std::string text = comparison_csv(ten_percent_high());
   // B1's slump error is +10.00 (240.9 against 219); claim +1.00 instead.
   const std::string b1 = "B1,slump,219.0,220.0,240.9,10.00,";
@@ -151,8 +153,8 @@ TEST_CASE("Slump residuals: a residual linear in the coarse aggregate is found i
 
 TEST_CASE("Slump CLI: validate and diagnose read a slump table, a bad one stops both with nothing written",
           "[dem_slump]") {
-  const std::string table = "/tmp/pumpsim_test_slump_cli_table.csv";
-  const std::string out = "/tmp/pumpsim_test_slump_cli_report", diag = "/tmp/pumpsim_test_slump_cli_diag";
+  const std::string table = "/tmp/pumpsim_test_slump_cli_table-" + std::to_string(::getpid()) + ".csv";
+  const std::string out = "/tmp/pumpsim_test_slump_cli_report-" + std::to_string(::getpid()), diag = "/tmp/pumpsim_test_slump_cli_diag-" + std::to_string(::getpid());
   std::filesystem::remove_all(out);
   std::filesystem::remove_all(diag);
   write_file_atomic(table, comparison_csv(ten_percent_high()));

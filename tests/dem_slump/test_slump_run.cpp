@@ -1,6 +1,8 @@
 // A small slump test in the DEM (a 0.35-scale cone, a few hundred particles): the cone lifts, the
 // concrete collapses, the spread grows monotonically and stops, no particle is lost or created.
 #include <catch2/catch.hpp>
+#include <string>
+#include <unistd.h>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -95,7 +97,7 @@ TEST_CASE("Slump run: mass is kept, no particle below the plate, those off the p
 }
 
 TEST_CASE("Slump CLI: an unknown mix is refused with a usage error and nothing written", "[dem_slump]") {
-  const std::string out = "/tmp/pumpsim_test_slump_cli_bad";
+  const std::string out = "/tmp/pumpsim_test_slump_cli_bad-" + std::to_string(::getpid());
   const auto run = run_pumpsim("dem slump --mix Z9 --out " + out);
   CHECK(run.exit_code == kExitUsage);
   CHECK(run.output.find("Z9") != std::string::npos);
@@ -106,7 +108,7 @@ TEST_CASE("Slump CLI: an unknown mix is refused with a usage error and nothing w
 }
 
 TEST_CASE("Slump CLI: a tiny cone writes summary.json, history, profile plot, VTK and the table", "[dem_slump]") {
-  const std::string out = "/tmp/pumpsim_test_slump_cli";
+  const std::string out = "/tmp/pumpsim_test_slump_cli-" + std::to_string(::getpid());
   std::filesystem::remove_all(out);
   const auto run = run_pumpsim("dem slump --mix B1 --cone-scale 0.3 --shear-modulus-scale 0.001 --lift-speed-m-s 0.15 "
                                "--max-flow-time-s 2 --quiet --out " + out);

@@ -3,6 +3,8 @@
 // interval and brings the cross-validated error down to about the noise; with no effect injected
 // it claims none, over many seeds. Then the command on the bundled pumping test.
 #include <catch2/catch.hpp>
+#include <string>
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -40,7 +42,7 @@ std::vector<MeasuredCase> synthetic_rows(const PressureModel& truth, std::uint64
   o.noise_relative = kNoise;
   o.seed = seed;
   o.description = "test";
-  const std::string path = fmt::format("/tmp/pumpsim_test_diagnose_{}.csv", seed);
+  const std::string path = fmt::format("/tmp/pumpsim_test_diagnose_{}-{}.csv", seed, ::getpid());
   write_file_atomic(path, synth_measurements_csv(truth, design, o));
   auto rows = load_measurements(path);
   std::remove(path.c_str());
@@ -160,7 +162,7 @@ TEST_CASE("Diagnose: with no effect injected it claims none, over 20 seeds", "[d
 }
 
 TEST_CASE("Diagnose: the command writes its report on the bundled data, with the keys of the issue", "[diagnose]") {
-  const std::string out = "/tmp/pumpsim_test_diagnose_out";
+  const std::string out = "/tmp/pumpsim_test_diagnose_out-" + std::to_string(::getpid());
   std::filesystem::remove_all(out);
   REQUIRE(cli::run({"diagnose", "--out", out, "--quiet", "--permutations", "99"}) == kExitOk);
   for (const char* f : {"diagnosis.md", "diagnosis.json", "rows.csv", "corrected_model.json"})
@@ -184,7 +186,7 @@ TEST_CASE("Diagnose: the command writes its report on the bundled data, with the
 }
 
 TEST_CASE("Diagnose: a bad table is refused with its file and line, and nothing is written", "[diagnose]") {
-  const std::string data = "/tmp/pumpsim_test_diagnose_bad.csv", out = "/tmp/pumpsim_test_diagnose_bad_out";
+  const std::string data = "/tmp/pumpsim_test_diagnose_bad-" + std::to_string(::getpid()) + ".csv", out = "/tmp/pumpsim_test_diagnose_bad_out-" + std::to_string(::getpid());
   std::filesystem::remove_all(out);
   write_file_atomic(data, "test_id,mix_id,section,diameter_mm,flow_m3h,tau0_Pa,mu_Pas,tau0_ll_Pa,mu_ll_Pas,measured_MPa_per_m\n"
                           "T1,B1,horizontal,100,15,28,20.1,12.2,-2.2,0.04\n");

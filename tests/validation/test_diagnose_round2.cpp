@@ -4,6 +4,8 @@
 // physical ranges, and the corrected model with several effects saved and predicting. Each kind of
 // synthetic table is made by the same code as `pumpsim synth` on seeds no other test uses.
 #include <catch2/catch.hpp>
+#include <string>
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -52,7 +54,7 @@ Table synthetic(const PressureModel& truth, std::uint64_t seed, std::vector<doub
   o.description = "test";
   Table t;
   t.csv = synth_measurements_csv(truth, design, o);
-  const std::string path = fmt::format("/tmp/pumpsim_test_round2_{}.csv", seed);
+  const std::string path = fmt::format("/tmp/pumpsim_test_round2_{}-{}.csv", seed, ::getpid());
   write_file_atomic(path, t.csv);
   t.rows = load_measurements(path);
   std::remove(path.c_str());
@@ -189,7 +191,7 @@ TEST_CASE("Diagnose round 2: two effects at once are both found by forward selec
   for (const auto& st : d.steps) CHECK(st.cv_mape_percent < st.previous_cv_mape_percent);
 
   // The saved model with both effects predicts what the diagnosis predicts, through the registry.
-  const std::string path = "/tmp/pumpsim_test_round2_model.json";
+  const std::string path = "/tmp/pumpsim_test_round2_model-" + std::to_string(::getpid()) + ".json";
   write_file_atomic(path, diagnosis_corrected_model_json(d));
   const auto loaded = load_corrected_model(path, ModelRegistry::global());
   for (std::size_t i = 0; i < 5; ++i)
@@ -335,7 +337,7 @@ TEST_CASE("Diagnose round 2: the same residual gets the same p before and after;
 
 TEST_CASE("Diagnose round 2: the commands on a table of pumpsim synth with two effects and a text column; the saved "
           "model predicts", "[diagnose][cli]") {
-  const std::string data = "/tmp/pumpsim_test_round2_cli.csv", out = "/tmp/pumpsim_test_round2_cli";
+  const std::string data = "/tmp/pumpsim_test_round2_cli-" + std::to_string(::getpid()) + ".csv", out = "/tmp/pumpsim_test_round2_cli-" + std::to_string(::getpid());
   std::filesystem::remove_all(out);
   REQUIRE(cli::run({"synth", "--effect", "yield_wall_stress", "--param", "c=5", "--random-label", "pipe_line=L1,L2",
                     "--add-effect", "group_factor[pipe_line] f[L1]=1 f[L2]=1.4", "--diameters-mm", "100,125",
@@ -418,7 +420,7 @@ TEST_CASE("Diagnose round 2: an effect outside the library is said plainly, with
 
 TEST_CASE("Diagnose round 2: the DEM section appears only when the data hold the DEM's pipe and mix", "[diagnose][cli]") {
   const std::string dem = data_path("dem/pump_results/d01058e4a4b0028b.json");  // B1 at 0.53 m/s, 100 mm pipe
-  const std::string data = "/tmp/pumpsim_test_round2_dem.csv", out = "/tmp/pumpsim_test_round2_dem";
+  const std::string data = "/tmp/pumpsim_test_round2_dem-" + std::to_string(::getpid()) + ".csv", out = "/tmp/pumpsim_test_round2_dem-" + std::to_string(::getpid());
   const auto report = [&](const std::vector<std::string>& extra) {
     std::filesystem::remove_all(out);
     std::vector<std::string> args = {"diagnose", "--out", out, "--quiet", "--permutations", "19", "--max-steps", "1",

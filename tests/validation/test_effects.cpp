@@ -1,6 +1,8 @@
 // The effects library against closed forms, on the tests' own plug-layer model (and on kaplan for
 // the forced plug regime), and the saved corrected model's round trip through the registry.
 #include <catch2/catch.hpp>
+#include <string>
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -127,7 +129,7 @@ TEST_CASE("Effects: a saved corrected model loads by file name and predicts the 
   registry.add("test_plug_layer", "tests", [](const ModelOptions&) { return std::make_unique<testing::PlugLayerModel>(); });
   register_corrected_model_resolver(registry);
   const auto effect = make_effect("covariate_linear", "fines_pct", "", 5.0);
-  const std::string path = "/tmp/pumpsim_test_corrected_model.json";
+  const std::string path = "/tmp/pumpsim_test_corrected_model-" + std::to_string(::getpid()) + ".json";
   write_file_atomic(path, corrected_model_json("test_plug_layer", {{effect, {100.0, 300.0}}}));
   const auto loaded = registry.make(path);
   Case c = b1_case();

@@ -1,6 +1,8 @@
 // Synthetic measurement tables: loadable by load_measurements, exact without noise, noise of the
 // asked size, reproducible by seed, and `pumpsim synth` refusing bad flags without writing.
 #include <catch2/catch.hpp>
+#include <string>
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -31,7 +33,7 @@ SynthDesign small_design() {
 }
 
 std::vector<MeasuredCase> write_and_load(const std::string& csv, const std::string& name) {
-  const std::string path = "/tmp/pumpsim_test_" + name + ".csv";
+  const std::string path = "/tmp/pumpsim_test_" + name + "-" + std::to_string(::getpid()) + ".csv";
   write_file_atomic(path, csv);
   auto rows = load_measurements(path);
   std::remove(path.c_str());
@@ -98,7 +100,7 @@ TEST_CASE("Synth: an injected effect shows in the table as its closed form", "[s
 }
 
 TEST_CASE("Synth: the command refuses a wrong parameter without writing the table", "[synth]") {
-  const std::string out = "/tmp/pumpsim_test_synth_refused.csv";
+  const std::string out = "/tmp/pumpsim_test_synth_refused-" + std::to_string(::getpid()) + ".csv";
   std::remove(out.c_str());
   CHECK(cli::run({"synth", "--effect", "yield_wall_stress", "--param", "cc=3", "--out", out}) == kExitUsage);
   CHECK(cli::run({"synth", "--effect", "covariate_linear", "--param", "a=0", "--param", "b=1", "--out", out}) ==
