@@ -306,6 +306,18 @@ TEST_CASE("Security: a corrected model whose parameter lies outside its declared
   fs::remove_all(dir);
 }
 
+TEST_CASE("Security: a corrected-model name that is a FIFO is refused at once, never read", "[cli][security]") {
+  const fs::path dir = scratch_dir("fifo");
+  const std::string file = (dir / "m.json").string();
+  REQUIRE(::mkfifo(file.c_str(), 0600) == 0);
+  const ProgramRun p = run_pumpsim_args({"predict", "--mix", "B1", "--flow-m3h", "15", "--diameter-mm", "100",
+                                         "--length-m", "50", "--model", file});
+  INFO(p.out);
+  CHECK(p.exit_code == 3);
+  CHECK_THAT(p.out, Contains(file) && Contains("regular file"));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("Security: a non-UTF-8 byte in a test_id is exit 3 at its line, nothing written", "[cli][security]") {
   const fs::path dir = scratch_dir("utf8");
   const fs::path data = dir / "bad.csv", out = dir / "out";

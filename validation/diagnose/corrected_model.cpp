@@ -2,11 +2,10 @@
 
 #include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "src/core/errors.hpp"
+#include "src/io/csv.hpp"
 #include "validation/effects/library.hpp"
 
 namespace pumpsim {
@@ -158,13 +157,11 @@ std::unique_ptr<PressureModel> load_corrected_model(const std::string& path, con
     throw InputError(path, 0, 0, fmt::format("more than {} corrected models built on each other (base_model chain "
                                              "starting at {}); refused", kMaxCorrectedModelDepth, t_loading.front()));
   const LoadingGuard guard(canonical);
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, 0, "cannot open the corrected-model file");
-  std::stringstream text;
-  text << in.rdbuf();
+  // A regular file of bounded size (a FIFO or /dev/zero named *.json is refused, never read).
+  const std::string text = read_input_file(path);
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(text.str());
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(path, 0, 0, fmt::format("not valid JSON: {}", e.what()));
   }
