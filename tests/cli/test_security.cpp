@@ -306,6 +306,19 @@ TEST_CASE("Security: a corrected model whose parameter lies outside its declared
   fs::remove_all(dir);
 }
 
+TEST_CASE("Security: a corrected model with a number JSON cannot hold (1e999) is refused, exit 3", "[cli][security]") {
+  const fs::path dir = scratch_dir("overflow");
+  const std::string file = (dir / "m.json").string();
+  write_text(file, "{\"pumpsim_corrected_model\": 1, \"base_model\": \"kaplan\", \"effects\": [{\"kind\": "
+                   "\"yield_wall_stress\", \"parameters\": {\"c\": 2e947075}}]}");
+  const ProgramRun p = run_pumpsim_args({"predict", "--mix", "B1", "--flow-m3h", "15", "--diameter-mm", "100",
+                                         "--length-m", "50", "--model", file});
+  INFO(p.out);
+  CHECK(p.exit_code == 3);
+  CHECK_THAT(p.out, Contains(file) && Contains("not valid JSON"));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("Security: a corrected-model name that is a FIFO is refused at once, never read", "[cli][security]") {
   const fs::path dir = scratch_dir("fifo");
   const std::string file = (dir / "m.json").string();

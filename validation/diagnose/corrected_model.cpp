@@ -162,7 +162,7 @@ std::unique_ptr<PressureModel> load_corrected_model(const std::string& path, con
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     throw InputError(path, 0, 0, fmt::format("not valid JSON: {}", e.what()));
   }
   return build(path, j, registry, OutOfRange::refuse_file);

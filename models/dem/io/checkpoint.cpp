@@ -196,7 +196,7 @@ CheckpointManifest read_checkpoint_manifest(const std::string& folder) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(read_whole_file(path));
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
     throw InputError(path, 0, 0, fmt::format("not valid JSON: {}", e.what()));
   }
   CheckpointManifest m;
