@@ -3,14 +3,13 @@
 #pragma once
 #include <catch2/catch.hpp>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
-#include <sys/wait.h>
 #include <unistd.h>
+
+#include "tests/run_program.hpp"
 
 namespace pumpsim_test {
 
@@ -21,18 +20,11 @@ struct Run {
   std::string out;  // stdout, and stderr unless left out
 };
 
-inline Run pumpsim(const std::string& arguments, bool with_stderr = true) {
-  const std::string command =
-      std::string(PUMPSIM_BINARY) + " " + arguments + (with_stderr ? " 2>&1" : " 2>/dev/null");
-  Run r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  REQUIRE(pipe);
-  std::array<char, 4096> buffer{};
-  size_t n;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+// pumpsim with `arguments` split at spaces and started without a shell (tests/run_program.hpp):
+// nothing in them is interpreted; with_stderr false: stdout only.
+inline Run cli_run(const std::string& arguments, bool with_stderr = true) {
+  const ProgramRun p = run_pumpsim_args(words(arguments), with_stderr);
+  return {p.exit_code, p.out};
 }
 
 // A fresh scratch path (not created) under the system's temporary folder.

@@ -1,6 +1,7 @@
 // `pumpsim export liggghts`: the deck runs under Debian's LIGGGHTS 3.8 at small size and moves.
 #include <catch2/catch.hpp>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <fmt/format.h>
@@ -80,14 +81,14 @@ TEST_CASE("LIGGGHTS export: the default deck has the paper's 4 mm MP, real modul
   };
   CHECK(friction_row(deck, 1) == "    0.162 0.163 0.178 0 &");  // CAP: CAP-CAP, MP-CAP, piston, pipe
   CHECK(friction_row(deck, 4) == "    0 0 0 0.178");       // the pipe (with itself: never used)
-  std::system(("rm -rf " + dir).c_str());
+  std::filesystem::remove_all(dir);
   // --wall-law coulomb: no layer, the pipe's friction is the wall's
   const auto coulomb = run_pumpsim("export liggghts --mix B1 --speed-m-s 0.53 --plug-length-m 0.1 --wall-law coulomb --out " + dir);
   REQUIRE(coulomb.exit_code == 0);
   const std::string cdeck = read_text(dir + "/in.pump");
   CHECK(cdeck.find("addforce") == std::string::npos);
   CHECK(friction_row(cdeck, 1) == "    0.162 0.163 0.178 0.178 &");
-  std::system(("rm -rf " + dir).c_str());
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("LIGGGHTS export: a small deck runs under /usr/bin/liggghts, keeps its particles and moves", "[dem_pump]") {
@@ -100,9 +101,12 @@ TEST_CASE("LIGGGHTS export: a small deck runs under /usr/bin/liggghts, keeps its
                                " --mp-diameter-mm 8 --shear-modulus-scale 0.01 --plug-length-m 0.15 "
                                "--end-time-s 0.002");
   REQUIRE(run.exit_code == 0);
-  const std::string mpi = access("/usr/bin/mpirun", X_OK) == 0 ? "/usr/bin/mpirun --allow-run-as-root --oversubscribe -np 2 " : "";
-  const int rc = std::system(("cd " + dir + " && " + mpi + "/usr/bin/liggghts -in in.pump > log.txt 2>&1").c_str());
-  const std::string log = read_text(dir + "/log.txt");
+  std::vector<std::string> argv = {"/usr/bin/liggghts", "-in", "in.pump"};
+  if (access("/usr/bin/mpirun", X_OK) == 0)
+    argv.insert(argv.begin(), {"/usr/bin/mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2"});
+  const ProgramRun liggghts = run_program(argv, true, dir);
+  const int rc = liggghts.exit_code;
+  const std::string log = liggghts.out;
   INFO(log.substr(log.size() > 3000 ? log.size() - 3000 : 0));
   REQUIRE(rc == 0);
   CHECK(log.find("ERROR") == std::string::npos);
@@ -139,7 +143,7 @@ TEST_CASE("LIGGGHTS export: a small deck runs under /usr/bin/liggghts, keeps its
   INFO(imp.output);
   CHECK(imp.exit_code == 0);
   CHECK(read_text(dir + "/summary.json").find("\"engine\": \"LIGGGHTS 3.8\"") != std::string::npos);
-  std::system(("rm -rf " + dir).c_str());
+  std::filesystem::remove_all(dir);
 }
 
 namespace {
@@ -148,7 +152,7 @@ std::string imported_case(const std::string& dir, const std::string& rows) {
   const auto run = run_pumpsim("export liggghts --mix B1 --speed-m-s 0.5 --plug-length-m 0.1 --piston-start-m 1 "
                                "--piston-ramp-s 0 --out " + dir);
   REQUIRE(run.exit_code == 0);
-  std::system(("mkdir -p " + dir + "/post").c_str());
+  std::filesystem::create_directories(dir + "/post");
   std::ofstream(dir + "/post/pump.txt") << "# Time-averaged data for fix record\n# TimeStep v_t ...\n" << rows;
   return dir;
 }
@@ -176,7 +180,7 @@ TEST_CASE("LIGGGHTS import: stage means of a hand-made record, by the piston for
   CHECK(j["contacts_particle_particle"]["horizontal"].get<double>() == 50);  // 100 / 2
   CHECK(j["peak_pressure"]["pressure_MPa"].get<double>() == Approx(0.02).epsilon(1e-6));
   CHECK(j["wall_law"]["by_stage"]["horizontal"]["yield_force_N"].get<double>() == Approx(0.6));
-  std::system(("rm -rf " + dir).c_str());
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("LIGGGHTS import: a truncated or malformed record exits 3 with file:line, nothing written", "[dem_pump]") {
@@ -200,5 +204,5 @@ TEST_CASE("LIGGGHTS import: a truncated or malformed record exits 3 with file:li
   CHECK(run.exit_code == 3);
   CHECK(run.output.find("pumpsim_case.json:2") != std::string::npos);
   CHECK(access((dir + "/o/summary.json").c_str(), F_OK) != 0);
-  std::system(("rm -rf " + dir).c_str());
+  std::filesystem::remove_all(dir);
 }

@@ -2,11 +2,10 @@
 
 #include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "src/core/errors.hpp"
+#include "src/io/csv.hpp"
 #include "validation/effects/library.hpp"
 
 namespace pumpsim {
@@ -23,8 +22,13 @@ class SavedCorrectedModel : public PressureModel {
   std::string summary() const override {
     return fmt::format("{} (saved in {})", model_->summary(), info_.path);
   }
+  // A saved file is data: its parameters may be anything (c = 1e308, c = -1000). A result that is
+  // not finite or physically impossible is refused, naming the file.
   PressureBreakdown predict(const Case& c) const override {
     PressureBreakdown b = model_->predict(c);
+    if (const std::string what = impossible_result(b); !what.empty())
+      throw InputError(info_.path, 0, 0,
+                       fmt::format("the corrected model gives an impossible result: {}; check its parameters", what));
     if (!info_.domain) {
       b.warnings.push_back(fmt::format("{} records no domain (the inputs it was fitted on): how far it "
                                        "extrapolates is unknown; rewrite it with `pumpsim diagnose`", info_.path));
@@ -43,7 +47,13 @@ class SavedCorrectedModel : public PressureModel {
   std::shared_ptr<const PressureModel> model_;
 };
 
-std::unique_ptr<PressureModel> build(const std::string& path, const nlohmann::json& j, const ModelRegistry& registry);
+// A parameter outside its effect's declared physical range [lo, hi]: in a file, the file is refused
+// (InputError naming it); in a band's draw, the draw is (UsageError: the band leaves it out, so the
+// drawn parameters keep to their physical range).
+enum class OutOfRange { refuse_file, refuse_draw };
+
+std::unique_ptr<PressureModel> build(const std::string& path, const nlohmann::json& j, const ModelRegistry& registry,
+                                     OutOfRange out_of_range);
 
 }  // namespace
 
@@ -87,7 +97,7 @@ std::unique_ptr<PressureModel> with_parameter_values(const PressureModel& model,
   const CorrectedModelInfo& info = saved->info();
   for (std::size_t k = 0; k < values.size(); ++k)
     j["effects"][info.parameter_effect[k]]["parameters"][info.parameters[k].name] = values[k];
-  return build(saved->info().path, j, registry);
+  return build(saved->info().path, j, registry, OutOfRange::refuse_draw);
 }
 
 std::string corrected_model_json(const std::string& base_model, const std::vector<SavedEffect>& effects,
@@ -117,23 +127,51 @@ std::string corrected_model_json(const std::string& base_model, const std::vecto
   return j.dump(2) + "\n";
 }
 
+namespace {
+// The files being loaded on this thread, outermost first: a base_model naming one of them is a cycle.
+thread_local std::vector<std::string> t_loading;
+// Assumption (not from the paper): a chain of corrected models deeper than this is a mistake, not
+// a model; the bound keeps a long chain from exhausting the stack.
+constexpr std::size_t kMaxCorrectedModelDepth = 16;
+
+struct LoadingGuard {
+  explicit LoadingGuard(std::string key) { t_loading.push_back(std::move(key)); }
+  ~LoadingGuard() { t_loading.pop_back(); }
+  LoadingGuard(const LoadingGuard&) = delete;
+  LoadingGuard& operator=(const LoadingGuard&) = delete;
+};
+}  // namespace
+
 std::unique_ptr<PressureModel> load_corrected_model(const std::string& path, const ModelRegistry& registry) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, 0, "cannot open the corrected-model file");
-  std::stringstream text;
-  text << in.rdbuf();
+  std::error_code ec;
+  std::string canonical = std::filesystem::weakly_canonical(path, ec).string();
+  if (ec || canonical.empty()) canonical = path;
+  for (std::size_t k = 0; k < t_loading.size(); ++k)
+    if (t_loading[k] == canonical) {
+      std::string chain;
+      for (std::size_t m = k; m < t_loading.size(); ++m) chain += t_loading[m] + " -> ";
+      throw InputError(path, 0, 0, fmt::format("'base_model' refers back to this file: the corrected models form a "
+                                               "cycle ({}{}); a base model must be a model, not itself", chain, canonical));
+    }
+  if (t_loading.size() >= kMaxCorrectedModelDepth)
+    throw InputError(path, 0, 0, fmt::format("more than {} corrected models built on each other (base_model chain "
+                                             "starting at {}); refused", kMaxCorrectedModelDepth, t_loading.front()));
+  const LoadingGuard guard(canonical);
+  // A regular file of bounded size (a FIFO or /dev/zero named *.json is refused, never read).
+  const std::string text = read_input_file(path);
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
     throw InputError(path, 0, 0, fmt::format("not valid JSON: {}", e.what()));
   }
-  return build(path, j, registry);
+  return build(path, j, registry, OutOfRange::refuse_file);
 }
 
 namespace {
 
-std::unique_ptr<PressureModel> build(const std::string& path, const nlohmann::json& j, const ModelRegistry& registry) {
+std::unique_ptr<PressureModel> build(const std::string& path, const nlohmann::json& j, const ModelRegistry& registry,
+                                     OutOfRange out_of_range) {
   const auto fail = [&](const std::string& what) {
     throw InputError(path, 0, 0, fmt::format("not a pumpsim corrected model: {}", what));
   };
@@ -193,6 +231,16 @@ std::unique_ptr<PressureModel> build(const std::string& path, const nlohmann::js
     if (item["parameters"].size() != values.size())
       where(fmt::format("{} parameters given, effect '{}' takes {}", item["parameters"].size(), effect->kind(),
                         values.size()));
+    const auto specs = effect->parameters();
+    for (std::size_t k = 0; k < specs.size(); ++k) {
+      if (within_physical_range(specs[k], values[k])) continue;
+      const std::string what =
+          fmt::format("effect {} ({}): parameter '{}' = {:g} lies outside its declared physical range [{:g}, {:g}] "
+                      "({})", index, effect->name(), specs[k].name, values[k], specs[k].lo, specs[k].hi,
+                      specs[k].range_reason);
+      if (out_of_range == OutOfRange::refuse_draw) throw UsageError("a drawn " + what);
+      throw InputError(path, 0, 0, what + "; refused");
+    }
     for (const auto& spec : effect->parameters()) {
       info.parameters.push_back(spec);
       info.parameter_effect.push_back(static_cast<std::size_t>(index - 1));

@@ -2,6 +2,8 @@
 // materials and model, the neighbour list with its contact histories, the wall histories, clumps,
 // time and step, in the byte codec of io/checkpoint.hpp (StateWriter / StateReader), so that a run
 // saved and loaded continues bit-identically.
+#include <limits>
+#include <cmath>
 #include <fmt/format.h>
 #include <fstream>
 #include <sstream>
@@ -91,8 +93,9 @@ Simulation Simulation::load(const std::string& path) {
     throw InputError(path, 0, 0, fmt::format("not a DEM state file (expected header {})", kMagic));
   const auto config = r.pod<SimulationConfig>();
   ContactModel model;
-  model.normal = r.pod<NormalLaw>(); model.damping = r.pod<DampingLaw>(); model.tangential = r.pod<TangentialLaw>();
-  model.rolling = r.pod<RollingLaw>(); model.cohesion = r.pod<CohesionLaw>();
+  model.normal = r.kind<NormalLaw>(2); model.damping = r.kind<DampingLaw>(2);
+  model.tangential = r.kind<TangentialLaw>(2); model.rolling = r.kind<RollingLaw>(3);
+  model.cohesion = r.kind<CohesionLaw>(2);
   MaterialSet mats;
   const auto nph = r.pod<std::uint64_t>();
   for (std::uint64_t k = 0; k < nph; ++k) mats.phases.push_back(read_material(r));
@@ -109,10 +112,10 @@ Simulation Simulation::load(const std::string& path) {
   for (std::uint64_t k = 0; k < nw; ++k) {
     Wall wall;
     wall.name = r.str();
-    wall.shape = r.pod<WallShape>(); wall.material = r.pod<int>(); wall.origin = r.pod<Vec3>();
+    wall.shape = r.kind<WallShape>(5); wall.material = r.pod<int>(); wall.origin = r.pod<Vec3>();
     wall.axis = r.pod<Vec3>(); wall.reference = r.pod<Vec3>(); wall.radius = r.pod<double>();
     wall.tube_radius = r.pod<double>(); wall.top_radius = r.pod<double>(); wall.length = r.pod<double>();
-    wall.sweep_rad = r.pod<double>(); wall.inside = r.pod<bool>(); wall.velocity = r.pod<Vec3>();
+    wall.sweep_rad = r.pod<double>(); wall.inside = r.flag(); wall.velocity = r.pod<Vec3>();
     wall.angular_velocity = r.pod<Vec3>(); wall.force = r.pod<Vec3>(); wall.torque = r.pod<Vec3>();
     sim.walls_.push_back(wall);
     sim.wall_motions_.push_back(nullptr);
@@ -120,12 +123,12 @@ Simulation Simulation::load(const std::string& path) {
   sim.time_ = r.pod<double>(); sim.dt_ = r.pod<double>(); sim.rayleigh_dt_ = r.pod<double>();
   sim.step_count_ = r.pod<std::int64_t>(); sim.builds_ = r.pod<std::int64_t>();
   auto& im = *sim.impl_;
-  const bool list_valid = r.pod<bool>();
+  const bool list_valid = r.flag();
   r.vec(im.list.row_start); r.vec(im.list.neighbours); r.vec(im.list.shear); r.vec(im.list.rolling);
   r.vec(im.list.position_at_build);
   r.vec(im.wall_shear); r.vec(im.wall_rolling);
   const double energy_scale = r.pod<double>(), wall_speed = r.pod<double>();
-  const bool initialized = r.pod<bool>();
+  const bool initialized = r.flag();
   const auto nc = r.pod<std::uint64_t>();
   for (std::uint64_t k = 0; k < nc; ++k) {
     Clump c;
@@ -143,6 +146,76 @@ Simulation Simulation::load(const std::string& path) {
     sim.materials_.layer_patch_m = r.pod<double>();
   }
   r.expect_end();
+  // Every index the engine follows must point inside its array: a damaged file is refused here,
+  // never followed out of bounds.
+  {
+    const auto bad = [&](const std::string& what) { throw InputError(path, 0, 0, "corrupt DEM state file: " + what); };
+    const std::size_t n = p.position.size(), n_phases = sim.materials_.phases.size(),
+                      n_wall_materials = sim.materials_.walls.size(), nwalls = sim.walls_.size();
+    for (const std::size_t size : {p.velocity.size(), p.angular_velocity.size(), p.force.size(), p.torque.size(),
+                                   p.radius.size(), p.mass.size(), p.inertia.size(), p.phase.size(), p.id.size(),
+                                   p.clump.size(), p.contact_count.size()})
+      if (size != n) bad(fmt::format("particle arrays of different lengths ({} and {})", n, size));
+    if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) bad("too many particles");
+    if (sim.materials_.pair_table.size() != n_phases * n_phases ||
+        sim.materials_.wall_pair_table.size() != n_phases * n_wall_materials)
+      bad("material tables of the wrong size");
+    // The layer table: empty or one entry per (phase, wall material); its flags bytes of 0 or 1,
+    // its numbers finite and not negative.
+    const auto& layers = sim.materials_.wall_layer_table;
+    if (!layers.empty() && layers.size() != n_phases * n_wall_materials) bad("a lubricating-layer table of the wrong size");
+    for (const auto& law : layers) {
+      for (const bool* b : {&law.enabled, &law.reach_through})
+        if (*reinterpret_cast<const unsigned char*>(b) > 1) bad("a lubricating-layer flag that is not a flag");
+      for (const double v : {law.yield_stress_Pa, law.viscous_constant_Pa_s_m, law.thickness_m,
+                             law.regularisation_speed_m_s, law.reach_through_gap_fraction})
+        if (!std::isfinite(v) || v < 0) bad("a lubricating-layer constant that is negative or not finite");
+    }
+    if (!std::isfinite(sim.materials_.layer_patch_m) || !(sim.materials_.layer_patch_m > 0))
+      bad("a lubricating-layer patch size that is not a positive number");
+    // Assumption (not from the paper): a DEM case spans metres; a coordinate beyond 1e6 m, or a
+    // radius outside (0, 1e3] m, is a damaged file (the cell grid would overflow its counts).
+    constexpr double kMaxCoordinate_m = 1e6, kMaxRadius_m = 1e3;
+    const auto finite = [](const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3& x = p.position[i];
+      if (!finite(x) || std::fabs(x.x) > kMaxCoordinate_m || std::fabs(x.y) > kMaxCoordinate_m ||
+          std::fabs(x.z) > kMaxCoordinate_m)
+        bad(fmt::format("particle {} at a position beyond {:g} m or not finite", i, kMaxCoordinate_m));
+      if (!(p.radius[i] > 0 && p.radius[i] <= kMaxRadius_m) || !(p.mass[i] > 0) || !std::isfinite(p.mass[i]) ||
+          !(p.inertia[i] > 0) || !std::isfinite(p.inertia[i]))
+        bad(fmt::format("particle {} with an impossible radius, mass or inertia", i));
+      if (!finite(p.velocity[i]) || !finite(p.angular_velocity[i]) || !finite(p.force[i]) || !finite(p.torque[i]))
+        bad(fmt::format("particle {} with a velocity, force or torque that is not finite", i));
+    }
+    if (!(sim.dt_ >= 0) || !std::isfinite(sim.dt_) || !std::isfinite(sim.time_)) bad("a time or time step that is not finite");
+    for (std::size_t i = 0; i < n; ++i) {
+      if (p.phase[i] >= n_phases) bad(fmt::format("particle {} has phase {} of {}", i, p.phase[i], n_phases));
+      if (p.clump[i] < -1 || p.clump[i] >= static_cast<std::int64_t>(nc)) bad(fmt::format("particle {} in clump {}", i, p.clump[i]));
+    }
+    for (const auto& wall : sim.walls_)
+      if (wall.material < 0 || static_cast<std::size_t>(wall.material) >= n_wall_materials) bad("a wall with an unknown material");
+    for (const auto& c : im.clumps) {
+      if (c.offsets.size() != c.members.size()) bad("a clump's offsets and members differ in number");
+      for (const auto m : c.members)
+        if (m >= n) bad(fmt::format("a clump member {} beyond the {} particles", m, n));
+    }
+    if (!im.wall_shear.empty() && im.wall_shear.size() != n * nwalls) bad("wall contact histories of the wrong size");
+    if (!im.wall_rolling.empty() && im.wall_rolling.size() != n * nwalls) bad("wall rolling histories of the wrong size");
+    if (list_valid) {
+      const auto& L = im.list;
+      if (L.row_start.size() != n + 1 || L.row_start.front() != 0 ||
+          static_cast<std::size_t>(L.row_start.back()) != L.neighbours.size())
+        bad("the neighbour list's rows do not match the particles");
+      for (std::size_t i = 0; i < n; ++i)
+        if (L.row_start[i + 1] < L.row_start[i]) bad(fmt::format("the neighbour list's row {} ends before it starts", i));
+      for (const auto j : L.neighbours)
+        if (j < 0 || static_cast<std::size_t>(j) >= n) bad(fmt::format("a neighbour {} beyond the {} particles", j, n));
+      if (L.shear.size() != L.neighbours.size() || L.rolling.size() != L.neighbours.size())
+        bad("contact histories and neighbour list of different lengths");
+      if (L.position_at_build.size() != n) bad("the list's build positions do not match the particles");
+    }
+  }
   if (initialized) {
     // Mix and select the kernel again; keep the saved time step, list and energy scale.
     const double dt = sim.dt_, rayleigh_dt = sim.rayleigh_dt_;
