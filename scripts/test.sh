@@ -9,7 +9,7 @@
 #      assertions on, the batched pair laws for the x86-64 baseline only) and runs the whole test
 #      suite under them (but the golden outputs, which hold the Release build's bits): any report fails;
 #   4. runs the whole test suite on the Release build.
-# Any failing step stops the script with a non-zero exit. docs/reliability.md (CI: docs/reliability-ci.md).
+# Any failing step stops the script with a non-zero exit. docs/reliability.md.
 #
 # PUMPSIM_SKIP_SANITIZE=1 skips step 3 and PUMPSIM_SKIP_STATIC=1 step 2 (for quick local runs;
 # CI runs everything).

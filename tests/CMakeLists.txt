@@ -25,7 +25,7 @@ foreach(area ${TEST_AREAS})
       # The tests' own files at -O1 in an optimised build: what they compute is set-up and
       # assertions, the simulations run in the libraries (still -O3). Without FMA or fast-math the
       # level changes no floating-point result; it cuts the tests' compile time by about a third
-      # (docs/reliability-ci.md).
+      # (docs/reliability.md).
       if(CMAKE_BUILD_TYPE STREQUAL "Release")
         target_compile_options(test_${area} PRIVATE -O1)
       endif()

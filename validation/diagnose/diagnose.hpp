@@ -1,5 +1,5 @@
 // The residual loop: residual -> structure -> candidate effects -> honest selection -> corrected
-// model, by forward selection. The method (docs/closed-loop.md, docs/closed-loop-round2.md):
+// model, by forward selection. The method (docs/closed-loop.md):
 //  1. The base model's relative residual (predicted - measured) / measured on every row (negative:
 //     the model predicts too low; the bias is its mean). One sign, everywhere.
 //  2. Its structure against every numeric column, the mix / series groupings and every text column
