@@ -31,7 +31,8 @@ with open(os.path.join(root, "data", "pumping_test.csv")) as f:
                                                                   float(r["tau0_Pa"]))
 
 
-def load(folder):
+def load_all(folder):
+    """Every horizontal-stage result of a measured row, by (test id, c)."""
     rows = {}
     for path in sorted(glob.glob(os.path.join(folder, "*.json"))):
         j = json.load(open(path))
@@ -47,10 +48,19 @@ def load(folder):
         test_id, loss, tau0 = measured[key]
         law = j.get("wall_law") or {"law": "Coulomb friction"}
         stage = (law.get("by_stage") or {}).get("horizontal") or {}
-        rows[test_id] = dict(mix=key[0], measured=loss, tau0=tau0, dem=j["horizontal_loss_MPa_per_m"],
-                             wetted=stage.get("wetted_area_m2"), plug=j["plug_length_m"], law=law["law"],
-                             c=law.get("bulk_yield_factor", 0.0), share=stage.get("share_of_pipe_axial_force"))
+        c = law.get("bulk_yield_factor", 0.0)
+        rows[(test_id, c if law["law"] != "Coulomb friction" else -1.0)] = dict(
+            mix=key[0], measured=loss, tau0=tau0, dem=j["horizontal_loss_MPa_per_m"], wetted=stage.get("wetted_area_m2"),
+            plug=j["plug_length_m"], law=law["law"], c=c, share=stage.get("share_of_pipe_axial_force"))
     return rows
+
+
+def by_step(folder):
+    """The folder's results, one dict of rows (by test id) per wall law and c."""
+    steps = {}
+    for (test_id, c), r in load_all(folder).items():
+        steps.setdefault(c, {})[test_id] = r
+    return steps
 
 
 def stats(pairs):
@@ -82,27 +92,52 @@ if len(args) >= 2 and args[0] == "--fit":
     fit = args[1]
     args = args[2:]
 for folder in args + ([fit] if fit else []):
-    rows = load(folder)
-    if not rows:
+    steps = by_step(folder)
+    if not steps:
         sys.exit(f"{folder}: no DEM results of the measured rows")
-    mape, bias, r = stats([(x["measured"], x["dem"]) for x in rows.values()])
-    laws = sorted({f'{x["law"]}' + (f' + {x["c"]:g} tau0' if x["c"] else "") for x in rows.values()})
-    print(f"{folder}: {len(rows)} rows, {', '.join(laws)}: MAPE {mape:.2f} %, bias {bias:+.2f} %, r = {r:.3f}")
+    for c in sorted(steps):
+        rows = steps[c]
+        mape, bias, r = stats([(x["measured"], x["dem"]) for x in rows.values()])
+        x0 = next(iter(rows.values()))
+        law = x0["law"] + (f" + {c:g} tau0" if c > 0 else "")
+        print(f"{folder}: {len(rows)} rows, {law}: MAPE {mape:.2f} %, bias {bias:+.2f} %, r = {r:.3f}")
 if fit:
-    rows = load(fit)
-    if any(x["wetted"] is None or x["c"] for x in rows.values()):
-        sys.exit(f"{fit}: --fit needs layer results with c = 0 (their wetted area)")
+    steps = by_step(fit)
+    base = steps.get(0.0)
+    if not base or any(x["wetted"] is None for x in base.values()):
+        sys.exit(f"{fit}: --fit needs the layer's results at c = 0 (with their wetted area)")
+    runs = sorted(c for c in steps if c > 0 and set(steps[c]) == set(base))
+    if runs:
+        # The DEM's own response measured: the secant from c = 0 to the last c run on every row.
+        c1 = runs[-1]
+        for t, x in base.items():
+            x["slope"] = (steps[c1][t]["dem"] - x["dem"]) / c1
+        how = f"the secant of the DEM's response from c = 0 to c = {c1:g} (both run on every row)"
+    else:
+        for x in base.values():
+            x["slope"] = slope(x)
+        how = "the force balance over the wetted wall (dloss/dc = tau0 A_wet / (A_pipe L))"
+
+    def fit_c(rows):
+        num = sum(x["slope"] * (x["measured"] - x["dem"]) / x["measured"] ** 2 for x in rows)
+        den = sum(x["slope"] ** 2 / x["measured"] ** 2 for x in rows)
+        return num / den
+
+    rows = base
     c = fit_c(list(rows.values()))
-    pairs = [(x["measured"], x["dem"] + c * slope(x)) for x in rows.values()]
+    pairs = [(x["measured"], x["dem"] + c * x["slope"]) for x in rows.values()]
     mape, bias, r = stats(pairs)
-    print(f"fitted c = {c:.3f} (one constant, all 18 rows): loss(c) MAPE {mape:.2f} %, bias {bias:+.2f} % (in fit)")
+    print(f"response: {how}")
+    print(f"fitted c = {c:.3f} (one constant, all {len(rows)} rows): predicted MAPE {mape:.2f} %, bias {bias:+.2f} % (in fit)")
     errors, cs = [], []
     for mix in sorted({x["mix"] for x in rows.values()}):
         ck = fit_c([x for x in rows.values() if x["mix"] != mix])
         cs.append(ck)
-        errors += [abs(x["dem"] + ck * slope(x) - x["measured"]) / x["measured"] for x in rows.values() if x["mix"] == mix]
+        errors += [abs(x["dem"] + ck * x["slope"] - x["measured"]) / x["measured"] for x in rows.values() if x["mix"] == mix]
     print(f"leave one mix out: MAPE {100 * sum(errors) / len(errors):.2f} % (c from {min(cs):.3f} to {max(cs):.3f})")
-    print(f"{'row':<7} {'measured':>9} {'layer':>8} {'layer+c':>8}  (MPa/m)")
+    header = "".join(f" {'c=' + format(k, 'g'):>9}" for k in runs)
+    print(f"{'row':<7} {'measured':>9} {'c=0':>9}{header} {'fitted c':>9}  (MPa/m)")
     for t in sorted(rows):
         x = rows[t]
-        print(f"{t:<7} {x['measured']:9.4f} {x['dem']:8.4f} {x['dem'] + c * slope(x):8.4f}")
+        cols = "".join(f" {steps[k][t]['dem']:9.4f}" for k in runs)
+        print(f"{t:<7} {x['measured']:9.4f} {x['dem']:9.4f}{cols} {x['dem'] + c * x['slope']:9.4f}")

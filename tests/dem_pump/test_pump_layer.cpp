@@ -20,6 +20,7 @@ const PumpResult& layer_run() {
     spec.setup.reduction.shear_modulus_scale = 0.01;
     spec.setup.reduction.threads = 1;
     spec.setup.layer.enabled = true;
+    spec.setup.layer.bulk_yield_factor = 0;  // the tribometer's law alone: the closed forms below
     spec.setup.plug_length_m = 0.2;
     spec.setup.piston_start_m = 2.8;  // front at 3.0 m: reaches the bend at 0.4 s
     spec.startup_s = 0.1;
@@ -36,7 +37,9 @@ const PumpResult& layer_run() {
 TEST_CASE("Pump case with the layer: one short horizontal run, checked against closed forms", "[dem_pump][layer]") {
   const PumpResult& r = layer_run();
   const double radius = 0.05, area = pumpsim::units::pi * radius * radius;
-  const LubricatingLayerLaw law = pipe_layer_law(PipeLayerSpec{true}, pumpsim::Rheology{28.0, 20.1, 12.2, 2.2}, false);  // B1
+  PipeLayerSpec layer{true};
+  layer.bulk_yield_factor = 0;
+  const LubricatingLayerLaw law = pipe_layer_law(layer, pumpsim::Rheology{28.0, 20.1, 12.2, 2.2}, false);  // B1
   SECTION("steady sliding: dP/L = 2 tau_w / R over the wetted length, from the particles' forces") {
     double p = 0, wetted = 0, axial = 0, layer_axial = 0, viscous = 0, extent = 0;
     int n = 0;

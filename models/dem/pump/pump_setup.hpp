@@ -18,11 +18,12 @@
 namespace pumpsim::dem {
 
 // c of the loop's second effect, fitted ONCE to the 18 rows of the pumping test (data/
-// pumping_test.csv) from the DEM's own response (`scripts/dem_loop.py --fit` over the layer's runs
-// at c = 0: 24.744, rounded; leaving one mix out the refitted c lies in 24.50-25.09 and the error
-// is 4.12 %): an assumption of pumpsim fitted to the test, not a table value of the paper. The
-// residual it closes is rate-independent and scales with the bulk's yield stress (docs/dem-pump.md).
-constexpr double kDemBulkYieldFactor = 24.7;
+// pumping_test.csv) from the DEM's own response, measured (`scripts/dem_loop.py --fit` over two
+// batches of the 18 rows, at c = 0 and c = 24.7, the secant between them: 33.66, rounded; leaving
+// one mix out the refitted c lies in 33.3-34.0 and the error is 3.60 %; docs/dem-pump.md): an
+// assumption of pumpsim fitted to the test, not a table value of the paper. The residual it closes
+// is rate-independent and scales with the bulk's yield stress.
+constexpr double kDemBulkYieldFactor = 33.7;
 
 // The pipe wall's law (models/dem/engine/wall_layer.hpp; docs/dem-pump.md): off, Coulomb
 // friction at the wall (the paper's); on, the lubricating layer of the mix's tribometer values
