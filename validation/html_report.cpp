@@ -60,14 +60,14 @@ std::vector<std::string> split_cells(const std::string& line) {
 }
 
 std::string svg_of(const std::string& folder, std::string name) {
-  if (const auto dot = name.rfind('.'); dot != std::string::npos) name = name.substr(0, dot);
+  if (const auto dot = name.rfind('.'); dot != std::string::npos) name.resize(dot);
   // Only a plot of this folder, by the safe name pumpsim gives it: never a path out of it.
   if (name.empty() || safe_file_name(name) != name)
     return fmt::format("<p><i>(plot {} not inlined: not a plot file name)</i></p>", escape(name));
   std::ifstream in(join_path(folder, name + ".svg"));
   if (!in) return fmt::format("<p><i>(plot {}.svg not drawn: gnuplot missing?)</i></p>", escape(name));
   std::string svg{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (const auto start = svg.find("<svg"); start != std::string::npos) svg = svg.substr(start);  // drop the XML prolog
+  if (const auto start = svg.find("<svg"); start != std::string::npos) svg.erase(0, start);  // drop the XML prolog
   return "<div class=\"plot\">" + svg + "</div>";
 }
 

@@ -64,7 +64,6 @@ struct Estimate {
   std::optional<PressureBreakdown> breakdown;
   std::string refused;  // why the model could not run this case
   std::optional<ResidualModel> residual;
-  std::string residual_note;  // why there is none
   std::optional<Band> band;
   std::vector<std::string> band_notes;
   std::vector<DomainViolation> violations;
@@ -611,8 +610,9 @@ int cmd_predict(const Args& args) {
                           {"recommended", guidance.recommended.empty() ? Json(nullptr) : Json(guidance.recommended)},
                           {"reason", guidance.reason}};
   }
-  std::vector<std::string> written, missing;
+  std::vector<std::string> written;
   if (!out.empty()) {
+    std::vector<std::string> missing;
     OutputFolder folder(out);  // written whole or not at all; a second run into it is refused
     for (const auto& name : write_breakdown_chart(estimates, folder.path(), missing))
       written.push_back(join_path(out, name));

@@ -222,6 +222,7 @@ TEST_CASE("Estimates: a sweep over flow shows the measured points the data hold"
   CHECK_THAT(gp, Contains("0.0419"));  // B1 at 15 m3/h (Table 7)
   r = cli_run("sweep --mix B1 --vary flow-m3h --from 5 --to 40 --steps 4 --models kaplan --diameter-mm 125 --out " +
               out.string());
+  REQUIRE(r.exit_code == 0);
   CHECK(read_text(out / "sweep.gp").find("measured") == std::string::npos);  // no data in a 125 mm pipe
 }
 

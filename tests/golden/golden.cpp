@@ -58,7 +58,7 @@ std::string number_difference(double stored, double now) {
 
 std::string short_dump(const json& j) {
   std::string s = j.dump();
-  if (s.size() > 120) s = s.substr(0, 117) + "...";
+  if (s.size() > 120) s.replace(117, std::string::npos, "...");
   return s;
 }
 

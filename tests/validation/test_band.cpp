@@ -83,8 +83,8 @@ TEST_CASE("Band: the residual model is the log ratio's mean and sd, its quantile
   // MAPE and bias of the same rows: predicted / measured - 1 = exp(-x) - 1
   double mape = 0, bias = 0;
   for (double x : {0.1, 0.2, 0.3, 0.4}) {
-    mape += std::abs(std::exp(-x) - 1) / 4;
-    bias += (std::exp(-x) - 1) / 4;
+    mape += std::abs(std::expm1(-x)) / 4;
+    bias += std::expm1(-x) / 4;
   }
   CHECK(r.mape_percent == Approx(100 * mape));
   CHECK(r.bias_percent == Approx(100 * bias));

@@ -54,7 +54,7 @@ namespace pumpsim::dem {
   X(CohesionLaw, cohesion, PUMPSIM_COHESION_LAWS)
 
 // The enums.
-#define PUMPSIM_LAW_ENUMERATOR(E, code, keyword, spring, batched, summary) E = code,
+#define PUMPSIM_LAW_ENUMERATOR(E, code, keyword, spring, batched, summary) E = (code),
 #define PUMPSIM_LAW_ENUM(Type, field, ROWS) enum class Type { ROWS(PUMPSIM_LAW_ENUMERATOR) };
 PUMPSIM_LAW_KINDS(PUMPSIM_LAW_ENUM)
 #undef PUMPSIM_LAW_ENUM
@@ -64,8 +64,8 @@ PUMPSIM_LAW_KINDS(PUMPSIM_LAW_ENUM)
 template <class Law> struct LawRows;
 #define PUMPSIM_LAW_VALUE(E, code, keyword, spring, batched, summary) Law::E,
 #define PUMPSIM_LAW_KEYWORD(E, code, keyword, spring, batched, summary) keyword,
-#define PUMPSIM_LAW_SPRING(E, code, keyword, spring, batched, summary) spring != 0,
-#define PUMPSIM_LAW_BATCHED(E, code, keyword, spring, batched, summary) batched != 0,
+#define PUMPSIM_LAW_SPRING(E, code, keyword, spring, batched, summary) (spring) != 0,
+#define PUMPSIM_LAW_BATCHED(E, code, keyword, spring, batched, summary) (batched) != 0,
 #define PUMPSIM_LAW_SUMMARY(E, code, keyword, spring, batched, summary) summary,
 #define PUMPSIM_LAW_ROWS(Type, field, ROWS)                                     \
   template <> struct LawRows<Type> {                                            \

@@ -70,14 +70,14 @@ struct PairParameterColumns {
   }
   bool same_row(std::size_t a, std::size_t b) const {
 #define PUMPSIM_COLUMN(column, field) \
-  if (column[a] != column[b]) return false;
+  if ((column)[a] != (column)[b]) return false;
     PUMPSIM_PAIR_PARAMETER_FIELDS(PUMPSIM_COLUMN)
 #undef PUMPSIM_COLUMN
     return true;
   }
   PairParameters row(std::int32_t k) const {
     PairParameters p;
-#define PUMPSIM_COLUMN(column, field) p.field = column[k];
+#define PUMPSIM_COLUMN(column, field) p.field = (column)[k];
     PUMPSIM_PAIR_PARAMETER_FIELDS(PUMPSIM_COLUMN)
 #undef PUMPSIM_COLUMN
     return p;
