@@ -2,7 +2,8 @@
 # B1 at 0.53 m/s (docs/dem-pump.md, "Closing the loop on the DEM"): the Coulomb wall (the paper's
 # law; its plateau means, G x 0.03) grows with the length (a Janssen plug); the lubricating layer
 # (G x 0.01, 0.2-0.6 s) is flat, as the test's linear loss; aggregate reaching through the layer
-# with Coulomb friction (--cap-reach-through) is not. Data: the runs listed in docs/dem-pump.md.
+# with Coulomb friction (--cap-reach-through) is not; the layer + 33.7 tau0 (the defaults) keeps a
+# pressure linear in the length, less an end deficit. Data: the runs listed in docs/dem-pump.md.
 # gnuplot bench/figures/dem_pump_wall_law.gp  ->  bench/figures/dem_pump_wall_law.png
 set terminal pngcairo size 900,580 font ",11"
 set output "bench/figures/dem_pump_wall_law.png"
@@ -30,7 +31,9 @@ $reach << EOD
 0.935 0.04257
 EOD
 $layer_c << EOD
-LAYER_C_DATA
+0.45 0.0352
+0.60 0.0392
+0.935 0.0416
 EOD
 plot $coulomb with linespoints pt 7 ps 1.3 lw 2 lc rgb "#0072b2" title "Coulomb wall (the paper's law)", \
      $reach with linespoints pt 9 ps 1.3 lw 2 lc rgb "#e69f00" title "layer + CAP Coulomb friction through it", \
