@@ -69,9 +69,16 @@ TEST_CASE("LIGGGHTS export: the default deck has the paper's 4 mm MP, real modul
   // The lubricating layer by default: the pipe is type 4 without sliding friction, the piston keeps it
   CHECK(deck.find("fix pipe   all mesh/surface/stress file pipe.stl type 4") != std::string::npos);
   CHECK(deck.find("fix layer all addforce v_lfx v_lfy v_lfz") != std::string::npos);
-  // B1: tau0_LL 12.2 Pa, eta = 2.2 Pa.s / 0.003 m = 733.333 Pa.s/m, for both classes
-  CHECK(deck.find("variable tau0 atom (type==1)*12.2+(type==2)*12.2") != std::string::npos);
+  // B1: the layer's yield stress tau0_LL + c tau0 = 12.2 Pa + 33.7 x 28 Pa = 955.8 Pa (c the pump case's default),
+  // eta = 2.2 Pa.s / 0.003 m = 733.333 Pa.s/m, for both classes
+  CHECK(deck.find("variable tau0 atom (type==1)*955.8+(type==2)*955.8") != std::string::npos);
   CHECK(deck.find("variable eta atom (type==1)*733.333333+(type==2)*733.333333") != std::string::npos);
+  // c = 0: the tribometer's layer alone
+  const std::string dir0 = dir + "-c0";
+  REQUIRE(run_pumpsim("export liggghts --mix B1 --speed-m-s 0.53 --plug-length-m 0.1 --bulk-yield-factor 0 --out " + dir0)
+              .exit_code == 0);
+  CHECK(read_text(dir0 + "/in.pump").find("variable tau0 atom (type==1)*12.2+(type==2)*12.2") != std::string::npos);
+  std::filesystem::remove_all(dir0);
   const auto friction_row = [&](const std::string& text, int row) {
     const auto at = text.find("coefficientFriction peratomtypepair 4");
     std::istringstream in(text.substr(at));

@@ -419,7 +419,17 @@ TEST_CASE("Diagnose round 2: an effect outside the library is said plainly, with
 }
 
 TEST_CASE("Diagnose round 2: the DEM section appears only when the data hold the DEM's pipe and mix", "[diagnose][cli]") {
-  const std::string dem = data_path("dem/pump_results/d01058e4a4b0028b.json");  // B1 at 0.53 m/s, 100 mm pipe
+  // The bundled run of B1 at 15 m3/h in the 100 mm pipe (0.5305 m/s), found by its contents: the files are named by
+  // their cache keys, which change with every bundle.
+  std::string dem;
+  for (const auto& entry : std::filesystem::directory_iterator(data_path("dem/pump_results"))) {
+    if (entry.path().extension() != ".json") continue;
+    std::ifstream in(entry.path());
+    const auto j = nlohmann::json::parse(in, nullptr, false);
+    if (!j.is_discarded() && j.value("mix", "") == "B1" && std::abs(j.value("piston_speed_m_s", 0.0) - 0.5305) < 1e-3)
+      dem = entry.path().string();
+  }
+  REQUIRE(!dem.empty());
   const std::string data = "/tmp/pumpsim_test_round2_dem-" + std::to_string(::getpid()) + ".csv", out = "/tmp/pumpsim_test_round2_dem-" + std::to_string(::getpid());
   const auto report = [&](const std::vector<std::string>& extra) {
     std::filesystem::remove_all(out);
