@@ -49,6 +49,10 @@ int cmd_dem_pump(const Args& args) {
        "audit the horizontal stage's energy (piston work = layer + contact dissipation + kinetic and potential "
        "energy change; summary.json energy_audit); the contact laws then run unbatched (slower)");
   add_wall_law_options(options, defaults.setup.layer);
+  options.add_options()
+      ("layer-at-centre", po::bool_switch(),
+       "the layer's force at each particle's centre with the centre's velocity, no torque (the exported "
+       "LIGGGHTS deck's approximation, for comparing the two codes; default: at the point nearest the wall)");
   add_reduction_options(options, defaults.setup.reduction);  // the whole case's G x 0.1
   po::variables_map vm;
   if (!parse_args(args, options, vm, "pumpsim dem pump --mix ID --speed-m-s V --out DIR [options]",
@@ -93,6 +97,9 @@ int cmd_dem_pump(const Args& args) {
   spec.rayleigh_safety = quantity(vm, "rayleigh-safety", "", 0.01, dem::kMaxTimeStepRayleighFraction);
   spec.max_overlap_fraction = quantity(vm, "max-overlap-fraction", "", 1e-6, 1);
   spec.setup.layer = read_wall_law(vm);
+  spec.setup.layer.at_centre = vm["layer-at-centre"].as<bool>();
+  if (spec.setup.layer.at_centre && !spec.setup.layer.enabled)
+    throw UsageError("--layer-at-centre: the layer's point of action needs --wall-law layer");
   spec.energy_audit = vm["energy-audit"].as<bool>();
   spec.out_dir = vm["out"].as<std::string>();
   dem::RunControl control(checkpoint_options(vm, "pump", args, spec.out_dir));
@@ -109,10 +116,11 @@ int cmd_dem_pump(const Args& args) {
   fmt::print("horizontal loss {:.4f} MPa/m; break-out peak {:.4f} MPa at {:.3f} s\n",
              units::pa_to_mpa(r.horizontal_loss_Pa_per_m), units::pa_to_mpa(r.peak_pressure_Pa), r.peak_time_s);
   if (spec.setup.layer.enabled)
-    fmt::print("wall law: lubricating layer (e {:g} mm{}{}); in the horizontal stage it carries {:.1f} % of the "
+    fmt::print("wall law: lubricating layer (e {:g} mm{}{}{}); in the horizontal stage it carries {:.1f} % of the "
                "pipe's axial force ({:.0f} particles in its band, {:.0f} reaching through)\n",
                units::m_to_mm(spec.setup.layer.thickness_m),
                spec.setup.layer.cap_reach_through ? ", CAP reach through" : "",
+               spec.setup.layer.at_centre ? ", at the centres" : "",
                spec.setup.layer.bulk_yield_factor > 0
                    ? fmt::format(", + {:g} tau0", spec.setup.layer.bulk_yield_factor)
                    : std::string(),

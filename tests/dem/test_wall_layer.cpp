@@ -18,8 +18,9 @@ constexpr double kPipeRadius = 0.05, kPipeLength = 0.064, kPatch = 0.016;
 struct OneSphere {
   Simulation sim;
   LubricatingLayerLaw law;
-  explicit OneSphere(const LubricatingLayerLaw& l, bool layer = true) : sim(make(l, layer)), law(l) {}
-  static Simulation make(const LubricatingLayerLaw& l, bool layer) {
+  explicit OneSphere(const LubricatingLayerLaw& l, bool layer = true, bool at_centre = false)
+      : sim(make(l, layer, at_centre)), law(l) {}
+  static Simulation make(const LubricatingLayerLaw& l, bool layer, bool at_centre) {
     MaterialSet m;
     m.phases = {{"heavy glass", 1e9, 1e8, 0.25}};
     m.walls = {{"steel", 7800, 2e9, 0.3}};
@@ -27,6 +28,7 @@ struct OneSphere {
     m.set_wall_pair(0, 0, {0.5, 0.3, 0.0, 0.0, 0.0});
     if (layer) m.set_wall_layer(0, 0, l);
     m.layer_patch_m = kPatch;
+    m.layer_at_centre = at_centre;
     SimulationConfig c;
     c.gravity_m_s2 = {0, 0, 0};
     c.time_step_s = 1e-6;
@@ -125,6 +127,23 @@ TEST_CASE("Layer: outside the band, nothing; rolling without slip, nothing", "[d
     one.sim.step();
     CHECK(norm(one.sim.particles().force[0]) < 1e-9);
   }
+}
+
+TEST_CASE("Layer at the centre (the LIGGGHTS deck's approximation): a rolling sphere slides, no torque", "[dem][layer]") {
+  // The same rolling sphere as above: its point nearest the wall at rest, its centre at u. At the
+  // centre the layer sees the centre's velocity: the ring's area times tau_w(u), at the centre.
+  const LubricatingLayerLaw law = b1_layer();
+  const double r = 0.004, gap = 0.001, u = 0.53;
+  OneSphere one(law, true, true);
+  one.sim.add_particle({0.024, 0, -(kPipeRadius - r - gap)}, {u, 0, 0}, r, 0);
+  one.sim.particles().angular_velocity[0] = {0, u / r, 0};
+  one.sim.initialize();
+  one.sim.step();
+  const double expected = 2 * pi * kPipeRadius * kPatch * layer_wall_stress_Pa(law, u);
+  CHECK(-one.sim.particles().force[0].x == Approx(expected).epsilon(1e-6));
+  CHECK(norm(one.sim.particles().torque[0]) < 1e-12 * expected * r);
+  CHECK(one.sim.walls()[0].force.x == Approx(expected).epsilon(1e-6));
+  CHECK(one.sim.layer_record().power_W == Approx(expected * u).epsilon(1e-6));
 }
 
 TEST_CASE("Layer: a ring's area is shared by its occupied patches, an empty ring carries nothing", "[dem][layer]") {

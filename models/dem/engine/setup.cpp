@@ -147,7 +147,7 @@ void Simulation::initialize() {
     for (std::size_t k = 0; k < mats.wall_layer_table.size(); ++k)
       if (mats.wall_layer_table[k].enabled && !mats.wall_layer_table[k].reach_through) im.wall_params[k].friction = 0;
   }
-  im.layer.build(walls_, mats.wall_layer_table, im.n_phases, im.n_wall_materials, mats.layer_patch_m);
+  im.layer.build(walls_, mats.wall_layer_table, im.n_phases, im.n_wall_materials, mats.layer_patch_m, mats.layer_at_centre);
   const auto& p = particles_;
   im.max_radius = 0;
   rayleigh_dt_ = 0;

@@ -47,6 +47,10 @@ struct MaterialSet {
   void set_wall_layer(int phase, int wall_material, const LubricatingLayerLaw& law);
   std::vector<LubricatingLayerLaw> wall_layer_table;  // phases x walls
   double layer_patch_m = kDefaultLayerPatch_m;        // wall patch size of the layer
+  // The layer's point of action: false, each particle's point nearest the wall with that point's
+  // velocity (rotation included; the layer's force has a torque); true, the centre with the
+  // centre's velocity and no torque (what LIGGGHTS's fix addforce can do: the exported deck).
+  bool layer_at_centre = false;
 };
 
 struct SimulationConfig {

@@ -16,11 +16,13 @@
 namespace pumpsim::dem {
 
 namespace {
-// Version 3 adds the lubricating-layer table and patch size (at the end). Version 2 adds the
+// Version 4 adds the layer's point of action (at the end: a flag, WallLayer::build). Version 3
+// adds the lubricating-layer table and patch size (at the end). Version 2 adds the
 // neighbour-search scales (largest radius seen, skin, reach) and the Rayleigh time step of the
 // run, which initialize() would recompute from the particles left after a removal; version 1
 // files still load.
-constexpr char kMagic[] = "PUMPSIM-DEM-STATE-3";
+constexpr char kMagic[] = "PUMPSIM-DEM-STATE-4";
+constexpr char kMagicVersion3[] = "PUMPSIM-DEM-STATE-3";
 constexpr char kMagicVersion2[] = "PUMPSIM-DEM-STATE-2";
 constexpr char kMagicVersion1[] = "PUMPSIM-DEM-STATE-1";
 
@@ -79,6 +81,7 @@ void Simulation::save(const std::string& path) const {
   w.pod(im.max_radius); w.pod(im.skin); w.pod(im.range);
   w.vec(materials_.wall_layer_table);
   w.pod(materials_.layer_patch_m);
+  w.pod(materials_.layer_at_centre);
   write_file_atomic(path, w.bytes());
 }
 
@@ -89,7 +92,7 @@ Simulation Simulation::load(const std::string& path) {
   buffer << file.rdbuf();
   StateReader r(buffer.str(), path, "DEM state file");
   const std::string magic = r.str();
-  if (magic != kMagic && magic != kMagicVersion2 && magic != kMagicVersion1)
+  if (magic != kMagic && magic != kMagicVersion3 && magic != kMagicVersion2 && magic != kMagicVersion1)
     throw InputError(path, 0, 0, fmt::format("not a DEM state file (expected header {})", kMagic));
   const auto config = r.pod<SimulationConfig>();
   ContactModel model;
@@ -141,10 +144,11 @@ Simulation Simulation::load(const std::string& path) {
   const bool has_scales = magic != kMagicVersion1;
   const double max_radius = has_scales ? r.pod<double>() : 0, skin = has_scales ? r.pod<double>() : 0,
                range = has_scales ? r.pod<double>() : 0;
-  if (magic == kMagic) {
+  if (magic == kMagic || magic == kMagicVersion3) {
     r.vec(sim.materials_.wall_layer_table);
     sim.materials_.layer_patch_m = r.pod<double>();
   }
+  if (magic == kMagic) sim.materials_.layer_at_centre = r.flag();
   r.expect_end();
   // Every index the engine follows must point inside its array: a damaged file is refused here,
   // never followed out of bounds.

@@ -27,8 +27,9 @@ int angle_index(double angle, int count) {
 }  // namespace
 
 void WallLayer::build(const std::vector<Wall>& walls, const std::vector<LubricatingLayerLaw>& table,
-                      std::size_t n_phases, std::size_t n_wall_materials, double patch_m) {
+                      std::size_t n_phases, std::size_t n_wall_materials, double patch_m, bool at_centre) {
   walls_.clear();
+  at_centre_ = at_centre;
   patch_area_.clear();
   table_ = table;
   n_wall_materials_ = n_wall_materials;
@@ -166,9 +167,11 @@ void WallLayer::apply(const Particles& p, std::vector<Wall>& walls, Vec3* force,
       continue;
     }
     const Vec3 nrm = best_g.normal;  // from the wall to the centre
-    // The velocity of the sphere's point nearest the wall, x - r n, minus the wall's there.
+    // The velocity of the sphere's point nearest the wall, x - r n, minus the wall's there (at_centre:
+    // the centre's velocity).
     const Vec3 point = p.position[i] - nrm * r;
-    const Vec3 u = p.velocity[i] - cross(p.angular_velocity[i], nrm) * r - wall_point_velocity(w, best_g.contact_point);
+    const Vec3 spin_part = at_centre_ ? Vec3{} : cross(p.angular_velocity[i], nrm) * r;
+    const Vec3 u = p.velocity[i] - spin_part - wall_point_velocity(w, best_g.contact_point);
     patch_[i] = patch_index(lw, w, point);
     layered_wall_[i] = best;
     weight_[i] = units::pi * r * r;
@@ -228,12 +231,12 @@ void WallLayer::apply(const Particles& p, std::vector<Wall>& walls, Vec3* force,
     const double scale = base > 0 ? drag / base : 1.0;
     const Vec3 f = along * (-drag);
     const Vec3 lever = nrm * (-p.radius[i]);
-    const Vec3 tq = cross(lever, f);
+    const Vec3 tq = at_centre_ ? Vec3{} : cross(lever, f);  // at_centre: the force acts at the centre
     force[i] += f;
     torque[i] += tq;
     particle_force_[i] = f;
     particle_torque_[i] = tq;
-    const Vec3 contact = p.position[i] + lever;
+    const Vec3 contact = at_centre_ ? p.position[i] : p.position[i] + lever;
     w.force -= f;
     w.torque -= cross(contact - w.origin, f);
     force_by_wall_[lw.wall] += f;

@@ -12,7 +12,8 @@
 //   (pi r^2), u the patch's mean slip velocity (the velocity of each particle's point nearest the
 //   wall, rotation included, minus the wall's, in the particle's tangent plane, area-weighted). A
 //   particle's share acts along -u in its own tangent plane, at that point (so it has a torque),
-//   and the wall receives the opposite. The power the particles lose is then exactly A tau_w(|u|)
+//   and the wall receives the opposite. (With `at_centre`, the stated approximation of the
+//   exported LIGGGHTS deck: the centre's velocity, the force at the centre, no torque.) The power the particles lose is then exactly A tau_w(|u|)
 //   |u| per patch (the projections cancel: sum_i w_i P_i u_i = W u), the dissipation of the layer.
 // - A patch with no particle in its band hands its area to the occupied patches of its ring (in
 //   proportion to theirs), so the ring's whole wall area carries the stress whatever the number of
@@ -58,7 +59,7 @@ class WallLayer {
   // std::invalid_argument for a layer on a wall shape it cannot divide (a plane, a disc, a cone,
   // an unbounded cylinder), naming the wall.
   void build(const std::vector<Wall>& walls, const std::vector<LubricatingLayerLaw>& table, std::size_t n_phases,
-             std::size_t n_wall_materials, double patch_m);
+             std::size_t n_wall_materials, double patch_m, bool at_centre = false);
   bool active() const { return !walls_.empty(); }
   // Adds the layer's forces and torques to force / torque (one per particle) and its reactions
   // to the walls' recorded force and torque; `threads` OpenMP threads (the same bits for any).
@@ -88,6 +89,7 @@ class WallLayer {
   std::vector<LayeredWall> walls_;
   std::vector<LubricatingLayerLaw> table_;
   std::size_t n_wall_materials_ = 0;
+  bool at_centre_ = false;
   std::vector<double> patch_area_;  // all walls' patches, wall by wall
   // Per step, sized once: per particle its patch (-1: none), weight, slip, normal, lever arm;
   // per patch the weight and weighted slip sums and the effective area.

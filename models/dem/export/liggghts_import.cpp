@@ -77,6 +77,7 @@ LiggghtsImportResult import_liggghts(const std::string& run_dir, const std::stri
   spec.setup.layer.patch_m = field<double>(cj, case_path, "wall_law.patch_m");
   spec.setup.layer.regularisation_speed_m_s = field<double>(cj, case_path, "wall_law.regularisation_speed_m_s");
   spec.setup.layer.bulk_yield_factor = field<double>(cj, case_path, "wall_law.bulk_yield_factor");
+  spec.setup.layer.at_centre = true;  // fix addforce: the deck's layer acts at the centres (docs/liggghts.md)
   spec.out_dir = out_dir;
   PipePath path = paper_pipe_path();
   path.diameter_m = field<double>(cj, case_path, "pipe.diameter_m");

@@ -390,6 +390,7 @@ PumpResult run_pump_case(const PumpCaseSpec& spec, RunControl& control) {
     materials.set_wall_layer(kPhaseCap, pipe_material, pipe_layer_law(layer, setup.rheology, true));
     materials.set_wall_layer(kPhaseMp, pipe_material, pipe_layer_law(layer, setup.rheology, false));
     materials.layer_patch_m = layer.patch_m;
+    materials.layer_at_centre = layer.at_centre;
   }
   ContactModel model;
   model.normal = NormalLaw::Jkr;  // Hertz-Mindlin with JKR cohesion (section 3.1)
@@ -600,6 +601,7 @@ std::string pump_summary_json(const PumpCaseSpec& spec, const PumpResult& r) {
                      {"cap_reach_through", ls.cap_reach_through},
                      {"reach_through_gap_fraction", ls.reach_through_gap_fraction},
                      {"bulk_yield_factor", ls.bulk_yield_factor},
+                     {"at_centre", ls.at_centre},
                      {"by_stage", layer_stage}});
   const auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
   const auto& ea = r.energy_audit;

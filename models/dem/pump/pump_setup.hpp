@@ -42,6 +42,10 @@ struct PipeLayerSpec {
   // a wall stress c x tau0 of the bulk added to the layer's yield stress (the `yield_wall_stress`
   // effect `pumpsim diagnose` finds for eq. 13); 0: the layer alone.
   double bulk_yield_factor = kDemBulkYieldFactor;
+  // The layer's force at each particle's centre with the centre's velocity, no torque (the
+  // exported LIGGGHTS deck's approximation, for comparing the two codes); off: at the point
+  // nearest the wall with that point's velocity (the particles roll on the layer).
+  bool at_centre = false;
 };
 // The layer law of one particle class for a mix's rheology (eta = mu_LL / e; c tau0 added).
 LubricatingLayerLaw pipe_layer_law(const PipeLayerSpec& spec, const Rheology& rheology, bool coarse_aggregate);
