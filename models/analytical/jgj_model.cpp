@@ -29,8 +29,8 @@ StraightLoss JgjModel::straight_loss(const Concrete& concrete, double diameter_m
                                      double flow_m3_s) const {
   if (!concrete.slump_m)
     throw UsageError(fmt::format(
-        "model 'jgj' needs the slump of mix '{}' and has none: give --slump-mm, or a slump_mm "
-        "column in the data", concrete.mix_id.empty() ? std::string("(flags)") : concrete.mix_id));
+        "model 'jgj' needs the slump of mix '{}' and has none: give the concrete's {}, or a slump_mm "
+        "column in the data", concrete.mix_id.empty() ? std::string("(flags)") : concrete.mix_id, param("slump_m")));
   const double slump_mm = units::m_to_mm(*concrete.slump_m);
   if (!(slump_mm >= 0 && slump_mm < jgj::kK1ZeroSlumpMm))
     throw UsageError(fmt::format("model 'jgj': slump {} mm is outside the formula's range 0 to {} mm "

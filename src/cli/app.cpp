@@ -10,6 +10,7 @@
 #include "models/analytical/register.hpp"
 #include "models/dem/register.hpp"
 #include "validation/diagnose/corrected_model.hpp"
+#include "src/cli/flag_names.hpp"
 #include "src/cli/cli.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/pressure_model.hpp"
@@ -95,24 +96,24 @@ int run(const Args& words) {
       register_all_models();
       return c.run(Args(words.begin() + 1, words.end()));
     } catch (const InputError& e) {
-      std::fprintf(stderr, "%s\npumpsim: input rejected; nothing was written.\n", e.what());
+      std::fprintf(stderr, "%s\npumpsim: input rejected; nothing was written.\n", with_flag_names(e.what()).c_str());
       return kExitInput;
     } catch (const UsageError& e) {
-      std::fprintf(stderr, "pumpsim %s: %s\n(see `pumpsim %s --help`)\n", c.name.c_str(), e.what(),
-                   c.name.c_str());
+      std::fprintf(stderr, "pumpsim %s: %s\n(see `pumpsim %s --help`)\n", c.name.c_str(),
+                   with_flag_names(e.what()).c_str(), c.name.c_str());
       return kExitUsage;
     } catch (const po::error& e) {
       std::fprintf(stderr, "pumpsim %s: %s\n(see `pumpsim %s --help`)\n", c.name.c_str(), e.what(),
                    c.name.c_str());
       return kExitUsage;
     } catch (const InfeasibleError& e) {
-      std::fprintf(stderr, "pumpsim %s: refused: %s\n", c.name.c_str(), e.what());
+      std::fprintf(stderr, "pumpsim %s: refused: %s\n", c.name.c_str(), with_flag_names(e.what()).c_str());
       return kExitInfeasible;
     } catch (const InterruptedError& e) {
-      std::fprintf(stderr, "\npumpsim %s: %s\n", c.name.c_str(), e.what());
+      std::fprintf(stderr, "\npumpsim %s: %s\n", c.name.c_str(), with_flag_names(e.what()).c_str());
       return kExitInterrupted;
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "pumpsim %s: error: %s\n", c.name.c_str(), e.what());
+      std::fprintf(stderr, "pumpsim %s: error: %s\n", c.name.c_str(), with_flag_names(e.what()).c_str());
       return kExitFailure;
     }
   }

@@ -39,6 +39,11 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Library messages name the parameter a user can change, never a command-line flag: `param("mp_diameter_m")`
+// writes `mp_diameter_m` (between backquotes), and the CLI shows its own flag in its place
+// (src/cli/flag_names.hpp: --mp-diameter-mm). A caller of the library reads the parameter's name.
+inline std::string param(const std::string& name) { return "`" + name + "`"; }
+
 // A request that cannot be run (memory, stability, geometry), refused before starting.
 class InfeasibleError : public std::runtime_error {
  public:

@@ -177,7 +177,7 @@ int take_lock(const std::string& path, const std::string& folder) {
       ::close(fd);
       if (error == EWOULDBLOCK)
         throw InfeasibleError(fmt::format("another pumpsim run is writing into '{}' (it holds '{}'); wait for it "
-                                          "or choose another --out", folder, path));
+                                          "or choose another {}", folder, path, param("out_dir")));
       throw std::runtime_error(fmt::format("cannot lock '{}': {}", path, std::strerror(error)));
     }
     struct stat held {}, named {};
@@ -224,16 +224,16 @@ OutputFolder::OutputFolder(const std::string& final_path) {
   // The folder is replaced whole: never the folder this process (or its shell) stands in, nor /.
   const fs::path from_out = cwd_error ? fs::path() : cwd.lexically_relative(normal);  // "." or "a/b": inside it
   if (normal == normal.root_path() || (!from_out.empty() && from_out.native().rfind("..", 0) != 0))
-    throw InfeasibleError(fmt::format("--out: '{}' is the current folder or holds it; the output folder is replaced "
-                                      "whole, so give a folder of its own (e.g. out/report)", final_path));
+    throw InfeasibleError(fmt::format("{}: '{}' is the current folder or holds it; the output folder is replaced "
+                                      "whole, so give a folder of its own (e.g. out/report)", param("out_dir"), final_path));
   final_ = trimmed(final_path);
   const fs::path parent = fs::path(final_).parent_path();
   if (!parent.empty()) ensure_directory(parent.string());
   std::error_code ec;
   if (fs::is_symlink(final_, ec))
-    throw InfeasibleError(fmt::format("--out: '{}' is a symbolic link; give the folder itself", final_path));
+    throw InfeasibleError(fmt::format("{}: '{}' is a symbolic link; give the folder itself", param("out_dir"), final_path));
   if (fs::exists(final_, ec) && !fs::is_directory(final_, ec))
-    throw InfeasibleError(fmt::format("--out: '{}' exists and is not a folder", final_path));
+    throw InfeasibleError(fmt::format("{}: '{}' exists and is not a folder", param("out_dir"), final_path));
   lock_path_ = beside(final_, "lock");
   lock_fd_ = take_lock(lock_path_, final_);
   remove_stale_staging(final_);

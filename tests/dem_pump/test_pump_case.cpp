@@ -152,7 +152,8 @@ TEST_CASE("Pump case: a start-up ramp longer than the start-up is refused", "[de
   PumpCaseSpec spec = default_pump_case();
   spec.startup_s = 0.05;
   spec.piston_ramp_s = 0.1;
-  CHECK_THROWS_WITH(run_pump_case(spec), Catch::Contains("--piston-ramp-s"));
+  // The library names its parameters (`piston_ramp_s`); the CLI shows its flag (src/cli/flag_names.hpp).
+  CHECK_THROWS_WITH(run_pump_case(spec), Catch::Contains("`piston_ramp_s`") && Catch::Contains("`startup_s`"));
 }
 
 TEST_CASE("Pump case: a failed run leaves the last state and partial samples, and says which flag to change",

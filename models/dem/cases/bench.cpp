@@ -135,7 +135,7 @@ BenchResult run_bench(const BenchInput& in) {
   }();
   if (loaded && static_cast<std::int64_t>(settled.particles().size()) != in.particles)
     throw std::invalid_argument("bench: the bed in " + (in.liggghts_dump_path.empty() ? in.state_path : in.liggghts_dump_path) +
-                                " has " + std::to_string(settled.particles().size()) + " particles, not --particles " +
+                                " has " + std::to_string(settled.particles().size()) + " particles, not " + param("particles") + " " +
                                 std::to_string(in.particles));
   if (!loaded && !in.state_path.empty()) settled.save(in.state_path);
   // The timed phase: the same bed with the chosen model, dt = 1e-5 s, keeping the contact

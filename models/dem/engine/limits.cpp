@@ -17,13 +17,14 @@ void check_time_step(const Simulation& sim) {
   const double limit = kMaxTimeStepRayleighFraction * rayleigh;
   if (dt <= limit) return;
   const bool fixed = sim.config().time_step_s > 0;
-  const std::string which = fixed ? "--time-step-s"
+  const std::string which = fixed ? param("time_step_s")
                                   : fmt::format("the automatic step, safety factor {:g}", sim.config().rayleigh_safety);
   throw InfeasibleError(fmt::format(
       "the time step {:.4g} s ({}) is above the stability limit {:.4g} s = {:g} x the Rayleigh time step {:.4g} s "
       "of the smallest particle ({:.0f} % of it; EDEM's range is 10-40 %); {}",
       dt, which, limit, kMaxTimeStepRayleighFraction, rayleigh, 100 * dt / rayleigh,
-      fixed ? fmt::format("give a step of at most {:.4g} s, or leave --time-step-s out for the automatic one", limit)
+      fixed ? fmt::format("give a step of at most {:.4g} s, or leave {} out for the automatic one", limit,
+                        param("time_step_s"))
             : fmt::format("use a safety factor of at most {:g}", kMaxTimeStepRayleighFraction)));
 }
 

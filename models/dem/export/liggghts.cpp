@@ -276,7 +276,7 @@ LiggghtsExportResult export_liggghts(const LiggghtsExportSpec& spec) {
     const LubricatingLayerLaw cap_law = pipe_layer_law(spec.setup.layer, setup.rheology, true);
     const LubricatingLayerLaw mp_law = pipe_layer_law(spec.setup.layer, setup.rheology, false);
     if (cap_law.reach_through)
-      throw UsageError("the LIGGGHTS export does not carry --cap-reach-through (the layer's band cannot tell a "
+      throw UsageError("the LIGGGHTS export does not carry " + param("cap_reach_through") + " (the layer's band cannot tell a "
                        "contact from a gap there); export without it");
     const double e = mp_law.thickness_m, ue = mp_law.regularisation_speed_m_s;
     const double patch = spec.setup.layer.patch_m;

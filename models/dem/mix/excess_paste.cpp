@@ -68,7 +68,7 @@ const char* to_string(PasteDefinition p) {
 PasteDefinition paste_definition_from_string(const std::string& text) {
   if (text == "cement-paste") return PasteDefinition::CementPaste;
   if (text == "mortar") return PasteDefinition::Mortar;
-  throw UsageError(fmt::format("--paste: expected cement-paste or mortar, got '{}'", text));
+  throw UsageError(fmt::format("{}: expected cement-paste or mortar, got '{}'", param("paste"), text));
 }
 const char* to_string(LayerModel m) {
   return m == LayerModel::Proportional ? "proportional" : "uniform";
@@ -76,7 +76,7 @@ const char* to_string(LayerModel m) {
 LayerModel layer_model_from_string(const std::string& text) {
   if (text == "proportional") return LayerModel::Proportional;
   if (text == "uniform") return LayerModel::Uniform;
-  throw UsageError(fmt::format("--layer: expected proportional or uniform, got '{}'", text));
+  throw UsageError(fmt::format("{}: expected proportional or uniform, got '{}'", param("paste_layer"), text));
 }
 
 double void_paste_volume_eq5(double aggregate_volume, double zeta) {

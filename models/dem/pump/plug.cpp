@@ -64,7 +64,7 @@ Plug generate_plug(const PlugSpec& spec) {
   // sweeps, 1.9 is near the edge, 2.3 oscillates.
   packing.relaxation = 1.8;
   packing.what = "plug packing";
-  packing.remedy = "ask for a lower --solid-fraction";
+  packing.remedy = "ask for a lower " + param("solid_fraction");
   Packing packed = pack_region(packing);
   Plug plug;
   plug.particles = std::move(packed.spheres);

@@ -321,11 +321,12 @@ std::string report_failure(const PumpCaseSpec& spec, const PipePath& path, const
                           partial);
   }
   return fmt::format(
-      "{}\n{}.\nTo change: --shear-modulus-scale (now {:g}; stiffer spheres overlap less under the same load, e.g. "
-      "x 3), --rayleigh-safety (now {:g}; a smaller time step), --piston-ramp-s (now {:g} s; a gentler start), "
-      "--max-overlap-fraction (now {:g}; the guard itself).{}",
-      engine_message, where, spec.setup.reduction.shear_modulus_scale, spec.rayleigh_safety, spec.piston_ramp_s,
-      spec.max_overlap_fraction, written);
+      "{}\n{}.\nTo change: {} (now {:g}; stiffer spheres overlap less under the same load, e.g. "
+      "x 3), {} (now {:g}; a smaller time step), {} (now {:g} s; a gentler start), "
+      "{} (now {:g}; the guard itself).{}",
+      engine_message, where, param("shear_modulus_scale"), spec.setup.reduction.shear_modulus_scale,
+      param("rayleigh_safety"), spec.rayleigh_safety, param("piston_ramp_s"), spec.piston_ramp_s,
+      param("max_overlap_fraction"), spec.max_overlap_fraction, written);
 }
 
 }  // namespace
@@ -354,12 +355,12 @@ PumpResult run_pump_case(const PumpCaseSpec& spec) {
 
 PumpResult run_pump_case(const PumpCaseSpec& spec, RunControl& control) {
   if (spec.piston_ramp_s < 0 || spec.piston_ramp_s > spec.startup_s)
-    throw UsageError(fmt::format("the piston's speed ramp ({:g} s, --piston-ramp-s) must lie within the start-up "
-                                 "({:g} s, --startup-s) that the stage means leave out",
-                                 spec.piston_ramp_s, spec.startup_s));
+    throw UsageError(fmt::format("the piston's speed ramp ({:g} s, {}) must lie within the start-up "
+                                 "({:g} s, {}) that the stage means leave out",
+                                 spec.piston_ramp_s, param("piston_ramp_s"), spec.startup_s, param("startup_s")));
   if (!(spec.rayleigh_safety > 0 && spec.rayleigh_safety <= kMaxTimeStepRayleighFraction))
-    throw UsageError(fmt::format("--rayleigh-safety must lie in (0, {:g}] (EDEM's guidance, models/dem/engine/limits.hpp), got {:g}",
-                                 kMaxTimeStepRayleighFraction, spec.rayleigh_safety));
+    throw UsageError(fmt::format("{} must lie in (0, {:g}] (EDEM's guidance, models/dem/engine/limits.hpp), got {:g}",
+                                 param("rayleigh_safety"), kMaxTimeStepRayleighFraction, spec.rayleigh_safety));
   if (control.enabled())  // a CLI run: the packing can take minutes (--mp-diameter-mm 1), say so
     announce_setup(fmt::format("dem pump {}: setting up the case: packing a {:g} m plug of CAP and {:g} mm MP spheres "
                                "(long with small MPs; SIGINT/SIGTERM stop it)",

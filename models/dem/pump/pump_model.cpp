@@ -160,7 +160,7 @@ DemResultCache::Outcome DemPressureModel::run_or_cached(const PumpCaseSpec& spec
     throw InfeasibleError(fmt::format(
         "{}: no cached or bundled DEM result for mix {} at {:.4f} m/s with this reduction{} (cached_only=1: not "
         "run; {} and {} hold none for it, so the data or the reduction changed since they were made): run "
-        "scripts/dem_pump_batch.sh (minutes per row), or leave dem out (--models kaplan,jgj)",
+        "scripts/dem_pump_batch.sh (minutes per row), or leave dem out of the models compared",
         where, mix, speed, spec.end_time_s ? "" : " (the whole case, for the circuit's bends and rise)", cache_->dir(),
         cache_->bundled_dir().empty() ? "no bundled folder" : cache_->bundled_dir()));
   return cache_->get_or_compute(key, [&spec, &where] {

@@ -53,14 +53,15 @@ PumpSetup make_pump_setup(const PumpSetupSpec& spec) {
   for (long n : counts) total += static_cast<std::size_t>(n);
   // It must fit in memory (models/dem/engine/limits.hpp; 4 walls: two pipes, the bend, the piston).
   check_memory(total, 4, spec.reduction.threads, "the plug",
-               "use a larger --mp-diameter-mm, a shorter --plug-length-m or fewer --threads");
+               "use a larger " + param("mp_diameter_m") + ", a shorter " + param("plug_length_m") + " or fewer " +
+                   param("threads"));
   const double mean = number_mean_diameter_m(s.classes, counts);
   // Gu et al. (quoted in section 2.3): sample size / mean particle size > 11.5.
   if (s.path.diameter_m / mean <= 11.5)
     throw InfeasibleError(fmt::format(
         "pipe / mean particle diameter = {:.0f} mm / {:.2f} mm = {:.2f} is not above 11.5 (Gu et al., "
-        "section 2.3); use a smaller --mp-diameter-mm",
-        units::m_to_mm(s.path.diameter_m), units::m_to_mm(mean), s.path.diameter_m / mean));
+        "section 2.3); use a smaller {}",
+        units::m_to_mm(s.path.diameter_m), units::m_to_mm(mean), s.path.diameter_m / mean, param("mp_diameter_m")));
   PlugSpec plug;
   plug.pipe_radius_m = radius;
   plug.length_m = spec.plug_length_m;

@@ -28,7 +28,7 @@ std::vector<SlumpComparisonRow> comparison_rows(const SlumpRunFigures& run, cons
     throw InputError(data_path("mixes.csv"), 0, 0,
                      fmt::format("mix '{}' has no measured slump_mm and slump_flow_mm (Table 5)", mix.id));
   if (run.provenance.find('"') != std::string::npos)
-    throw UsageError("the provenance of a slump run (--source-note) must not hold a double quote");
+    throw UsageError("the " + param("provenance") + " of a slump run must not hold a double quote");
   const SlumpReference* reference = nullptr;
   for (const auto& p : paper)
     if (p.mix_id == mix.id && p.reference == "paper_dem") reference = &p;

@@ -167,7 +167,8 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
     for (long n : particle_counts(classes, packing_spec.region.volume_m3 * spec.fill_solid_fraction))
       total += static_cast<std::size_t>(n);
     check_memory(total, 2, spec.reduction.threads, "the slump cone's filling",
-                 "use a larger --mp-diameter-mm, a smaller --cone-scale or fewer --threads");
+                 "use a larger " + param("mp_diameter_m") + ", a smaller " + param("cone_scale") + " or fewer " +
+                     param("threads"));
   }
   // A small cone (walls close to the largest CAP) may not pack at the fraction asked: retry 10 %
   // lower, up to three times (the fill settles and is struck off anyway).
