@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "models/dem/cases/calibration.hpp"
 #include "models/dem/contact/mixing.hpp"
+#include "models/dem/export/deck_parts.hpp"
 #include "models/dem/pump/pump_case.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
@@ -16,15 +16,6 @@
 namespace pumpsim::dem {
 
 namespace {
-
-struct Triangle {
-  Vec3 a, b, c;
-};
-
-void add_quad(std::vector<Triangle>& t, const Vec3& p00, const Vec3& p10, const Vec3& p11, const Vec3& p01) {
-  t.push_back({p00, p10, p11});
-  t.push_back({p00, p11, p01});
-}
 
 // Rings of the pipe wall along the centreline, joined by quads.
 std::vector<Triangle> pipe_mesh(const PipePath& path, int around) {
@@ -64,21 +55,6 @@ std::vector<Triangle> piston_mesh(double x0, double radius, int around) {
   return tris;
 }
 
-std::string stl(const std::string& name, const std::vector<Triangle>& tris) {
-  std::string out = "solid " + name + "\n";
-  for (const auto& t : tris) {
-    const Vec3 n = normalized(cross(t.b - t.a, t.c - t.a));
-    out += fmt::format("facet normal {:.9g} {:.9g} {:.9g}\n outer loop\n", n.x, n.y, n.z);
-    for (const Vec3* v : {&t.a, &t.b, &t.c})
-      out += fmt::format("  vertex {:.9g} {:.9g} {:.9g}\n", v->x, v->y, v->z);
-    out += " endloop\nendfacet\n";
-  }
-  return out + "endsolid " + name + "\n";
-}
-
-// The full-scale deck's speed in Debian's LIGGGHTS 3.8, one rank (docs/liggghts.md gives the
-// command and the machine): for README.txt's projection of the cost.
-constexpr double kMeasuredParticleStepsPerCoreSecond = 9.4e4;
 
 }  // namespace
 
@@ -102,9 +78,9 @@ LiggghtsExportResult export_liggghts(const LiggghtsExportSpec& spec) {
   const PipePath& path = setup.path;
   const double g_scale = spec.setup.reduction.shear_modulus_scale;
   // Materials: the fine glass for MP, the coarse glass for CAP (section 2.1.2), the steel.
-  const ElasticMaterial cap = scaled_material(paper_glass(), g_scale, setup.ept.cap_density_kg_m3);
-  const ElasticMaterial mp = scaled_material(paper_fine_glass(), g_scale, setup.ept.mp_density_kg_m3);
-  const ElasticMaterial steel = scaled_material(paper_steel(), g_scale, paper_steel().density_kg_m3);
+  const DeckMaterials materials = deck_materials(setup.ept, g_scale);
+  const ElasticMaterial& cap = materials.cap;
+  const ElasticMaterial& mp = materials.mp;
 
   double r_cap_mean = 0, r_min = 1e300;
   std::size_t n_cap = 0;
@@ -152,35 +128,9 @@ LiggghtsExportResult export_liggghts(const LiggghtsExportSpec& spec) {
   // Pair coefficients: types 1 CAP, 2 MP, 3 the piston's steel, 4 the pipe's steel (its own type so
   // that the layer can take its sliding friction away; with Coulomb walls the same as 3).
   const bool layer = spec.setup.layer.enabled;
-  const auto& c = setup.contacts;
-  const auto coef = [&](int i, int j) -> const InteractionCoefficients& {
-    if (i > j) std::swap(i, j);
-    if (i == 1 && j == 1) return c[PairType::CapCap];
-    if (i == 1 && j == 2) return c[PairType::MpCap];
-    if (i == 2 && j == 2) return c[PairType::MpMp];
-    if (i == 1 && j >= 3) return c[PairType::CapWall];
-    if (i == 2 && j >= 3) return c[PairType::MpWall];
-    return c[PairType::CapWall];  // wall-wall: never used
-  };
-  const ElasticMaterial* mat[5] = {nullptr, &cap, &mp, &steel, &steel};
-  const double radius_of[5] = {0, r_cap_mean, r_mp, 0, 0};
-  const auto matrix = [&](auto value) {
-    std::string s;
-    for (int i = 1; i <= 4; ++i) {
-      s += " &\n   ";
-      for (int j = 1; j <= 4; ++j) s += fmt::format(" {:.6g}", value(i, j));
-    }
-    return s;
-  };
-  const auto ced = [&](int i, int j) {
-    const double rs = effective_radius(radius_of[i] > 0 ? radius_of[i] : radius_of[j],
-                                       radius_of[i] > 0 && radius_of[j] > 0 ? radius_of[j] : 0.0);
-    return sjkr_energy_density_matching_jkr(coef(i, j).surface_energy_J_m2, rs,
-                                            effective_youngs_modulus(*mat[i], *mat[j]));
-  };
-  const auto friction = [&](int i, int j) {
+  const auto friction = [&](int i, int j, double mu) {
     const bool pipe_pair = (i == 4) != (j == 4);
-    return layer && pipe_pair ? 0.0 : coef(i, j).static_friction;
+    return layer && pipe_pair ? 0.0 : mu;
   };
 
   std::ostringstream deck;
@@ -202,25 +152,18 @@ LiggghtsExportResult export_liggghts(const LiggghtsExportSpec& spec) {
       "neighbor     {skin:.6g} bin\n"
       "neigh_modify delay 0\n\n"
       "# materials: 1 CAP (coarse glass + paste layer), 2 MP (fine glass), 3 the piston's steel, 4 the pipe's (section 2.1.2, 2.3)\n"
-      "hard_particles yes\n"
-      "fix m1 all property/global youngsModulus peratomtype {E1:.6g} {E2:.6g} {E3:.6g} {E3:.6g}\n"
-      "fix m2 all property/global poissonsRatio peratomtype {nu1} {nu2} {nu3} {nu3}\n",
+      "hard_particles yes\n",
       fmt::arg("mix", spec.setup.mix_id), fmt::arg("v", v), fmt::arg("mp", units::m_to_mm(2 * r_mp)),
       fmt::arg("gs", g_scale), fmt::arg("L", spec.setup.plug_length_m), fmt::arg("s0", spec.setup.piston_start_m),
       fmt::arg("seed", spec.setup.reduction.seed), fmt::arg("n", result.particles), fmt::arg("dt", dt),
       fmt::arg("rf", spec.rayleigh_fraction), fmt::arg("steps", result.total_steps), fmt::arg("te", result.end_time_s),
-      fmt::arg("skin", 0.4 * r_mp), fmt::arg("E1", cap.youngs_modulus_Pa), fmt::arg("E2", mp.youngs_modulus_Pa),
-      fmt::arg("E3", steel.youngs_modulus_Pa), fmt::arg("nu1", cap.poisson_ratio), fmt::arg("nu2", mp.poisson_ratio),
-      fmt::arg("nu3", steel.poisson_ratio));
-  deck << "# data/contact_parameters.csv, mix " << spec.setup.mix_id << " (1-1 CAP-CAP, 1-2 MP-CAP, 2-2 MP-MP, i-3 piston, i-4 pipe)\n";
-  deck << "fix m3 all property/global coefficientRestitution peratomtypepair 4"
-       << matrix([&](int i, int j) { return coef(i, j).restitution; }) << "\n";
-  if (layer) deck << "# the pipe (type 4) has no sliding friction: the lubricating layer (below) replaces it\n";
-  deck << "fix m4 all property/global coefficientFriction peratomtypepair 4" << matrix(friction) << "\n";
-  deck << "fix m5 all property/global coefficientRollingFriction peratomtypepair 4"
-       << matrix([&](int i, int j) { return coef(i, j).rolling_friction; }) << "\n";
-  deck << "# sjkr energy density (J/m3) matching EDEM's JKR pull-off 1.5 pi gamma R* at the zero-load contact radius\n";
-  deck << "fix m6 all property/global cohesionEnergyDensity peratomtypepair 4" << matrix(ced) << "\n\n";
+      fmt::arg("skin", 0.4 * r_mp));
+  deck << pair_coefficient_fixes(
+      4, setup.contacts, materials, r_cap_mean, r_mp,
+      "# data/contact_parameters.csv, mix " + spec.setup.mix_id +
+          " (1-1 CAP-CAP, 1-2 MP-CAP, 2-2 MP-MP, i-3 piston, i-4 pipe)\n" +
+          (layer ? "# the pipe (type 4) has no sliding friction: the lubricating layer (below) replaces it\n" : ""),
+      friction);
   const double piston_area = units::pi * 0.25 * path.diameter_m * path.diameter_m;
   const double R = 0.5 * path.diameter_m, Lh = path.horizontal_length_m, Rb = path.bend_radius_m;
   const double Lb = path.bend_length_m();
@@ -383,9 +326,9 @@ LiggghtsExportResult export_liggghts(const LiggghtsExportSpec& spec) {
       fmt::arg("n", result.particles), fmt::arg("dt", dt), fmt::arg("steps", result.total_steps),
       fmt::arg("te", result.end_time_s),
       fmt::arg("ps", static_cast<double>(result.particles) * static_cast<double>(result.total_steps)),
-      fmt::arg("rate", kMeasuredParticleStepsPerCoreSecond),
+      fmt::arg("rate", kMeasuredPumpDeckParticleStepsPerCoreSecond),
       fmt::arg("hours", static_cast<double>(result.particles) * static_cast<double>(result.total_steps) /
-                            kMeasuredParticleStepsPerCoreSecond / 3600),
+                            kMeasuredPumpDeckParticleStepsPerCoreSecond / 3600),
       fmt::arg("law", layer ? "the lubricating layer by fix addforce on the band at the pipe wall (a stated "
                               "approximation of pumpsim's; docs/liggghts.md), the pipe without sliding friction"
                             : "Coulomb friction (the paper's)"),

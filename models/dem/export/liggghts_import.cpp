@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "models/dem/export/deck_parts.hpp"
 #include "models/dem/export/liggghts.hpp"
 #include "models/dem/pump/pump_case.hpp"
 #include "src/core/errors.hpp"
@@ -15,54 +16,10 @@
 
 namespace pumpsim::dem {
 
-namespace {
-
-std::string read_whole(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, 0, "cannot open the file (expected the output of an exported LIGGGHTS deck)");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-int line_of_offset(const std::string& text, std::size_t offset) {
-  int line = 1;
-  for (std::size_t i = 0; i < offset && i < text.size(); ++i)
-    if (text[i] == '\n') ++line;
-  return line;
-}
-
-// A field of pumpsim_case.json that must be there with the right type.
-template <class T>
-T field(const nlohmann::json& j, const std::string& file, const std::string& key) {
-  const nlohmann::json* node = &j;
-  std::string rest = key;
-  for (std::size_t dot; (dot = rest.find('.')) != std::string::npos; rest = rest.substr(dot + 1)) {
-    const std::string part = rest.substr(0, dot);
-    if (!node->contains(part)) throw InputError(file, 1, 0, fmt::format("expected the field '{}'", key));
-    node = &(*node)[part];
-  }
-  if (!node->contains(rest)) throw InputError(file, 1, 0, fmt::format("expected the field '{}'", key));
-  try {
-    return (*node)[rest].get<T>();
-  } catch (const nlohmann::json::exception&) {
-    throw InputError(file, 1, 0, fmt::format("the field '{}' has the wrong type", key));
-  }
-}
-
-}  // namespace
 
 LiggghtsImportResult import_liggghts(const std::string& run_dir, const std::string& out_dir) {
   const std::string case_path = join_path(run_dir, "pumpsim_case.json");
-  const std::string case_text = read_whole(case_path);
-  nlohmann::json cj;
-  try {
-    cj = nlohmann::json::parse(case_text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(case_path, line_of_offset(case_text, e.byte), 0, "expected JSON (pumpsim_case.json of `pumpsim export liggghts`)");
-  }
-  if (!cj.is_object() || !cj.contains("format") || cj["format"] != "pumpsim liggghts export 1")
-    throw InputError(case_path, 1, 0, "expected \"format\": \"pumpsim liggghts export 1\" (written by `pumpsim export liggghts`)");
+  const nlohmann::json cj = read_case_file(case_path, "pumpsim liggghts export 1", "pumpsim export liggghts");
 
   PumpCaseSpec spec = default_pump_case();
   spec.setup.mix_id = field<std::string>(cj, case_path, "mix");
@@ -107,7 +64,7 @@ LiggghtsImportResult import_liggghts(const std::string& run_dir, const std::stri
 
   // post/pump.txt: fix ave/time's file: '#' lines, then "TimeStep value..." rows.
   const std::string rec_path = join_path(run_dir, field<std::string>(cj, case_path, "record"));
-  const std::string rec = read_whole(rec_path);
+  const std::string rec = read_run_file(rec_path);
   if (!rec.empty() && rec.back() != '\n')
     throw InputError(rec_path, line_of_offset(rec, rec.size()), 0,
                      "the last line is cut (no newline): the run is still writing or was stopped mid-line");

@@ -118,26 +118,15 @@ MaterialSet mix_material_set(const MixInputs& inputs, const ExcessPasteResult& e
 
 ContactModel slump_contact_model() { return make_contact_model("jkr", "viscous", "mindlin", "cdt", "none"); }
 
-SlumpResult run_slump(const SlumpSpec& spec) {
-  RunControl no_checkpoints;
-  return run_slump(spec, no_checkpoints);
-}
-
-SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  const std::clock_t cpu_start = std::clock();
-  if (!(spec.lift_speed_m_s > 0)) throw UsageError("the cone's lift speed must be > 0 m/s");
+SlumpFilling make_slump_filling(const SlumpSpec& spec, const std::function<void()>& before_packing) {
   if (!(spec.fill_height_factor >= 1)) throw UsageError("the fill height factor must be >= 1");
-  SlumpResult r;
-  r.mix_id = spec.mix_id;
-  r.reduction = spec.reduction;
-  r.cone = spec.cone;
-
+  SlumpFilling f;
   // The mix's particles (EPT) and coefficients.
-  const MixInputs inputs = load_mix_inputs(spec.mix_id);
-  const ExcessPasteResult ept = excess_paste_of(inputs);
-  const MixContactParameters contact = load_contact_parameters(data_path("contact_parameters.csv"), spec.mix_id);
-  const std::vector<ParticleClass> classes = particle_classes(ept, spec.reduction.mp_diameter_m);
+  f.inputs = load_mix_inputs(spec.mix_id);
+  f.ept = excess_paste_of(f.inputs);
+  f.contact = load_contact_parameters(data_path("contact_parameters.csv"), spec.mix_id);
+  f.classes = particle_classes(f.ept, spec.reduction.mp_diameter_m);
+  const std::vector<ParticleClass>& classes = f.classes;
   // Refused before the run (models/dem/engine/limits.hpp): the largest particle must pass the
   // cone's top opening, where the concrete goes in.
   const auto largest = std::max_element(classes.begin(), classes.end(), [](const auto& a, const auto& b) {
@@ -149,17 +138,14 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
                                    largest->kind == ParticleKind::CAP ? ": aggregate with its paste layer" : ""),
                        2 * spec.cone.top_radius_m, "the slump cone's top opening");
 
-  if (control.enabled())  // a CLI run: the packing can take minutes (--mp-diameter-mm 1), say so
-    announce_setup(fmt::format("dem slump {}: setting up the case: packing the cone with CAP and {:g} mm MP spheres "
-                               "(long with small MPs; SIGINT/SIGTERM stop it)",
-                               spec.mix_id, spec.reduction.mp_diameter_m * 1e3));
+  if (before_packing) before_packing();
   // Filling: a random packing in the cone continued upwards (the collar).
   const SlumpCone& cone = spec.cone;
-  const double fill_height = cone.height_m * spec.fill_height_factor;
-  const double fill_top_radius = cone.radius_at_height(fill_height);
-  if (!(fill_top_radius > 0)) throw UsageError("the fill height factor leaves no opening at the top of the collar");
+  f.fill_height_m = cone.height_m * spec.fill_height_factor;
+  f.fill_top_radius_m = cone.radius_at_height(f.fill_height_m);
+  if (!(f.fill_top_radius_m > 0)) throw UsageError("the fill height factor leaves no opening at the top of the collar");
   PackingSpec packing_spec;
-  packing_spec.region = frustum_region(cone.bottom_radius_m, fill_top_radius, fill_height);
+  packing_spec.region = frustum_region(cone.bottom_radius_m, f.fill_top_radius_m, f.fill_height_m);
   packing_spec.classes = classes;
   packing_spec.seed = spec.reduction.seed;
   {  // ... and the filling must fit in memory (2 walls: the plate and the cone)
@@ -171,20 +157,52 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
   }
   // A small cone (walls close to the largest CAP) may not pack at the fraction asked: retry 10 %
   // lower, up to three times (the fill settles and is struck off anyway).
-  Packing packing;
-  r.fill_solid_fraction = spec.fill_solid_fraction;
+  f.solid_fraction = spec.fill_solid_fraction;
   for (int attempt = 0;; ++attempt) {
-    packing_spec.counts = particle_counts(classes, packing_spec.region.volume_m3 * r.fill_solid_fraction);
+    packing_spec.counts = particle_counts(classes, packing_spec.region.volume_m3 * f.solid_fraction);
     try {
-      packing = pack_region(packing_spec);
+      f.packing = pack_region(packing_spec);
       break;
     } catch (const InfeasibleError& e) {
       if (attempt == 3) throw;
-      r.notes.push_back(fmt::format("the filling did not pack at solid fraction {:.3f} ({}); retried at {:.3f}",
-                                    r.fill_solid_fraction, e.what(), 0.9 * r.fill_solid_fraction));
-      r.fill_solid_fraction *= 0.9;
+      f.notes.push_back(fmt::format("the filling did not pack at solid fraction {:.3f} ({}); retried at {:.3f}",
+                                    f.solid_fraction, e.what(), 0.9 * f.solid_fraction));
+      f.solid_fraction *= 0.9;
     }
   }
+  return f;
+}
+
+SlumpResult run_slump(const SlumpSpec& spec) {
+  RunControl no_checkpoints;
+  return run_slump(spec, no_checkpoints);
+}
+
+SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
+  if (!(spec.lift_speed_m_s > 0)) throw UsageError("the cone's lift speed must be > 0 m/s");
+  SlumpResult r;
+  r.mix_id = spec.mix_id;
+  r.reduction = spec.reduction;
+  r.cone = spec.cone;
+
+  // The mix's particles (EPT), coefficients and the cone's filling (make_slump_filling).
+  const SlumpFilling filling = make_slump_filling(spec, [&] {
+    if (control.enabled())  // a CLI run: the packing can take minutes (--mp-diameter-mm 1), say so
+      announce_setup(fmt::format("dem slump {}: setting up the case: packing the cone with CAP and {:g} mm MP spheres "
+                                 "(long with small MPs; SIGINT/SIGTERM stop it)",
+                                 spec.mix_id, spec.reduction.mp_diameter_m * 1e3));
+  });
+  const MixInputs& inputs = filling.inputs;
+  const ExcessPasteResult& ept = filling.ept;
+  const MixContactParameters& contact = filling.contact;
+  const SlumpCone& cone = spec.cone;
+  const double fill_height = filling.fill_height_m;
+  const double fill_top_radius = filling.fill_top_radius_m;
+  const Packing& packing = filling.packing;
+  r.fill_solid_fraction = filling.solid_fraction;
+  r.notes = filling.notes;
 
   r.packing_wall_s = seconds_since(wall_start);
 

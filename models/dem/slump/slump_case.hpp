@@ -5,6 +5,7 @@
 // criterion). Reduced as the pumping case is (models/dem/cases/reduction.hpp).
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "models/dem/mix/contact_parameters.hpp"
 #include "models/dem/mix/excess_paste.hpp"
 #include "models/dem/mix/mix_inputs.hpp"
+#include "models/dem/mix/packing.hpp"
 #include "models/dem/slump/cone.hpp"
 #include "models/dem/slump/flow_stop.hpp"
 #include "models/dem/slump/measure.hpp"
@@ -54,6 +56,26 @@ struct SlumpSpec {
   double rayleigh_safety = 0.2;       // time step = safety x Rayleigh time step of the smallest
   bool progress = true;               // a progress line on stderr every few seconds
 };
+
+// The cone's filling before it settles, as run_slump makes it (and `pumpsim export liggghts-slump`
+// writes it, so that the deck starts from the same particles): the mix's EPT particles packed at
+// spec.fill_solid_fraction (10 % lower per retry, up to three, when a small cone does not pack) in
+// the cone continued upwards to fill_height_factor x its height, by spec.reduction.seed.
+struct SlumpFilling {
+  MixInputs inputs;
+  ExcessPasteResult ept;
+  MixContactParameters contact;
+  std::vector<ParticleClass> classes;
+  double fill_height_m = 0;      // the collar's top: cone height x fill_height_factor
+  double fill_top_radius_m = 0;  // the cone's radius there
+  double solid_fraction = 0;     // reached (lower than asked after a retry)
+  Packing packing;
+  std::vector<std::string> notes;
+};
+// Throws UsageError (the largest particle does not pass the top opening, a bad fill factor),
+// InfeasibleError (no packing, or the filling would not fit in memory). `before_packing` runs
+// once the inputs are checked, before the (possibly long) packing.
+SlumpFilling make_slump_filling(const SlumpSpec& spec, const std::function<void()>& before_packing = {});
 
 enum class SlumpStage { Settle = 0, Lift = 1, Flow = 2 };  // Flow: the cone has cleared the concrete
 
