@@ -9,8 +9,12 @@
 
 namespace pumpsim::cli {
 
+int cmd_export_liggghts_slump(const Args& args);  // cmd_export_slump.cpp
+
 int cmd_export(const Args& args) {
-  const std::string usage = "pumpsim export liggghts --mix ID --speed-m-s V --out DIR [options]";
+  const std::string usage =
+      "pumpsim export liggghts --mix ID --speed-m-s V --out DIR [options]\n"
+      "       pumpsim export liggghts-slump --mix ID --out DIR [options]   (the slump test: see its --help)";
   const std::string description =
       "Writes the DEM pumping case of Hao et al. (2021, section 3.4.2) as a LIGGGHTS 3.8 input\n"
       "deck: in.pump, plug.data (the plug from pumpsim's seeded generator), pipe.stl and\n"
@@ -26,8 +30,9 @@ int cmd_export(const Args& args) {
     fmt::print("usage: {}\n\n{}\n\nexamples:\n{}\n", usage, description, examples);
     return args.empty() ? kExitUsage : kExitOk;
   }
+  if (args[0] == "liggghts-slump") return cmd_export_liggghts_slump(args);
   if (args[0] != "liggghts")
-    throw UsageError(fmt::format("unknown export format '{}'; expected: liggghts", args[0]));
+    throw UsageError(fmt::format("unknown export format '{}'; expected: liggghts, liggghts-slump", args[0]));
   const dem::LiggghtsExportSpec defaults = dem::default_liggghts_export();
   po::options_description options("options");
   options.add_options()

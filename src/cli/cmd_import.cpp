@@ -8,8 +8,12 @@
 
 namespace pumpsim::cli {
 
+int cmd_import_liggghts_slump(const Args& args);  // cmd_export_slump.cpp
+
 int cmd_import(const Args& args) {
-  const std::string usage = "pumpsim import liggghts DIR [--out OUT]";
+  const std::string usage =
+      "pumpsim import liggghts DIR [--out OUT]\n"
+      "       pumpsim import liggghts-slump DIR [--out OUT]   (a run of `export liggghts-slump`: see its --help)";
   const std::string description =
       "Reads the run of a deck written by `pumpsim export liggghts` (DIR/pumpsim_case.json and the\n"
       "record DIR/post/pump.txt that the deck writes as it runs) and writes what `pumpsim dem pump`\n"
@@ -24,8 +28,9 @@ int cmd_import(const Args& args) {
     fmt::print("usage: {}\n\n{}\n\nexamples:\n{}\n", usage, description, examples);
     return args.empty() ? kExitUsage : kExitOk;
   }
+  if (args[0] == "liggghts-slump") return cmd_import_liggghts_slump(args);
   if (args[0] != "liggghts")
-    throw UsageError(fmt::format("unknown import format '{}'; expected: liggghts", args[0]));
+    throw UsageError(fmt::format("unknown import format '{}'; expected: liggghts, liggghts-slump", args[0]));
   po::options_description options("options");
   options.add_options()
       ("dir", po::value<std::string>()->required(), "the exported deck's folder, after its run")
