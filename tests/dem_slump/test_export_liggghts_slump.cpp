@@ -37,6 +37,20 @@ std::vector<Vec3> stl_vertices(const std::string& text) {
   return v;
 }
 
+// The last line of `columns` numbers in a LIGGGHTS log (its thermo table's last row).
+std::vector<double> last_thermo_row(const std::string& log, std::size_t columns) {
+  std::vector<double> last;
+  std::istringstream in(log);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream cells(line);
+    std::vector<double> row;
+    for (double v; cells >> v;) row.push_back(v);
+    if (row.size() == columns) last = row;
+  }
+  return last;
+}
+
 // The reduced case of these tests: a 0.4-scale cone (40/80/120 mm), 8 mm MP.
 const std::string kSmall = "--mix B1 --cone-scale 0.4 --mp-diameter-mm 8 --shear-modulus-scale 0.01";
 
@@ -188,17 +202,7 @@ TEST_CASE("LIGGGHTS slump export: a tiny deck runs under /usr/bin/liggghts, lift
   CHECK(deleted > 0);
   CHECK(deleted + kept == generated);
   // the last thermo row: step time progress atoms ke erot vrms cone_lift ...
-  std::vector<double> last;
-  {
-    std::istringstream in(log);
-    std::string line;
-    while (std::getline(in, line)) {
-      std::istringstream cells(line);
-      std::vector<double> row;
-      for (double v; cells >> v;) row.push_back(v);
-      if (row.size() == 11) last = row;
-    }
-  }
+  const std::vector<double> last = last_thermo_row(log, 11);
   REQUIRE(last.size() == 11);
   CHECK(last[3] == kept);
   CHECK(last[7] == Approx(lift_m).epsilon(1e-6));  // the lift's distance
