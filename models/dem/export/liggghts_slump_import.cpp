@@ -114,7 +114,7 @@ DumpFrame read_dump(const std::string& path) {
 
 // The run's last dump: final.txt when the run finished, else the highest-step interval dump.
 std::string last_dump(const std::string& run_dir, const std::string& final_rel, bool& finished) {
-  const std::string final_path = join_path(run_dir, final_rel);
+  std::string final_path = join_path(run_dir, final_rel);
   finished = std::filesystem::exists(final_path);
   if (finished) return final_path;
   const std::filesystem::path post = std::filesystem::path(final_path).parent_path();
@@ -125,7 +125,7 @@ std::string last_dump(const std::string& run_dir, const std::string& final_rel, 
     const std::string name = e.path().filename().string();
     if (name.size() <= 8 || name.rfind("dump", 0) != 0 || name.substr(name.size() - 4) != ".txt") continue;
     const std::string digits = name.substr(4, name.size() - 8);
-    if (digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (digits.size() > 18 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
     const std::int64_t step = std::stoll(digits);
     if (step > best) best = step, best_path = e.path().string();
   }
