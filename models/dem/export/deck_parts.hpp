@@ -16,10 +16,6 @@
 
 namespace pumpsim::dem {
 
-// The full-scale pump deck's speed in Debian's LIGGGHTS 3.8, one rank (docs/liggghts.md gives the
-// command and the machine): for the READMEs' projections of the cost.
-constexpr double kMeasuredPumpDeckParticleStepsPerCoreSecond = 9.4e4;
-
 struct Triangle {
   Vec3 a, b, c;
 };

@@ -17,6 +17,10 @@ namespace pumpsim::dem {
 
 namespace {
 
+// The full-scale deck's speed in Debian's LIGGGHTS 3.8, one rank (docs/liggghts.md gives the
+// command and the machine): for README.txt's projection of the cost.
+constexpr double kMeasuredPumpDeckParticleStepsPerCoreSecond = 9.4e4;
+
 // Rings of the pipe wall along the centreline, joined by quads.
 std::vector<Triangle> pipe_mesh(const PipePath& path, int around) {
   std::vector<double> stations;

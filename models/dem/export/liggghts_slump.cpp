@@ -67,6 +67,12 @@ std::string stop_rule_loop(const std::string& name, std::int64_t sample_steps, s
 
 constexpr const char* kDumpColumns = "id type radius x y z";
 
+// The full-scale slump deck's speed in Debian's LIGGGHTS 3.8, one rank (docs/liggghts.md): B1's
+// 49,275 particles, 200 steps from the generated filling, 3.50 s of loop time on a shared 2-core
+// machine: 2.8e6 particle-steps per second. Measured at the start of the settling (3.4 neighbours
+// per particle); the settled heap has more contacts: for README.txt's projection of the cost.
+constexpr double kMeasuredSlumpDeckParticleStepsPerCoreSecond = 2.8e6;
+
 }  // namespace
 
 LiggghtsSlumpExportSpec default_liggghts_slump_export() {
@@ -136,6 +142,8 @@ LiggghtsSlumpExportResult export_liggghts_slump(const LiggghtsSlumpExportSpec& s
     return static_cast<std::int64_t>(std::ceil(hold_s / sample_s - 1e-9));
   };
 
+  // The box: the plate (GB/T 50080's 1500 mm) and the cone at its highest, with a margin (assumed,
+  // no physics: room for the meshes' facets and a particle's size).
   const double half = ss.plate_half_width_m, margin = 0.02;
   const double fill_top = filling.fill_height_m;
   const double zhi = fill_top + lift_distance + margin;
@@ -263,9 +271,9 @@ LiggghtsSlumpExportResult export_liggghts_slump(const LiggghtsSlumpExportSpec& s
       "filling of `pumpsim dem slump` with the same options), time step {dt:.3e} s, at most {steps}\n"
       "steps ({tmax:.3f} s: settling up to {smax:g} s, then up to {fmax:g} s after the lift starts).\n"
       "Cost: at most {ps:.3e} particle-steps (fewer after the strike-off and when the stop rules end\n"
-      "the stages earlier); at the rate measured for pumpsim's full-scale pump deck (docs/liggghts.md:\n"
-      "{rate:.2g} particle-steps per second on one core; assumed the same for this deck, which has\n"
-      "no layer variables), at most {hours:.0f} core-hours.\n\n"
+      "the stages earlier); at the rate measured for this deck at full scale (docs/liggghts.md: {rate:.2g}\n"
+      "particle-steps per second on one core, at the start of the settling; the settled heap has more\n"
+      "contacts and may run up to about half as fast), at most {hours:.0f} core-hours.\n\n"
       "Stages (print lines 'pumpsim: stage N' in the log): 1 settle with the cone fixed until the rms\n"
       "speed stayed below {sv:g} m/s for {sh:g} s (not before {smin:g} s); 2 strike-off of the particles\n"
       "whose centre is above the {h:.0f} mm rim; 3 the cone lifted at {v:g} m/s for {tl:.3f} s (its height\n"
@@ -284,8 +292,8 @@ LiggghtsSlumpExportResult export_liggghts_slump(const LiggghtsSlumpExportSpec& s
       fmt::arg("gs", g_scale), fmt::arg("seed", ss.reduction.seed), fmt::arg("dt", dt),
       fmt::arg("steps", result.max_steps), fmt::arg("tmax", t_max), fmt::arg("smax", ss.settle_max_s),
       fmt::arg("fmax", ss.max_flow_time_s), fmt::arg("ps", particle_steps),
-      fmt::arg("rate", kMeasuredPumpDeckParticleStepsPerCoreSecond),
-      fmt::arg("hours", particle_steps / kMeasuredPumpDeckParticleStepsPerCoreSecond / 3600),
+      fmt::arg("rate", kMeasuredSlumpDeckParticleStepsPerCoreSecond),
+      fmt::arg("hours", particle_steps / kMeasuredSlumpDeckParticleStepsPerCoreSecond / 3600),
       fmt::arg("sv", ss.settle_stop.speed_m_s), fmt::arg("sh", ss.settle_stop.hold_s),
       fmt::arg("smin", ss.settle_min_s), fmt::arg("h", units::m_to_mm(cone.height_m)), fmt::arg("v", ss.lift_speed_m_s),
       fmt::arg("tl", result.lift_time_s), fmt::arg("fv", ss.flow_stop.speed_m_s), fmt::arg("fh", ss.flow_stop.hold_s),

@@ -36,7 +36,8 @@ namespace pumpsim::dem {
 struct LiggghtsSlumpExportSpec {
   SlumpSpec slump;             // reduction.mp_diameter_m = 0.004 and shear_modulus_scale = 1 by default here
   double dump_interval_s = 0.25;   // dump*.txt and cone*.stl (as `dem slump`'s VTK snapshots)
-  int cone_facets_around = 64;     // the cone mesh's facets around the axis
+  int cone_facets_around = 64;     // the cone mesh's facets around the axis (assumed: faces within 0.12 %
+                                   // of the radius, 1 - cos(pi / 64))
   std::string out_dir;
 };
 
