@@ -17,7 +17,7 @@ using pumpsim_test::Run;
 using pumpsim_test::write_text;
 
 namespace {
-fs::path scratch(const std::string& name) { return pumpsim_test::scratch("pumpsim-est-", name); }
+fs::path est_scratch(const std::string& name) { return pumpsim_test::scratch("pumpsim-est-", name); }
 
 const std::string kSiteJob = "--circuit data/circuits/site_job.csv --flow-m3h 40 --pump-max-mpa 8.5";
 const std::string kStiff = "--tau0-pa 600 --mu-pas 40 --tau0-ll-pa 60 --mu-ll-pas 4 --slump-mm 180 --density-kg-m3 2400";
@@ -25,7 +25,7 @@ const std::string kStiff = "--tau0-pa 600 --mu-pas 40 --tau0-ll-pa 60 --mu-ll-pa
 // A corrected model written once by `pumpsim diagnose` (kaplan + yield_wall_stress on the bundled data).
 const fs::path& corrected_model() {
   static const fs::path dir = [] {
-    const fs::path d = scratch("diag");
+    const fs::path d = est_scratch("diag");
     const Run r = cli_run("diagnose --model kaplan --permutations 99 --out " + d.string(), false);
     REQUIRE(r.exit_code == 0);
     return d;
@@ -108,7 +108,7 @@ TEST_CASE("Estimates: a corrected model records its domain and covariance; outsi
   // A file without a domain says so.
   auto old = saved;
   old.erase("domain");
-  const fs::path old_file = scratch("old.json");
+  const fs::path old_file = est_scratch("old.json");
   write_text(old_file, old.dump());
   r = cli_run("predict --model " + old_file.string() + " --mix B1 --flow-m3h 15 --diameter-mm 100");
   CHECK_THAT(r.out, Contains("records no domain"));
@@ -214,7 +214,7 @@ TEST_CASE("Estimates: no surprise DEM runs; sweep takes --model-option", "[cli][
 }
 
 TEST_CASE("Estimates: a sweep over flow shows the measured points the data hold", "[cli][plot]") {
-  const fs::path out = scratch("sweep");
+  const fs::path out = est_scratch("sweep");
   Run r = cli_run("sweep --mix B1 --vary flow-m3h --from 5 --to 40 --steps 4 --models kaplan,jgj --out " + out.string());
   REQUIRE(r.exit_code == 0);
   const std::string gp = read_text(out / "sweep.gp");
@@ -227,7 +227,7 @@ TEST_CASE("Estimates: a sweep over flow shows the measured points the data hold"
 }
 
 TEST_CASE("Estimates: predict --out writes the circuit chart and the JSON", "[cli][plot]") {
-  const fs::path out = scratch("chart");
+  const fs::path out = est_scratch("chart");
   const Run r = cli_run("predict --model jgj --slump-mm 180 --density-kg-m3 2400 " + kSiteJob + " --out " + out.string());
   REQUIRE(r.exit_code == 0);
   CHECK(fs::exists(out / "predict.json"));
@@ -267,12 +267,12 @@ TEST_CASE("Estimates: the small things of the command line", "[cli]") {
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.out, Contains("did you mean --models"));
   // A ';'-separated table, a decimal comma.
-  const fs::path semi = scratch("semi.csv");
+  const fs::path semi = est_scratch("semi.csv");
   write_text(semi, "section_id;kind;length_m;rise_m;diameter_mm;source\n1;straight;10;0;125;x\n");
   r = cli_run("predict --model jgj --slump-mm 180 --flow-m3h 40 --circuit " + semi.string());
   CHECK(r.exit_code == 3);
   CHECK_THAT(r.out, Contains("';'-separated"));
-  const fs::path comma = scratch("comma.csv");
+  const fs::path comma = est_scratch("comma.csv");
   write_text(comma, "section_id,kind,length_m,rise_m,diameter_mm,source\n1,straight,10,5,0,125,x\n");
   r = cli_run("predict --model jgj --slump-mm 180 --flow-m3h 40 --circuit " + comma.string());
   CHECK(r.exit_code == 3);
@@ -280,7 +280,7 @@ TEST_CASE("Estimates: the small things of the command line", "[cli]") {
 }
 
 TEST_CASE("Estimates: validate reports a row a model refuses and writes the rest", "[cli]") {
-  const fs::path data = scratch("noslump.csv"), out = scratch("noslump-report");
+  const fs::path data = est_scratch("noslump.csv"), out = est_scratch("noslump-report");
   write_text(data, "test_id,mix_id,section,diameter_mm,flow_m3h,tau0_Pa,mu_Pas,tau0_ll_Pa,mu_ll_Pas,measured_MPa_per_m,"
                    "slump_mm,source\n"
                    "t1,B1,horizontal,100,15,28,20.1,12.2,2.2,0.0419,219,x\n"
@@ -293,7 +293,7 @@ TEST_CASE("Estimates: validate reports a row a model refuses and writes the rest
 
 TEST_CASE("Estimates: validate and diagnose write a self-contained report.html; plots in words, parity on log axes",
           "[cli][plot]") {
-  const fs::path out = scratch("html");
+  const fs::path out = est_scratch("html");
   const Run r = cli_run("validate --models kaplan,jgj --out " + out.string());
   REQUIRE(r.exit_code == 0);
   const std::string html = read_text(out / "report.html");

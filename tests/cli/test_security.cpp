@@ -33,11 +33,11 @@ fs::path scratch_dir(const std::string& name) {
   return p;
 }
 
-std::string read_text(const fs::path& path) {
+std::string sec_read_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
-void write_text(const fs::path& path, const std::string& text) {
+void sec_write_text(const fs::path& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary);
   f << text;
 }
@@ -110,7 +110,7 @@ TEST_CASE("Security: a mix id that would run a command reaches no shell, and eve
   const std::vector<std::string> mixes = {"A1", "A2", "A3", "B1", "B2", "B3", "C1", "C2", "C3"};
   REQUIRE(ids.size() == mixes.size());
   const fs::path data = dir / "data.csv", out = dir / "report";
-  write_text(data, measurement_table([&](std::vector<std::string>& f) {
+  sec_write_text(data, measurement_table([&](std::vector<std::string>& f) {
                for (std::size_t k = 0; k < mixes.size(); ++k)
                  if (f[1] == mixes[k]) f[1] = ids[k];  // the mix_id column
              }));
@@ -118,7 +118,7 @@ TEST_CASE("Security: a mix id that would run a command reaches no shell, and eve
   INFO(r.out);
   CHECK(r.exit_code == 0);
   CHECK_FALSE(fs::exists(marker));
-  const std::string report = read_text(out / "report.md");
+  const std::string report = sec_read_text(out / "report.md");
   check_plots(out, report, ".svg");
   if (pumpsim::gnuplot_available()) {
     int loss_plots = 0;
@@ -141,7 +141,7 @@ TEST_CASE("Security: an --out that would run a command is a folder name, nothing
     CHECK(r.exit_code == 0);
     CHECK(fs::is_directory(out));
     CHECK_FALSE(fs::exists(marker));
-    check_plots(out, read_text(out / "report.md"), ".svg");
+    check_plots(out, sec_read_text(out / "report.md"), ".svg");
   }
   // The issue's own: a folder in a path whose parent's name holds $(...).
   const fs::path nested = dir / ("o$(touch " + marker.string() + ")");
@@ -159,7 +159,7 @@ TEST_CASE("Security: a column name that would run a command reaches no shell in 
   REQUIRE(run_pumpsim_args({"synth", "--effect", "covariate_linear", "--covariate", "zz", "--param", "a=0", "--param",
                             "b=400", "--random-covariate", "zz=0:10", "--seed", "3", "--out", base.string()})
               .exit_code == 0);
-  const std::string table = read_text(base);
+  const std::string table = sec_read_text(base);
   // The issue's column, a backquoted command, the other characters together, and a covariate
   // named like a path (`w/c` made diagnose fail on a file name).
   const std::vector<std::string> names = {"s$(touch " + marker.string() + ")", "A1`touch " + marker.string() + "`",
@@ -179,14 +179,14 @@ TEST_CASE("Security: a column name that would run a command reaches no shell in 
     renamed.replace(start, header_end - start, header);
     const fs::path data = dir / ("data" + std::to_string(k) + ".csv");
     const fs::path out = dir / ("diag" + std::to_string(k++));
-    write_text(data, renamed);
+    sec_write_text(data, renamed);
     const ProgramRun r = run_pumpsim_args({"diagnose", "--data", data.string(), "--dem-summary", "none", "--permutations",
                                            "49", "--no-pairs", "--effects", "covariate_linear,yield_wall_stress",
                                            "--quiet", "--out", out.string()});
     INFO(r.out);
     CHECK(r.exit_code == 0);
     CHECK_FALSE(fs::exists(marker));
-    const std::string md = read_text(out / "diagnosis.md");
+    const std::string md = sec_read_text(out / "diagnosis.md");
     check_plots(out, md, ".png");
     // The residual against the column is among the plots, under a sanitised file name.
     const std::string title = pumpsim::gnuplot_quote("Residual of kaplan against " + name);
@@ -195,7 +195,7 @@ TEST_CASE("Security: a column name that would run a command reaches no shell in 
       const std::string f = e.path().filename().string();
       CHECK(f.find_first_of("$`'\";\n/ ") == std::string::npos);
       plotted = plotted || (f.rfind("residual_vs_", 0) == 0 && e.path().extension() == ".gp" &&
-                            read_text(e.path()).find("set title " + title) != std::string::npos);
+                            sec_read_text(e.path()).find("set title " + title) != std::string::npos);
     }
     CHECK(plotted);
   }
@@ -218,7 +218,7 @@ TEST_CASE("Security: a plot of a million rows is thinned", "[cli][security]") {
   }
   spec.series.push_back(s);
   pumpsim::render_plot(spec, (dir / "big").string());
-  const std::string gp = read_text(dir / "big.gp");
+  const std::string gp = sec_read_text(dir / "big.gp");
   CHECK(std::count(gp.begin(), gp.end(), '\n') <= static_cast<long>(pumpsim::kMaxPlotPoints) + 50);
   if (pumpsim::gnuplot_available()) CHECK(fs::file_size(dir / "big.svg") < 10'000'000);
   fs::remove_all(dir);
@@ -231,9 +231,9 @@ TEST_CASE("Security: a corrected model naming itself or another in a cycle is re
            "\", \"effects\": [{\"kind\": \"yield_wall_stress\", \"parameters\": {\"c\": " + c + "}}]}";
   };
   const std::string self = (dir / "self.json").string(), a = (dir / "a.json").string(), b = (dir / "b.json").string();
-  write_text(self, model(self, "1"));
-  write_text(a, model(b, "1"));
-  write_text(b, model(a, "1"));
+  sec_write_text(self, model(self, "1"));
+  sec_write_text(a, model(b, "1"));
+  sec_write_text(b, model(a, "1"));
   for (const auto& file : {self, a}) {
     const ProgramRun p = run_pumpsim_args({"predict", "--mix", "B1", "--flow-m3h", "15", "--diameter-mm", "100",
                                            "--length-m", "50", "--model", file});
@@ -254,7 +254,7 @@ TEST_CASE("Security: a corrected model giving an infinite or negative pressure i
   const fs::path dir = scratch_dir("impossible");
   for (const auto& [a, what] : {std::pair<std::string, std::string>{"1e308", "not a finite number"}, {"-1e9", "negative"}}) {
     const std::string file = (dir / "m.json").string();
-    write_text(file, "{\"pumpsim_corrected_model\": 1, \"base_model\": \"kaplan\", \"effects\": [{\"kind\": "
+    sec_write_text(file, "{\"pumpsim_corrected_model\": 1, \"base_model\": \"kaplan\", \"effects\": [{\"kind\": "
                      "\"covariate_linear\", \"covariate\": \"x\", \"covariate_reference\": 0, \"parameters\": "
                      "{\"a\": " + a + ", \"b\": 0}}]}");
     const ProgramRun p = run_pumpsim_args({"predict", "--mix", "B1", "--flow-m3h", "15", "--diameter-mm", "100",
@@ -280,7 +280,7 @@ TEST_CASE("Security: a corrected model whose parameter lies outside its declared
   };
   const std::string wall = "{\"kind\": \"yield_wall_stress\", \"parameters\": {\"c\": ";
   // Inside its range [0, 200] the file is a model.
-  write_text(file, model(wall + "28}}"));
+  sec_write_text(file, model(wall + "28}}"));
   CHECK(predict().exit_code == 0);
   // Below and above it (c = -1000 is a friction pushing the concrete, 1e308 a runaway), and in the second
   // effect of two (k of filling_coefficient, [0.5, 1]): refused, naming the effect, the parameter and the range.
@@ -291,7 +291,7 @@ TEST_CASE("Security: a corrected model whose parameter lies outside its declared
                {wall + "28}}, {\"kind\": \"filling_coefficient\", \"parameters\": {\"k\": 1.5}}",
                 "effect 2 (filling_coefficient): parameter 'k' = 1.5 lies outside its declared physical range [0.5, 1]"}};
   for (const auto& c : cases) {
-    write_text(file, model(c.effects));
+    sec_write_text(file, model(c.effects));
     const ProgramRun p = predict();
     INFO(p.out);
     CHECK(p.exit_code == 3);
@@ -309,7 +309,7 @@ TEST_CASE("Security: a corrected model whose parameter lies outside its declared
 TEST_CASE("Security: a corrected model with a number JSON cannot hold (1e999) is refused, exit 3", "[cli][security]") {
   const fs::path dir = scratch_dir("overflow");
   const std::string file = (dir / "m.json").string();
-  write_text(file, "{\"pumpsim_corrected_model\": 1, \"base_model\": \"kaplan\", \"effects\": [{\"kind\": "
+  sec_write_text(file, "{\"pumpsim_corrected_model\": 1, \"base_model\": \"kaplan\", \"effects\": [{\"kind\": "
                    "\"yield_wall_stress\", \"parameters\": {\"c\": 2e947075}}]}");
   const ProgramRun p = run_pumpsim_args({"predict", "--mix", "B1", "--flow-m3h", "15", "--diameter-mm", "100",
                                          "--length-m", "50", "--model", file});
@@ -334,7 +334,7 @@ TEST_CASE("Security: a corrected-model name that is a FIFO is refused at once, n
 TEST_CASE("Security: a non-UTF-8 byte in a test_id is exit 3 at its line, nothing written", "[cli][security]") {
   const fs::path dir = scratch_dir("utf8");
   const fs::path data = dir / "bad.csv", out = dir / "out";
-  write_text(data, measurement_table([](std::vector<std::string>& f) {
+  sec_write_text(data, measurement_table([](std::vector<std::string>& f) {
                if (f[0] == "B1-15") f[0] = "B1-\xff-15";
              }));
   const ProgramRun r = run_pumpsim_args({"validate", "--data", data.string(), "--out", out.string()});
@@ -365,7 +365,7 @@ TEST_CASE("Security: inputs that are not regular files are refused at once", "[c
 TEST_CASE("Security: tau0_LL above the bulk's tau0 is refused with its reason", "[cli][security]") {
   const fs::path dir = scratch_dir("tau0ll");
   const fs::path data = dir / "d.csv";
-  write_text(data, measurement_table([](std::vector<std::string>& f) {
+  sec_write_text(data, measurement_table([](std::vector<std::string>& f) {
                if (f[0] == "B1-15") f[7] = "1e12";  // tau0_ll_Pa
              }));
   const ProgramRun r = run_pumpsim_args({"validate", "--data", data.string(), "--out", (dir / "o").string()});
@@ -389,13 +389,13 @@ TEST_CASE("Security: an output folder is replaced whole, and a second run into i
   const fs::path dir = scratch_dir("whole");
   const fs::path out = dir / "report";
   REQUIRE(run_pumpsim_args({"validate", "--models", "kaplan", "--out", out.string()}).exit_code == 0);
-  write_text(out / "stale_plot.svg", "from an earlier run");
-  const std::string before = read_text(out / "report.md");
+  sec_write_text(out / "stale_plot.svg", "from an earlier run");
+  const std::string before = sec_read_text(out / "report.md");
   // A failing run (bad input) leaves the earlier folder as it was.
   const fs::path bad = dir / "bad.csv";
-  write_text(bad, measurement_table([](std::vector<std::string>& f) { f[6] = "-1"; }));
+  sec_write_text(bad, measurement_table([](std::vector<std::string>& f) { f[6] = "-1"; }));
   CHECK(run_pumpsim_args({"validate", "--data", bad.string(), "--out", out.string()}).exit_code == 3);
-  CHECK(read_text(out / "report.md") == before);
+  CHECK(sec_read_text(out / "report.md") == before);
   CHECK(fs::exists(out / "stale_plot.svg"));
   // A good run replaces it: the earlier run's files do not survive beside the new ones.
   REQUIRE(run_pumpsim_args({"validate", "--models", "kaplan,jgj", "--out", out.string()}).exit_code == 0);
@@ -430,7 +430,7 @@ TEST_CASE("Security: a table of 100,000 columns loads in linear time", "[cli][se
     row1 += ",1";
     row2 += ",2";
   }
-  write_text(data, header + "\n" + row1 + "\n" + row2 + "\n");
+  sec_write_text(data, header + "\n" + row1 + "\n" + row2 + "\n");
   const auto t0 = std::chrono::steady_clock::now();
   const auto rows = pumpsim::load_measurements(data.string());
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -439,7 +439,7 @@ TEST_CASE("Security: a table of 100,000 columns loads in linear time", "[cli][se
   CHECK(rows[1].covariates.at("c99989") == 2.0);
   CHECK(seconds < 5.0);  // quadratic: 20 s and more
   // One column more than the limit is refused, naming it.
-  write_text(data, header + ",one_more\n");
+  sec_write_text(data, header + ",one_more\n");
   CHECK_THROWS_WITH(pumpsim::load_measurements(data.string()), Contains("the limit is 100000 columns"));
   fs::remove_all(dir);
 }

@@ -15,15 +15,10 @@
 #include "tests/dem/test_checkpoint_compare.hpp"
 
 using namespace pumpsim;
+using output_compare::read_file;
 using output_compare::scratch_name;
 
 namespace {
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 std::vector<std::string> names_in(const std::string& dir) {
   std::vector<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());

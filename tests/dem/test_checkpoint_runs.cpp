@@ -21,15 +21,15 @@ using namespace output_compare;
 
 namespace {
 
-const std::string kPump =
+const std::string kRunsPump =
     "dem pump --mix B1 --speed-m-s 0.53 --plug-length-m 0.05 --piston-start-m 3.0 --end-time-s 0.03 --threads 1";
 // A 0.3-scale cone (30/60/90 mm: a few hundred particles) with a soft material (step 8e-5 s) and a
 // short flow.
-const std::string kSlump =
+const std::string kRunsSlump =
     "dem slump --mix B1 --cone-scale 0.3 --shear-modulus-scale 0.001 --max-flow-time-s 0.2 --lift-speed-m-s 0.12 "
     "--snapshot-interval-s 0.1 --quiet --threads 1";
 
-template <class T> bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
+template <class T> bool runs_same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), sizeof(T) * a.size()) == 0);
 }
 
@@ -48,10 +48,10 @@ bool same_checkpoint_state(const std::string& a, const std::string& b) {
     walls = std::memcmp(&sa.walls()[w].origin, &sb.walls()[w].origin, sizeof(Vec3)) == 0 &&
             std::memcmp(&sa.walls()[w].force, &sb.walls()[w].force, sizeof(Vec3)) == 0;
   return walls && sa.step_count() == sb.step_count() && sa.time_s() == sb.time_s() &&
-         sa.neighbour_builds() == sb.neighbour_builds() && same_bytes(pa.position, pb.position) &&
-         same_bytes(pa.velocity, pb.velocity) && same_bytes(pa.angular_velocity, pb.angular_velocity) &&
-         same_bytes(pa.force, pb.force) && same_bytes(pa.torque, pb.torque) && same_bytes(pa.id, pb.id) &&
-         same_bytes(pa.contact_count, pb.contact_count);
+         sa.neighbour_builds() == sb.neighbour_builds() && runs_same_bytes(pa.position, pb.position) &&
+         runs_same_bytes(pa.velocity, pb.velocity) && runs_same_bytes(pa.angular_velocity, pb.angular_velocity) &&
+         runs_same_bytes(pa.force, pb.force) && runs_same_bytes(pa.torque, pb.torque) && runs_same_bytes(pa.id, pb.id) &&
+         runs_same_bytes(pa.contact_count, pb.contact_count);
 }
 
 std::int64_t steps_of(const std::string& dir) {
@@ -97,20 +97,20 @@ void check_resume(const std::string& command, const std::string& name, const std
 
 TEST_CASE("Checkpoint runs: dem pump stopped and resumed gives the uninterrupted run's state and outputs",
           "[dem][checkpoint]") {
-  check_resume(kPump, "pump", run_straight(kPump, "pump"), 250, 500);  // of 680 steps (dt 4.41e-5 s)
+  check_resume(kRunsPump, "pump", run_straight(kRunsPump, "pump"), 250, 500);  // of 680 steps (dt 4.41e-5 s)
 }
 
 TEST_CASE("Checkpoint runs: dem slump stopped while settling and in the flow gives the uninterrupted outputs",
           "[dem][checkpoint]") {
   // Stopped while the fill settles (step 300 of at least 1250: the settling lasts 0.1 s or more),
   // then again after the lift started (the late step is taken from the uninterrupted run).
-  const std::string straight = run_straight(kSlump, "slump");
+  const std::string straight = run_straight(kRunsSlump, "slump");
   const auto summary = nlohmann::json::parse(read_file(straight + "/summary.json"));
   const double dt = summary.at("time_step_s").get<double>();
   const std::int64_t lift = std::llround(summary.at("times_s").at("lift_start").get<double>() / dt);
   const std::int64_t steps = summary.at("steps").get<std::int64_t>();
   REQUIRE(steps > lift + 20);
-  check_resume(kSlump, "slump", straight, 300, lift + (steps - lift) / 2);
+  check_resume(kRunsSlump, "slump", straight, 300, lift + (steps - lift) / 2);
 }
 
 TEST_CASE("Checkpoint runs: SIGTERM stops dem pump with a checkpoint, exit code 5 and how to resume",

@@ -19,7 +19,7 @@ using namespace pumpsim::dem;
 using pumpsim::units::pi;
 
 namespace {
-MaterialSet bed_materials(double surface_energy_J_m2 = 0) {
+MaterialSet engine_bed_materials(double surface_energy_J_m2 = 0) {
   MaterialSet m;
   m.phases = {{"glass", 2500, 5e7, 0.25}, {"mortar", 2200, 2e7, 0.3}};
   m.walls = {{"steel", 7750, 2e11, 0.3}};
@@ -39,11 +39,11 @@ ContactModel bed_model() {
   return model;
 }
 
-Simulation small_bed(int threads, int n = 400, const ContactModel& model = bed_model()) {
+Simulation engine_small_bed(int threads, int n = 400, const ContactModel& model = bed_model()) {
   SimulationConfig cfg;
   cfg.threads = threads;
   cfg.time_step_s = 2e-5;
-  Simulation sim(bed_materials(model.normal == NormalLaw::Jkr ? 0.5 : 0), model, cfg);
+  Simulation sim(engine_bed_materials(model.normal == NormalLaw::Jkr ? 0.5 : 0), model, cfg);
   sim.add_wall(make_plane("floor", 0, {0, 0, 0}, {0, 0, 1}));
   sim.add_wall(make_cylinder("tube", 0, {0, 0, 0}, {0, 0, 1}, 0.03, 0.0));
   std::mt19937_64 rng(7);
@@ -144,7 +144,7 @@ TEST_CASE("Rayleigh time step: pi R sqrt(rho/G) / (0.1631 nu + 0.8766)", "[dem]"
   const ElasticMaterial glass{"glass", 2500, 5e7, 0.25};
   // G = 5e7 / 2.5 = 2e7 Pa: pi * 0.004 * sqrt(1.25e-4) / 0.917375 = 1.53150e-4 s.
   CHECK(rayleigh_time_step(0.004, glass) == Approx(1.53150e-4).epsilon(1e-4));
-  MaterialSet m = bed_materials();
+  MaterialSet m = engine_bed_materials();
   Simulation sim(m, ContactModel{}, SimulationConfig{});
   sim.add_particle({0, 0, 0.01}, {}, 0.004, 0);
   sim.initialize();
@@ -154,7 +154,7 @@ TEST_CASE("Rayleigh time step: pi R sqrt(rho/G) / (0.1631 nu + 0.8766)", "[dem]"
 
 TEST_CASE("Engine: the same input and thread count give bit-identical results (1 and 2 threads)", "[dem]") {
   for (int threads : {1, 2}) {
-    Simulation a = small_bed(threads), b = small_bed(threads);
+    Simulation a = engine_small_bed(threads), b = engine_small_bed(threads);
     a.run(1500);
     b.run(1500);
     INFO("threads = " << threads);
@@ -162,7 +162,7 @@ TEST_CASE("Engine: the same input and thread count give bit-identical results (1
     CHECK(a.contact_count() > 0);
   }
   // 1 and 2 threads agree to round-off (the sums are ordered differently).
-  Simulation one = small_bed(1), two = small_bed(2);
+  Simulation one = engine_small_bed(1), two = engine_small_bed(2);
   one.run(300);
   two.run(300);
   double worst = 0;
@@ -176,11 +176,11 @@ TEST_CASE("Engine: 2 threads give 1 thread's forces when the spheres' order is s
   // Spheres added in a shuffled order: a thread's pairs reach spheres far past its block (its
   // halo is most of the bed), which the block's owner must add in.
   auto scrambled_bed = [](int threads) {
-    Simulation ordered = small_bed(1);
+    Simulation ordered = engine_small_bed(1);
     ordered.run(10000);  // settled into a bed
     SimulationConfig cfg = ordered.config();
     cfg.threads = threads;
-    Simulation sim(bed_materials(0), bed_model(), cfg);
+    Simulation sim(engine_bed_materials(0), bed_model(), cfg);
     sim.add_wall(make_plane("floor", 0, {0, 0, 0}, {0, 0, 1}));
     sim.add_wall(make_cylinder("tube", 0, {0, 0, 0}, {0, 0, 1}, 0.03, 0.0));
     std::vector<std::size_t> order(ordered.particles().size());
@@ -226,7 +226,7 @@ TEST_CASE("Engine: the batched pair and wall laws give the scalar loop's forces,
   // near zero amplifies round-off.)
   const std::string path = "build-dem-test-batch.bin";
   {
-    Simulation bed = small_bed(1, 200);  // viscous, mindlin, cdt, sjkr
+    Simulation bed = engine_small_bed(1, 200);  // viscous, mindlin, cdt, sjkr
     bed.run(4000);  // 80 ms: fallen and packed, spinning, springs loaded
     bed.save(path);
   }
@@ -239,7 +239,7 @@ TEST_CASE("Engine: the batched pair and wall laws give the scalar loop's forces,
             const ContactModel model{normal, damping, tangential, rolling, cohesion};
             INFO(model.describe());
             Simulation batched = Simulation::load(path), scalar = Simulation::load(path);
-            const MaterialSet materials = bed_materials(normal == NormalLaw::Jkr ? 0.5 : 0);
+            const MaterialSet materials = engine_bed_materials(normal == NormalLaw::Jkr ? 0.5 : 0);
             batched.change_model(materials, model, batched.config());
             scalar.change_model(materials, model, scalar.config());
             scalar.set_batched_pairs(false);
@@ -269,7 +269,7 @@ TEST_CASE("Engine: the batched pair and wall laws give the scalar loop's forces,
   // EPSD keeps its rolling springs in the scalar loop.
   ContactModel epsd = bed_model();
   epsd.rolling = RollingLaw::Epsd;
-  CHECK(std::string(small_bed(1, 50, epsd).pair_kernel_variant()) == "scalar");
+  CHECK(std::string(engine_small_bed(1, 50, epsd).pair_kernel_variant()) == "scalar");
 }
 
 TEST_CASE("Engine: a contact that ends forgets its tangential spring (pair and wall, batched and scalar)", "[dem]") {
@@ -291,7 +291,7 @@ TEST_CASE("Engine: a contact that ends forgets its tangential spring (pair and w
     SimulationConfig cfg;
     cfg.gravity_m_s2 = {0, 0, 0};
     cfg.time_step_s = 1e-6;
-    Simulation sim(bed_materials(), ContactModel{}, cfg);  // hertz, viscous, mindlin
+    Simulation sim(engine_bed_materials(), ContactModel{}, cfg);  // hertz, viscous, mindlin
     sim.add_wall(make_plane("floor", 0, {0, 0, 0}, {0, 0, 1}));
     sim.add_particle({}, {}, r, 0);
     sim.add_particle({}, {}, r, 0);
@@ -331,9 +331,9 @@ TEST_CASE("Engine: a contact that ends forgets its tangential spring (pair and w
 }
 
 TEST_CASE("Engine: a saved and loaded state continues bit-identically", "[dem]") {
-  Simulation straight = small_bed(2);
+  Simulation straight = engine_small_bed(2);
   straight.run(1200);
-  Simulation first = small_bed(2);
+  Simulation first = engine_small_bed(2);
   first.run(600);
   const std::string path = "build-dem-test-state.bin";
   first.save(path);
@@ -345,7 +345,7 @@ TEST_CASE("Engine: a saved and loaded state continues bit-identically", "[dem]")
 }
 
 TEST_CASE("Engine: a settled bed's weight is carried by the floor (wall force record)", "[dem]") {
-  Simulation sim = small_bed(1, 150);
+  Simulation sim = engine_small_bed(1, 150);
   double weight = 0;
   for (double m : sim.particles().mass) weight += m * 9.81;
   const double at_rest = 1e-4 * weight * 0.02;  // kinetic energy far below m g h
@@ -374,7 +374,7 @@ TEST_CASE("Engine: a settled bed's weight is carried by the floor (wall force re
 }
 
 TEST_CASE("Engine: an unstable run stops with a message saying what to change", "[dem]") {
-  MaterialSet m = bed_materials();
+  MaterialSet m = engine_bed_materials();
   SimulationConfig cfg;
   cfg.time_step_s = 5e-3;  // 30 x the Rayleigh step: 1 mm per step at 0.2 m/s
   Simulation sim(m, ContactModel{}, cfg);
@@ -385,7 +385,7 @@ TEST_CASE("Engine: an unstable run stops with a message saying what to change", 
 }
 
 TEST_CASE("Output: VTK snapshot, time series CSV and progress text", "[dem]") {
-  Simulation sim = small_bed(1, 20);
+  Simulation sim = engine_small_bed(1, 20);
   sim.run(10);
   const std::string vtk = vtk_snapshot(sim.particles(), sim.time_s());
   CHECK(vtk.rfind("# vtk DataFile Version 3.0", 0) == 0);

@@ -33,7 +33,7 @@ using pumpsim::testing::b1_case;
 
 namespace {
 
-std::shared_ptr<const PressureModel> kaplan() {
+std::shared_ptr<const PressureModel> round2_kaplan() {
   cli::register_all_models();
   return ModelRegistry::global().make("kaplan");
 }
@@ -167,7 +167,7 @@ TEST_CASE("Diagnose round 2: in a fold, a level absent from the training rows ge
 
 TEST_CASE("Diagnose round 2: two effects at once are both found by forward selection, values inside the intervals",
           "[diagnose][synthetic]") {
-  const auto base = kaplan();
+  const auto base = round2_kaplan();
   const auto wall = std::make_shared<EffectModel>(base, make_effect("yield_wall_stress"), std::vector<double>{5.0});
   const auto truth = std::make_shared<EffectModel>(wall, make_effect("covariate_linear", "fines_pct", "", 0.0),
                                                    std::vector<double>{0.0, 600.0});
@@ -201,7 +201,7 @@ TEST_CASE("Diagnose round 2: two effects at once are both found by forward selec
 
 TEST_CASE("Diagnose round 2: a text-column effect is found as a factor per level on the wall stress",
           "[diagnose][synthetic]") {
-  const auto base = kaplan();
+  const auto base = round2_kaplan();
   const auto wall = std::make_shared<EffectModel>(base, make_effect("yield_wall_stress"), std::vector<double>{5.0});
   const auto truth = std::make_shared<EffectModel>(
       wall, make_effect("group_factor", "pipe_line", "", 0, 1, {"L1", "L2", "L3"}), std::vector<double>{1.0, 1.35, 0.8});
@@ -225,7 +225,7 @@ TEST_CASE("Diagnose round 2: a text-column effect is found as a factor per level
 
 TEST_CASE("Diagnose round 2: blunders in clean data are named as outliers, and not turned into an effect",
           "[diagnose][synthetic]") {
-  const auto base = kaplan();
+  const auto base = round2_kaplan();
   const auto t = synthetic(*base, 4401, {10, 15, 20, 25}, {0.1, 0.125}, {}, 3);
   const Diagnosis d = diagnose(base, t.rows, quick());
   INFO("kept " << kept(d) << "; with every row: "
@@ -246,7 +246,7 @@ TEST_CASE("Diagnose round 2: blunders in clean data are named as outliers, and n
 
 TEST_CASE("Diagnose round 2: a shear-thinning layer is found as herschel_bulkley_layer with its flow index",
           "[diagnose][synthetic]") {
-  const auto base = kaplan();
+  const auto base = round2_kaplan();
   const double U0_true = 0.6, n = 0.45, s = 1.2;
   const auto truth = std::make_shared<EffectModel>(base, make_effect("herschel_bulkley_layer", "", "", U0_true),
                                                    std::vector<double>{s, n});
@@ -266,7 +266,7 @@ TEST_CASE("Diagnose round 2: a shear-thinning layer is found as herschel_bulkley
 
 TEST_CASE("Diagnose round 2: a fit outside its physical range is shown and not kept; a parameter moving with another "
           "is not identified", "[diagnose][synthetic]") {
-  const auto base = kaplan();
+  const auto base = round2_kaplan();
   // A pulsation of t2/t1 = 1.6 (the valve switch longer than the stroke) and its kaplan twin, the
   // filling coefficient k = 1 / 2.6 = 0.38: both outside their ranges.
   const auto truth = std::make_shared<EffectModel>(base, make_effect("pump_pulsation"), std::vector<double>{1.6});
@@ -304,7 +304,7 @@ TEST_CASE("Diagnose round 2: a fit outside its physical range is shown and not k
 
 TEST_CASE("Diagnose round 2: with no effect but a text column, at most 2 false claims in 20 seeds",
           "[diagnose][synthetic]") {
-  const auto base = kaplan();
+  const auto base = round2_kaplan();
   DiagnoseOptions o = quick();
   o.permutations = 49;
   o.covariate_columns = 1;
@@ -324,7 +324,7 @@ TEST_CASE("Diagnose round 2: with no effect but a text column, at most 2 false c
 
 TEST_CASE("Diagnose round 2: the same residual gets the same p before and after; one sign for residual and bias",
           "[diagnose]") {
-  const auto base = kaplan();
+  const auto base = round2_kaplan();
   const auto t = synthetic(*base, 4801, {10, 20}, {0.1, 0.125});
   const Diagnosis d = diagnose(base, t.rows, quick());
   REQUIRE(d.chosen_candidate.effects.empty());
@@ -378,7 +378,7 @@ TEST_CASE("Diagnose round 2: the commands on a table of pumpsim synth with two e
 
 TEST_CASE("Diagnose round 2: a level seen only in the held-out mix is predicted without its factor under "
           "cross-validation", "[diagnose][synthetic]") {
-  const auto base = kaplan();
+  const auto base = round2_kaplan();
   auto t = synthetic(*base, 5001, {10, 15, 20, 25}, {0.1, 0.125});
   // Level L3 only on mix C3's rows, measured 1.5 x there: no other fold can fit its factor.
   for (std::size_t i = 0; i < t.rows.size(); ++i) {
@@ -405,7 +405,7 @@ TEST_CASE("Diagnose round 2: a level seen only in the held-out mix is predicted 
 
 TEST_CASE("Diagnose round 2: an effect outside the library is said plainly, with the columns still structured",
           "[diagnose][synthetic]") {
-  const auto base = kaplan();
+  const auto base = round2_kaplan();
   const auto truth = std::make_shared<EffectModel>(base, make_effect("herschel_bulkley_layer", "", "", 0.6),
                                                    std::vector<double>{1.2, 0.45});
   const auto t = synthetic(*truth, 5101, {8, 12, 18, 26, 36}, {0.1, 0.125});

@@ -14,7 +14,9 @@
 
 namespace pumpsim::dem {
 
-namespace {
+// (A named namespace, not an anonymous one: the kernel's templates capture it, and in a unity
+// build, scripts/test.sh, GCC warns about a template's field of an internal type.)
+namespace force_kernel_detail {
 // Where a thread adds a pair's force on sphere j: its block's spheres [.., end) in the particle
 // arrays, those past its block in its halo (index j - end). Held by value, so that the loops
 // keep the pointers in registers.
@@ -34,7 +36,8 @@ struct BlockSums {
     ++(halo ? halo_count : count)[k];
   }
 };
-}  // namespace
+}  // namespace force_kernel_detail
+using force_kernel_detail::BlockSums;
 
 template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
 void Simulation::Impl::force_kernel(Simulation& sim) {
