@@ -29,6 +29,11 @@ if [[ ! -f "$build/compile_commands.json" ]]; then
 fi
 root=$(pwd)
 status=0
+# A unity build's database lists its batches, not the sources: the checks would see none of them.
+if grep -q '/Unity/unity_' "$build/compile_commands.json"; then
+  echo "static: $build is a unity build (CMAKE_UNITY_BUILD); give a folder configured with -DCMAKE_UNITY_BUILD=OFF" >&2
+  exit 2
+fi
 
 start=$SECONDS
 echo "static: cppcheck on the project's sources ($build/compile_commands.json)"

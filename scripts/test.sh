@@ -2,13 +2,20 @@
 # The whole check, what CI runs (.ci/run): installs what is missing, then
 #   1. builds pumpsim and its tests (Release, build/);
 #   2. static checks: scripts/check_static.sh (cppcheck and clang-tidy; PUMPSIM_CLANG_TIDY=0 skips
-#      clang-tidy), in the background while step 3 builds: they read only the sources and
-#      build/compile_commands.json, and the two cores are then busy through both (their output is
-#      printed when the sanitized build is done; a finding fails the script there);
+#      clang-tidy), in the background while step 3 builds: they read only the sources and the
+#      compilation database of build-static/ (configured, never built: one entry per source file),
+#      and the two cores are then busy through both (their output is printed when the sanitized
+#      build is done; a finding fails the script there);
 #   3. builds it again with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/, gcc, -O1,
 #      assertions on, the batched pair laws for the x86-64 baseline only) and runs the whole test
 #      suite under them (but the golden outputs, which hold the Release build's bits): any report fails;
 #   4. runs the whole test suite on the Release build.
+# Both builds are unity builds (CMAKE_UNITY_BUILD, 10 files a translation unit): the headers
+# (nlohmann/json, fmt, Catch2, the standard library) are parsed and their templates instantiated
+# once per batch instead of once per file, about half the CPU of a build (docs/reliability.md, CI
+# time). The results are the same bits (the golden test passes on both); a developer's build/ may
+# be configured without it. A test file's local helpers must then not share a name with another
+# test file's of the same executable.
 # Any failing step stops the script with a non-zero exit. docs/reliability.md.
 #
 # PUMPSIM_SKIP_SANITIZE=1 skips step 3 and PUMPSIM_SKIP_STATIC=1 step 2 (for quick local runs;
@@ -31,15 +38,20 @@ generator() { if [[ ! -f "$1/CMakeCache.txt" ]] && command -v ninja >/dev/null; 
 export OMP_WAIT_POLICY=passive
 
 ./scripts/setup.sh
+unity=(-DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=10)
 # shellcheck disable=SC2046  # no generator flag at all is an empty word list
-cmake -S . -B build $(generator build) -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake -S . -B build $(generator build) -DCMAKE_BUILD_TYPE=Release "${unity[@]}" >/dev/null
 time cmake --build build -j"$jobs"
 stamp "release build done"
 
 static_pid=""
 if [[ "${PUMPSIM_SKIP_STATIC:-0}" != 1 ]]; then
   static_log=build/check_static.log
-  { time ./scripts/check_static.sh build; } >"$static_log" 2>&1 &
+  # The static checks read a compilation database of the source files themselves, not of the
+  # unity batches: a folder configured without unity builds (no compile step).
+  # shellcheck disable=SC2046
+  cmake -S . -B build-static $(generator build-static) -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=OFF >/dev/null
+  { time ./scripts/check_static.sh build-static; } >"$static_log" 2>&1 &
   static_pid=$!
   # A step that fails before the result is read leaves no checks running behind the script.
   trap '[[ -n "$static_pid" ]] && kill "$static_pid" 2>/dev/null' EXIT
@@ -62,7 +74,7 @@ if [[ "${PUMPSIM_SKIP_SANITIZE:-0}" != 1 ]]; then
   # -O1 with line tables: the speed ASan recommends, readable stacks, and assert() left on.
   # shellcheck disable=SC2046
   cmake -S . -B build-asan $(generator build-asan) -DPUMPSIM_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug \
-    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" >/dev/null
+    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" "${unity[@]}" >/dev/null
   time cmake --build build-asan -j"$jobs"
   stamp "sanitized build done"
   finish_static
