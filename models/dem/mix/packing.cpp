@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "src/core/errors.hpp"
+#include "src/core/geometry.hpp"
 #include "src/core/units.hpp"
 
 namespace pumpsim::dem {
@@ -61,8 +62,6 @@ class CellGrid {
   int n_[3] = {1, 1, 1};
   std::vector<int> heads_, next_;
 };
-
-double sphere_volume(double r) { return 4.0 / 3.0 * units::pi * r * r * r; }
 
 }  // namespace
 
@@ -144,7 +143,7 @@ Packing pack_region(const PackingSpec& spec) {
       s.class_index = static_cast<int>(c);
       s.kind = spec.classes[c].kind;
       packing.spheres.push_back(s);
-      volume += sphere_volume(r);
+      volume += sphere_volume_of_radius(r);
     }
   }
   auto& ps = packing.spheres;

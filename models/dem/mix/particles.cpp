@@ -4,15 +4,11 @@
 #include <fmt/format.h>
 
 #include "src/core/errors.hpp"
-#include "src/core/units.hpp"
+#include "src/core/geometry.hpp"
 
 namespace pumpsim::dem {
 
 const char* to_string(ParticleKind k) { return k == ParticleKind::CAP ? "CAP" : "MP"; }
-
-namespace {
-double sphere_volume(double d) { return units::pi / 6.0 * d * d * d; }
-}  // namespace
 
 std::vector<ParticleClass> particle_classes(const ExcessPasteResult& ept, double mp_diameter_m) {
   if (!(mp_diameter_m > 0)) throw UsageError("the mortar-particle diameter must be positive");
@@ -24,7 +20,7 @@ std::vector<ParticleClass> particle_classes(const ExcessPasteResult& ept, double
     c.diameter_m = ept.cap_diameters_m[i];
     c.core_diameter_m = ept.aggregate_diameters_m[i];
     c.density_kg_m3 = ept.cap_class_densities_kg_m3[i];
-    c.solid_volume_fraction = ept.counts_per_m3[i] * sphere_volume(c.diameter_m);
+    c.solid_volume_fraction = ept.counts_per_m3[i] * sphere_volume_of_diameter(c.diameter_m);
     out.push_back(c);
   }
   ParticleClass mp;
@@ -39,7 +35,7 @@ std::vector<ParticleClass> particle_classes(const ExcessPasteResult& ept, double
 std::vector<long> particle_counts(const std::vector<ParticleClass>& classes, double solid_volume_m3) {
   std::vector<long> n;
   for (const auto& c : classes)
-    n.push_back(std::lround(solid_volume_m3 * c.solid_volume_fraction / sphere_volume(c.diameter_m)));
+    n.push_back(std::lround(solid_volume_m3 * c.solid_volume_fraction / sphere_volume_of_diameter(c.diameter_m)));
   return n;
 }
 
