@@ -8,7 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
+#include "models/dem/export/deck_parts.hpp"
 #include "models/dem/export/liggghts.hpp"
+#include "src/core/errors.hpp"
 #include "tests/dem_pump/run_pumpsim.hpp"
 
 using namespace pumpsim::dem;
@@ -154,13 +156,17 @@ TEST_CASE("LIGGGHTS export: a small deck runs under /usr/bin/liggghts, keeps its
 }
 
 namespace {
+// The run's record of an exported case, by hand.
+void write_record(const std::string& dir, const std::string& rows) {
+  std::filesystem::create_directories(dir + "/post");
+  std::ofstream(dir + "/post/pump.txt") << "# Time-averaged data for fix record\n# TimeStep v_t ...\n" << rows;
+}
 // An exported case (no run) with a hand-made record: the piston force -F x at every row.
 std::string imported_case(const std::string& dir, const std::string& rows) {
   const auto run = run_pumpsim("export liggghts --mix B1 --speed-m-s 0.5 --plug-length-m 0.1 --piston-start-m 1 "
                                "--piston-ramp-s 0 --out " + dir);
   REQUIRE(run.exit_code == 0);
-  std::filesystem::create_directories(dir + "/post");
-  std::ofstream(dir + "/post/pump.txt") << "# Time-averaged data for fix record\n# TimeStep v_t ...\n" << rows;
+  write_record(dir, rows);
   return dir;
 }
 // A row: step, time, piston force (fx, 0, 0), front and minus tail, contacts, pipe force, layer columns.
@@ -197,12 +203,12 @@ TEST_CASE("LIGGGHTS import: a truncated or malformed record exits 3 with file:li
   CHECK(run.exit_code == 3);
   CHECK(run.output.find("post/pump.txt:4") != std::string::npos);
   CHECK(access((dir + "/o/summary.json").c_str(), F_OK) != 0);
-  imported_case(dir, row(10, 0.3, -100, 1.2) + "20 0.4 -100 0 0\n");  // too few columns
+  write_record(dir, row(10, 0.3, -100, 1.2) + "20 0.4 -100 0 0\n");  // too few columns (the same export)
   run = run_pumpsim("import liggghts " + dir + " --out " + dir + "/o");
   CHECK(run.exit_code == 3);
   CHECK(run.output.find("post/pump.txt:4") != std::string::npos);
   CHECK(run.output.find("expected 19 numbers") != std::string::npos);
-  imported_case(dir, row(10, 0.3, -100, 1.2) + "20 0.4 -1x0 0 0 2 -1 100 0 0 0 50 0.01 -0.5 0 0 0.6 0.2 0\n");
+  write_record(dir, row(10, 0.3, -100, 1.2) + "20 0.4 -1x0 0 0 2 -1 100 0 0 0 50 0.01 -0.5 0 0 0.6 0.2 0\n");
   run = run_pumpsim("import liggghts " + dir + " --out " + dir + "/o");
   CHECK(run.exit_code == 3);
   CHECK(run.output.find("expected a number, got '-1x0'") != std::string::npos);
@@ -212,4 +218,25 @@ TEST_CASE("LIGGGHTS import: a truncated or malformed record exits 3 with file:li
   CHECK(run.output.find("pumpsim_case.json:2") != std::string::npos);
   CHECK(access((dir + "/o/summary.json").c_str(), F_OK) != 0);
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("LIGGGHTS imports: a record line's numbers are read strictly, a bad cell named with file:line", "[dem_pump]") {
+  using pumpsim::InputError;
+  using pumpsim::dem::numbers_of_line;
+  const auto x = numbers_of_line("20 0.4 -1e-3\t7", "post/pump.txt", 4);
+  REQUIRE(x.size() == 4);
+  CHECK(x[0] == 20);
+  CHECK(x[2] == -1e-3);
+  for (const char* bad : {"20 nan 1", "20 inf 1", "20 -1x0 1", "20 0.4, 1"}) {
+    INFO(bad);
+    try {
+      numbers_of_line(bad, "post/pump.txt", 4);
+      FAIL("accepted");
+    } catch (const InputError& e) {
+      REQUIRE(e.diagnostics().size() == 1);
+      CHECK(e.diagnostics()[0].file == "post/pump.txt");
+      CHECK(e.diagnostics()[0].line == 4);
+      CHECK(e.diagnostics()[0].message.find("expected a number") != std::string::npos);
+    }
+  }
 }

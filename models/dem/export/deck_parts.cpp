@@ -1,5 +1,7 @@
 #include "models/dem/export/deck_parts.hpp"
 
+#include <cmath>
+#include <cstdlib>
 #include <fmt/format.h>
 #include <fstream>
 #include <sstream>
@@ -95,6 +97,20 @@ int line_of_offset(const std::string& text, std::size_t offset) {
   for (std::size_t i = 0; i < offset && i < text.size(); ++i)
     if (text[i] == '\n') ++line;
   return line;
+}
+
+std::vector<double> numbers_of_line(const std::string& line, const std::string& path, int lineno) {
+  std::istringstream cells(line);
+  std::vector<double> x;
+  std::string cell;
+  while (cells >> cell) {
+    char* end = nullptr;
+    const double value = std::strtod(cell.c_str(), &end);
+    if (end == cell.c_str() || *end != '\0' || !std::isfinite(value))
+      throw InputError(path, lineno, 0, fmt::format("expected a number, got '{}'", cell));
+    x.push_back(value);
+  }
+  return x;
 }
 
 nlohmann::json read_case_file(const std::string& path, const std::string& format, const std::string& writer) {

@@ -47,6 +47,9 @@ std::string pair_coefficient_fixes(int types, const MixContactParameters& contac
 std::string read_run_file(const std::string& path);
 // The 1-based line of a byte offset.
 int line_of_offset(const std::string& text, std::size_t offset);
+// The whitespace-separated numbers of line `lineno` of `path`, strictly: InputError (file:line,
+// expected a number) on a cell that is not a finite number as a whole.
+std::vector<double> numbers_of_line(const std::string& line, const std::string& path, int lineno);
 // DIR's pumpsim_case.json, parsed and checked to hold "format": `format` (written by `writer`).
 nlohmann::json read_case_file(const std::string& path, const std::string& format, const std::string& writer);
 

@@ -77,16 +77,7 @@ LiggghtsImportResult import_liggghts(const std::string& run_dir, const std::stri
   while (std::getline(in, line)) {
     ++lineno;
     if (line.empty() || line[0] == '#') continue;
-    std::istringstream cells(line);
-    std::vector<double> x;
-    std::string cell;
-    while (cells >> cell) {
-      char* end = nullptr;
-      const double value = std::strtod(cell.c_str(), &end);
-      if (end == cell.c_str() || *end != '\0')
-        throw InputError(rec_path, lineno, 0, fmt::format("expected a number, got '{}'", cell));
-      x.push_back(value);
-    }
+    const std::vector<double> x = numbers_of_line(line, rec_path, lineno);
     if (x.size() != columns.size() + 1)
       throw InputError(rec_path, lineno, 0,
                        fmt::format("expected {} numbers (the step and {} record columns of pumpsim_case.json), got {}",

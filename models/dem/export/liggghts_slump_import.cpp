@@ -25,21 +25,6 @@ struct DumpFrame {
   std::vector<double> radii;
 };
 
-// The numbers of one line, strictly (InputError naming file:line otherwise).
-std::vector<double> numbers(const std::string& line, const std::string& path, int lineno) {
-  std::istringstream cells(line);
-  std::vector<double> x;
-  std::string cell;
-  while (cells >> cell) {
-    char* end = nullptr;
-    const double value = std::strtod(cell.c_str(), &end);
-    if (end == cell.c_str() || *end != '\0' || !std::isfinite(value))
-      throw InputError(path, lineno, 0, fmt::format("expected a number, got '{}'", cell));
-    x.push_back(value);
-  }
-  return x;
-}
-
 // One frame of a LIGGGHTS `dump custom` / `write_dump custom` file: ITEM: TIMESTEP, NUMBER OF ATOMS,
 // BOX BOUNDS (3 lines), ATOMS with the columns named (id, type, radius, x, y, z among them), then
 // one line per atom.
@@ -62,7 +47,7 @@ DumpFrame read_dump(const std::string& path) {
       throw InputError(path, lineno, 0, fmt::format("expected 'ITEM: {}', got '{}'", name, line));
   };
   const auto whole = [&](const char* what) {
-    const auto x = numbers(next(what), path, lineno);
+    const auto x = numbers_of_line(next(what), path, lineno);
     if (x.size() != 1 || x[0] < 0 || x[0] != std::floor(x[0]))
       throw InputError(path, lineno, 0, fmt::format("expected {} (one whole number), got '{}'", what, line));
     return static_cast<std::int64_t>(x[0]);
@@ -74,7 +59,7 @@ DumpFrame read_dump(const std::string& path) {
   const std::int64_t n = whole("the number of atoms");
   item("BOX BOUNDS");
   for (int i = 0; i < 3; ++i)
-    if (numbers(next("a line of box bounds"), path, lineno).size() < 2)
+    if (numbers_of_line(next("a line of box bounds"), path, lineno).size() < 2)
       throw InputError(path, lineno, 0, fmt::format("expected a box bound's low and high, got '{}'", line));
   item("ATOMS");
   std::vector<std::string> columns;
@@ -96,7 +81,7 @@ DumpFrame read_dump(const std::string& path) {
     if (static_cast<std::int64_t>(f.radii.size()) == n)
       throw InputError(path, lineno, 0,
                        fmt::format("expected {} atom lines (ITEM: NUMBER OF ATOMS) and then the end, got more", n));
-    const auto x = numbers(line, path, lineno);
+    const auto x = numbers_of_line(line, path, lineno);
     if (x.size() != columns.size())
       throw InputError(path, lineno, 0,
                        fmt::format("expected {} numbers (the columns {}), got {}", columns.size(),
