@@ -361,6 +361,33 @@ TEST_CASE("Progress after a resume: the observer's line counts the steps of the 
   CHECK_THAT(line_after_64_steps(600), Catch::StartsWith("bed: 66% t="));
 }
 
+TEST_CASE("Progress of a run without a step count: time elapsed instead of a percentage, and the case's detail",
+          "[dem][progress]") {
+  CHECK(open_progress_text(0.084, 3.1e6, 12) == "t=0.0840 s  3.10e+06 particle-steps/s  12 s elapsed");
+  std::FILE* sink = std::tmpfile();
+  REQUIRE(sink);
+  Simulation sim = small_bed(1);
+  int asked = 0;
+  {
+    ProgressObserver progress("slump B1", 0, 0.0, sink);  // the slump case's: until its stop rule
+    progress.set_detail([&] {
+      ++asked;
+      return std::string("flow cone +3 mm");
+    });
+    sim.run(64, {&progress});
+  }
+  std::rewind(sink);
+  char text[256] = {};
+  const bool got_line = std::fgets(text, sizeof text, sink) != nullptr;
+  std::fclose(sink);
+  REQUIRE(got_line);
+  const std::string line(text);
+  CHECK_THAT(line, Catch::StartsWith("slump B1: t="));
+  CHECK_THAT(line, Catch::Contains(" s elapsed  flow cone +3 mm"));
+  CHECK(line.find('%') == std::string::npos);
+  CHECK(asked == 1);  // asked only for the line printed (after the 64th step)
+}
+
 namespace {
 std::string bytes_of(const std::string& path) { return output_compare::read_file(path); }
 void put_bytes(const std::string& path, const std::string& bytes) {

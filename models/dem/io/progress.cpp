@@ -16,6 +16,10 @@ std::string progress_text(double fraction, double sim_time_s, double rate, doubl
                      rate, seconds_left);
 }
 
+std::string open_progress_text(double sim_time_s, double rate, double seconds_elapsed) {
+  return fmt::format("t={:.4f} s  {:.2e} particle-steps/s  {:.0f} s elapsed", sim_time_s, rate, seconds_elapsed);
+}
+
 ProgressFigures progress_figures(std::int64_t steps_before, std::int64_t steps_this_session,
                                  std::int64_t total_steps, std::size_t particles, double session_seconds) {
   ProgressFigures f;
@@ -33,7 +37,8 @@ ProgressFigures progress_figures(std::int64_t steps_before, std::int64_t steps_t
 
 ProgressObserver::ProgressObserver(std::string label, std::int64_t total_steps, double quiet_seconds,
                                    std::FILE* sink)
-    : label_(std::move(label)), total_(total_steps > 0 ? total_steps : 1), quiet_(quiet_seconds), sink_(sink),
+    : label_(std::move(label)), total_(total_steps > 0 ? total_steps : 1), open_ended_(total_steps <= 0),
+      quiet_(quiet_seconds), sink_(sink),
       start_(std::chrono::steady_clock::now()), last_(start_) {
   ++active_observers;
 }
@@ -51,7 +56,9 @@ void ProgressObserver::on_step(const Simulation& sim) {
   last_ = now;
   printed_once_ = true;
   const ProgressFigures f = progress_figures(before_, done_, total_, sim.particles().size(), elapsed);
-  const std::string text = progress_text(f.fraction, sim.time_s(), f.particle_steps_per_s, f.seconds_left);
+  std::string text = open_ended_ ? open_progress_text(sim.time_s(), f.particle_steps_per_s, elapsed)
+                                 : progress_text(f.fraction, sim.time_s(), f.particle_steps_per_s, f.seconds_left);
+  if (detail_) text += "  " + detail_();
   if (own_lines) {  // one whole line per call: lines of concurrent runs do not mix
     std::fprintf(sink_, "%s: %s\n", label_.c_str(), text.c_str());
   } else {

@@ -7,11 +7,16 @@
 // prefixed with the label, so that concurrent runs stay readable.
 // A resumed run (`pumpsim dem resume`) calls count_from(): its percentage and time left are of the
 // whole run, its rate is measured on this session's steps only.
+// A run that ends by a stop rule, not a step count (the slump: until the flow stops), passes
+// total_steps 0: its line says the time elapsed instead of a percentage and the time left. A case
+// adds what only it knows (the slump's stage, cone lift, height and spread) with set_detail().
 #pragma once
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <string>
+#include <utility>
 
 #include "models/dem/engine/simulation.hpp"
 
@@ -27,12 +32,16 @@ class ProgressObserver : public Observer {
   ProgressObserver& operator=(const ProgressObserver&) = delete;
   // A resumed run: `steps_done_before` of the total steps were done by the sessions before this one.
   void count_from(std::int64_t steps_done_before) { before_ = steps_done_before; }
+  // Text put after the figures on each line (called only when a line is printed).
+  void set_detail(std::function<std::string()> detail) { detail_ = std::move(detail); }
   void on_step(const Simulation& sim) override;
   void on_finish(const Simulation& sim) override;
 
  private:
   std::string label_;
   std::int64_t total_, before_ = 0, done_ = 0;
+  bool open_ended_;
+  std::function<std::string()> detail_;
   double quiet_;
   std::FILE* sink_;
   bool printed_ = false, printed_once_ = false;
@@ -53,5 +62,7 @@ ProgressFigures progress_figures(std::int64_t steps_before, std::int64_t steps_t
 // "42% t=0.0840 s  3.1e+06 particle-steps/s  12 s left" (pure, for tests).
 std::string progress_text(double fraction, double sim_time_s, double particle_steps_per_s,
                           double seconds_left);
+// A run without a step count: "t=0.0840 s  3.1e+06 particle-steps/s  12 s elapsed" (pure).
+std::string open_progress_text(double sim_time_s, double particle_steps_per_s, double seconds_elapsed);
 
 }  // namespace pumpsim::dem

@@ -7,9 +7,11 @@
 #include <ctime>
 #include <fmt/format.h>
 #include <memory>
+#include <optional>
 
 #include "models/dem/engine/limits.hpp"
 #include "models/dem/io/checkpoint.hpp"
+#include "models/dem/io/progress.hpp"
 #include "models/dem/io/vtk.hpp"
 #include "models/dem/mix/particles.hpp"
 #include "models/dem/mix/packing.hpp"
@@ -236,7 +238,19 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
         spec.snapshot_folder, "slump", std::max<std::int64_t>(1, std::llround(spec.snapshot_interval_s / dt)));
 
   double particle_steps = 0;
-  auto last_print = std::chrono::steady_clock::now();
+  // The progress line (io/progress.hpp): open-ended, the run stops by its stop rule; the detail is
+  // the last sample's.
+  std::optional<ProgressObserver> progress;
+  SlumpSample last_sample;
+  if (spec.progress) {
+    progress.emplace("slump " + spec.mix_id, 0);
+    progress->set_detail([&] {
+      return fmt::format("{} cone +{:.0f} mm  top {:.0f} mm  flow {:.0f} mm  v_rms {:.4f} m/s  {} particles",
+                         stage_name(last_sample.stage), units::m_to_mm(last_sample.cone_lift_m),
+                         units::m_to_mm(last_sample.top_height_m), units::m_to_mm(last_sample.slump_flow_m),
+                         last_sample.rms_speed_m_s, sim.particles().size());
+    });
+  }
   SlumpStage stage = SlumpStage::Settle;
   FlowStopMonitor settle(spec.settle_stop), stop(spec.flow_stop);
   // Checkpoints (models/dem/io/checkpoint.hpp): written before a step, when every step before it
@@ -276,17 +290,7 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
     for (const auto& x : p.position)
       if (std::fabs(x.x) > spec.plate_half_width_m || std::fabs(x.y) > spec.plate_half_width_m) ++s.off_plate;
     r.history.push_back(s);
-    if (spec.progress && seconds_since(last_print) > 5) {
-      last_print = std::chrono::steady_clock::now();
-      const double elapsed = seconds_since(wall_start);
-      std::fprintf(stderr, "%s\n",
-                   fmt::format("slump {}: {:<6} t={:.3f} s  cone +{:.0f} mm  top {:.0f} mm  flow {:.0f} mm  "
-                               "v_rms {:.4f} m/s  {} particles  {:.2e} particle-steps/s  {:.0f} s elapsed",
-                               spec.mix_id, stage_name(stage), s.time_s, units::m_to_mm(s.cone_lift_m),
-                               units::m_to_mm(s.top_height_m), units::m_to_mm(s.slump_flow_m), s.rms_speed_m_s,
-                               p.size(), elapsed > 0 ? particle_steps / elapsed : 0.0, elapsed)
-                       .c_str());
-    }
+    last_sample = s;
     return s;
   };
   auto advance = [&]() {
@@ -294,6 +298,7 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
     sim.step();
     particle_steps += static_cast<double>(sim.particles().size());
     if (snapshots) snapshots->on_step(sim);
+    if (progress) progress->on_step(sim);
   };
 
   auto flow_start = std::chrono::steady_clock::now();
@@ -388,6 +393,7 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
     write_vtk_snapshot(join_path(spec.snapshot_folder, "slump_final.vtk"), p, sim.time_s());
     r.snapshots = (snapshots ? snapshots->snapshots_written() : 0) + 1;
   }
+  if (progress) progress->on_finish(sim);
   r.wall_time_s = seconds_since(wall_start) + control.wall_seconds_before();  // + sessions before a resume
   r.cpu_time_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   r.particle_steps_per_s = r.wall_time_s > 0 ? particle_steps / r.wall_time_s : 0;
