@@ -11,6 +11,14 @@
 #   misc checks), warnings as errors, on src/, models/ and validation/, and on their headers. Tests
 #   are left out of clang-tidy: Catch2's macros trip bugprone checks inside the library's own code
 #   and triple the time.
+# - A unity build's database (CMAKE_UNITY_BUILD, what CI's build/ is) lists batches that #include
+#   ten sources each: both tools then read each batch once, the headers parsed once per batch
+#   instead of once per file (clang-tidy 118 CPU-s instead of 486, docs/reliability.md), and report
+#   a finding at its line of the source file (the sources are not headers to either tool: the checks
+#   that treat headers differently go by the file's extension). bugprone-suspicious-include, which
+#   would flag the batches' own #include of a .cpp, is then replaced by a search of the sources for
+#   such an #include. A per-file database (a build configured with -DCMAKE_UNITY_BUILD=OFF) is
+#   checked file by file, with the same checks.
 # - --deep (not CI): clang-tidy also runs the Clang static analyzer's path-sensitive checks
 #   (clang-analyzer-core.*, clang-analyzer-cplusplus.*, clang-analyzer-deadcode.DeadStores). They
 #   are about 40 % of clang-tidy's CPU time (engine/simulation.cpp: 166 s with them, 8.5 s
@@ -29,11 +37,9 @@ if [[ ! -f "$build/compile_commands.json" ]]; then
 fi
 root=$(pwd)
 status=0
-# A unity build's database lists its batches, not the sources: the checks would see none of them.
-if grep -q '/Unity/unity_' "$build/compile_commands.json"; then
-  echo "static: $build is a unity build (CMAKE_UNITY_BUILD); give a folder configured with -DCMAKE_UNITY_BUILD=OFF" >&2
-  exit 2
-fi
+unity=0
+if grep -q '/Unity/unity_' "$build/compile_commands.json"; then unity=1; fi
+build_abs=$(cd "$build" && pwd)
 
 start=$SECONDS
 echo "static: cppcheck on the project's sources ($build/compile_commands.json)"
@@ -56,14 +62,24 @@ if [[ "${PUMPSIM_CLANG_TIDY:-1}" != 1 ]]; then
 fi
 
 start=$SECONDS
+# The sources of src/, models/ and validation/, or (unity) their batches and the sources kept out
+# of a batch (those with flags of their own, engine/pair_batch.cpp).
 mapfile -t files < <(grep -o '"file": *"[^"]*"' "$build/compile_commands.json" |
-  sed -E 's/"file": *"(.*)"/\1/' | grep -E "^$root/(src|models|validation)/" | sort -u)
+  sed -E 's/"file": *"(.*)"/\1/' | grep -E "^($root|$build_abs)/(src|models|validation)/" | sort -u)
 # clang does not know GCC's -mtune-ctrl (models/dem/CMakeLists.txt): clang-tidy reads a copy of
 # the compilation database without it.
 db=$(mktemp -d)
 sed -E 's/ -mtune-ctrl=[^ "]*//g' "$build/compile_commands.json" >"$db/compile_commands.json"
 tidy=(clang-tidy-14 -p "$db" --quiet)
 what="checks in .clang-tidy"
+if ((unity)); then
+  tidy+=("--checks=-bugprone-suspicious-include")
+  what="$what; unity batches"
+  if grep -rnE '#include[[:space:]]*[<"][^">]*\.(c|cc|cpp|cxx)[">]' src models validation tests bench; then
+    echo "static: a source includes a .cpp file (above) [bugprone-suspicious-include]"
+    status=1
+  fi
+fi
 if ((deep)); then
   tidy+=("--checks=clang-analyzer-core.*,clang-analyzer-cplusplus.*,clang-analyzer-deadcode.DeadStores")
   what="checks in .clang-tidy and the static analyzer's (--deep)"
@@ -71,7 +87,7 @@ fi
 echo "static: clang-tidy on ${#files[@]} files of src/, models/, validation/ ($what)"
 log=$(mktemp)
 if ! printf '%s\n' "${files[@]}" |
-    xargs -P "$jobs" -n 2 "${tidy[@]}" >"$log" 2>&1; then
+    xargs -P "$jobs" -n 1 "${tidy[@]}" >"$log" 2>&1; then
   grep -v -E '^[0-9]+ warnings? (and [0-9]+ errors? )?generated\.$|^Suppressed [0-9]+ warnings|^Use -header-filter|^Error while processing' "$log" || true
   echo "static: clang-tidy found problems (above)"
   status=1

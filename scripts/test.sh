@@ -2,11 +2,10 @@
 # The whole check, what CI runs (.ci/run): installs what is missing, then
 #   1. builds pumpsim and its tests (Release, build/);
 #   2. static checks: scripts/check_static.sh (cppcheck and clang-tidy; PUMPSIM_CLANG_TIDY=0 skips
-#      clang-tidy), in the background while step 3 builds: they read only the sources and the
-#      compilation database of build-static/ (configured, never built: one entry per source file),
-#      and the two cores are then busy through both (their output is printed when the sanitized
+#      clang-tidy), in the background while step 3 builds: they read only the sources and build/'s
+#      compilation database, one unity batch at a time (their output is printed when the sanitized
 #      build is done; a finding fails the script there);
-#   3. builds it again with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/, gcc, -O1,
+#   3. builds it again with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/, gcc, -Og,
 #      assertions on, the batched pair laws for the x86-64 baseline only) and runs the whole test
 #      suite under them (but the golden outputs, which hold the Release build's bits): any report fails;
 #   4. runs the whole test suite on the Release build.
@@ -47,11 +46,8 @@ stamp "release build done"
 static_pid=""
 if [[ "${PUMPSIM_SKIP_STATIC:-0}" != 1 ]]; then
   static_log=build/check_static.log
-  # The static checks read a compilation database of the source files themselves, not of the
-  # unity batches: a folder configured without unity builds (no compile step).
-  # shellcheck disable=SC2046
-  cmake -S . -B build-static $(generator build-static) -DCMAKE_BUILD_TYPE=Release -DCMAKE_UNITY_BUILD=OFF >/dev/null
-  { time ./scripts/check_static.sh build-static; } >"$static_log" 2>&1 &
+  # The static checks read build/'s compilation database, its unity batches (check_static.sh).
+  { time ./scripts/check_static.sh build; } >"$static_log" 2>&1 &
   static_pid=$!
   # A step that fails before the result is read leaves no checks running behind the script.
   trap '[[ -n "$static_pid" ]] && kill "$static_pid" 2>/dev/null' EXIT
@@ -71,10 +67,12 @@ finish_static() {
 }
 
 if [[ "${PUMPSIM_SKIP_SANITIZE:-0}" != 1 ]]; then
-  # -O1 with line tables: the speed ASan recommends, readable stacks, and assert() left on.
+  # -Og with line tables: the optimisations that keep the code debuggable, readable stacks, and
+  # assert() left on. Against -O1 (what ASan's documentation suggests) the build takes 246 s
+  # instead of about 380 and the suite 297 s instead of 259 (docs/reliability.md, CI time).
   # shellcheck disable=SC2046
   cmake -S . -B build-asan $(generator build-asan) -DPUMPSIM_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug \
-    -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" "${unity[@]}" >/dev/null
+    -DCMAKE_CXX_FLAGS_DEBUG="-Og -g1" "${unity[@]}" >/dev/null
   time cmake --build build-asan -j"$jobs"
   stamp "sanitized build done"
   finish_static

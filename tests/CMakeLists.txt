@@ -8,6 +8,11 @@ target_link_libraries(pumpsim_catch_main PUBLIC Catch2::Catch2)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   target_compile_options(pumpsim_catch_main PRIVATE -O1)
 endif()
+# In the sanitized build the runner, third-party code like the standard library, is not
+# instrumented (the tests' own files and the libraries are): 39 -> 17 CPU-s to compile.
+if(PUMPSIM_SANITIZE)
+  target_compile_options(pumpsim_catch_main PRIVATE -O1 -fno-sanitize=all)
+endif()
 
 # One test executable per area (tests/<area>/*.cpp); each Catch2 TEST_CASE becomes a ctest test.
 file(GLOB TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
