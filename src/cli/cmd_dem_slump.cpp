@@ -82,7 +82,8 @@ int cmd_dem_slump(const Args& args) {
                   "Reduced as `pumpsim dem pump` is (MP diameter, shear-modulus scale: docs/dem-pump.md and\n"
                   "docs/dem-slump.md).\n\n"
                   "Writes, per mix: summary.json, history.csv, profile.csv, profile/history/energy plots (.svg, .png, .gp),\n"
-                  "vtk/slump_*.vtk; and DIR/slump_table.csv (the comparison, schema in docs/dem-slump.md) and slump_table.md.",
+                  "vtk/slump_*.vtk (slump_fill.vtk: the struck-off fill as the lift starts; slump_final.vtk); and\n"
+                  "DIR/slump_table.csv (the comparison, schema in docs/dem-slump.md) and slump_table.md.",
                   "  pumpsim dem slump --mix B1 --out out/slump-B1\n"
                   "  pumpsim dem slump --mix all --out out/slump --threads 2\n"
                   "  pumpsim dem slump --mix B1 --cone-scale 0.4 --out /tmp/slump-small"))

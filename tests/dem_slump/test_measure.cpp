@@ -41,6 +41,14 @@ TEST_CASE("Slump measure: the top of a flat layer is its particles' top, a perch
   const std::size_t n = two.x.size();
   for (std::size_t i = 0; i < n; ++i) two.add(two.x[i].x, two.x[i].y, 3 * r, r);
   CHECK(top_height_m(two.x, two.r, g) == Approx(4 * r).epsilon(1e-12));
+  // A column standing less than half a column above its neighbours is the highest point (the
+  // standard's, not a median of the columns near the axis).
+  Layout bump = ellipse_layer(0.12, 0.12, r);
+  std::size_t nearest = 0;
+  for (std::size_t i = 0; i < bump.x.size(); ++i)
+    if (std::hypot(bump.x[i].x, bump.x[i].y) < std::hypot(bump.x[nearest].x, bump.x[nearest].y)) nearest = i;
+  bump.x[nearest].z += 0.6 * r;  // 0.3 of a column above its neighbours
+  CHECK(top_height_m(bump.x, bump.r, g) == Approx(2.6 * r).epsilon(1e-12));
   // Nothing near the axis: 0.
   Layout far;
   far.add(0.3, 0.3, r, r);
@@ -95,4 +103,41 @@ TEST_CASE("Slump measure: a height profile finds the surface of a conical heap",
     ++checked;
   }
   CHECK(checked >= 18);
+}
+
+TEST_CASE("Slump measure: the bulk of a heap, against closed forms for a sphere, a monolayer and a cubic packing",
+          "[dem_slump]") {
+  const double r = 0.01, pi = 3.14159265358979323846;
+  // One sphere resting on the plate: under its surface lie the cylinder below its equator and the
+  // upper hemisphere, pi r^2 r + (2/3) pi r^3 = (5/3) pi r^3.
+  const HeapBulk one = heap_bulk({{0.0003, -0.0007, r}}, {r}, 0.002, 0.05);
+  CHECK(one.solid_volume_m3 == Approx(4.0 / 3.0 * pi * r * r * r).epsilon(1e-12));
+  CHECK(one.envelope_volume_m3 == Approx(5.0 / 3.0 * pi * r * r * r).epsilon(0.01));
+  CHECK(one.core_points == 0);  // too thin for a core
+  // A simple cubic packing of touching spheres, 12 x 12 x n about the axis: the envelope of one
+  // layer is (5/3) pi r^3 a sphere (the gaps between the spheres reach the plate), each layer
+  // more adds its footprints' prism pi r^2 2r; the core's solid fraction is pi / 6.
+  std::vector<Vec3> x;
+  std::vector<double> radii;
+  const auto add_layer = [&](int k) {
+    for (int i = 0; i < 12; ++i)
+      for (int j = 0; j < 12; ++j) {
+        x.push_back({(2 * i - 11) * r, (2 * j - 11) * r, (2 * k + 1) * r});
+        radii.push_back(r);
+      }
+  };
+  add_layer(0);
+  const HeapBulk mono = heap_bulk(x, radii, 0.001, 0.05);
+  CHECK(mono.envelope_volume_m3 == Approx(144 * 5.0 / 3.0 * pi * r * r * r).epsilon(0.01));
+  for (int k = 1; k < 10; ++k) add_layer(k);
+  const HeapBulk cube = heap_bulk(x, radii, 0.001, 0.05);
+  CHECK(cube.envelope_volume_m3 == Approx(mono.envelope_volume_m3 + 9 * 144 * pi * r * r * 2 * r).epsilon(0.01));
+  CHECK(cube.core_points > 10000);
+  CHECK(cube.core_solid_fraction == Approx(pi / 6).epsilon(0.02));
+  // Compacted: the same spheres overlapping by a tenth of a diameter in every direction hold more
+  // of the core, and a heap of nothing holds none.
+  for (auto& p : x) p = p * 0.9;
+  for (auto& rr : radii) rr = r;
+  CHECK(heap_bulk(x, radii, 0.001, 0.05).core_solid_fraction > 1.2 * cube.core_solid_fraction);
+  CHECK(heap_bulk({}, {}, 0.002, 0.05).core_points == 0);
 }

@@ -160,7 +160,7 @@ LiggghtsSlumpImportResult import_liggghts_slump(const std::string& run_dir, cons
     }
 
   LiggghtsSlumpImportResult r;
-  r.slump_m = fill_height - top;
+  r.slump_m = field<double>(cj, case_path, "cone.height_m") - top;  // GB/T 50080: cone height - highest point
   r.slump_flow_m = flow.mean_m;
   r.time_s = static_cast<double>(end.step) * dt;
   r.particles = end.radii.size();

@@ -1,9 +1,9 @@
 // Measuring a slump test from particle positions, as GB/T 50080-2016 measures the concrete:
-//  - slump: the drop of the top of the concrete (the standard: cone height minus the highest point
-//    of the slumped concrete). The "top" is made robust to a single particle perched on the
-//    heap: the plan around the axis is cut into square columns one largest-particle diameter
-//    wide; each column's top is its highest particle top (z + r); the top of the concrete is the
-//    median of the tops of the columns whose centres lie within `axis_radius` of the axis.
+//  - slump: the standard's, the cone height minus the highest point of the slumped concrete. The
+//    plan around the axis is cut into square columns one largest-particle diameter wide; each
+//    column's top is its highest particle top (z + r); the highest point is the highest top of the
+//    columns whose centres lie within `axis_radius` of the axis, passing over a column that
+//    stands more than half a column above all its neighbours (a sphere perched alone on the heap).
 //  - slump-flow: the mean of the largest spread diameter and the diameter perpendicular to it
 //    (the standard's two diameters). The spread along a direction is the extent of the continuous
 //    mass in a strip along that line through the axis: walking out from the axis, a particle
@@ -29,7 +29,8 @@ struct SlumpGauge {
 // the largest diameter; axis radius as given.
 SlumpGauge gauge_for(const std::vector<double>& radii, double axis_radius_m);
 
-// Height of the top of the concrete at the axis, m above the plate (0 when no column is near).
+// Height of the highest point of the concrete near the axis, m above the plate (0 when no column is
+// near).
 double top_height_m(const std::vector<Vec3>& positions, const std::vector<double>& radii, const SlumpGauge& g);
 
 // Extent of the continuous mass along the line through the axis at angle theta (rad) in the
@@ -53,5 +54,25 @@ struct HeightProfile {
 };
 HeightProfile height_profile(const std::vector<Vec3>& positions, const std::vector<double>& radii,
                              const SlumpGauge& g, double theta_rad, double half_length_m, double bin_m);
+
+// The bulk of the heap (or of the fill in the cone), the plate at z = 0:
+//  - envelope volume: the volume under the highest sphere surface above each cell of a square grid
+//    `cell_m` wide (the height above the cell's centre times the cell's area, summed): the voids
+//    inside the mass count, the dips between the spheres at its surface and the gaps reaching the
+//    plate between spheres do not (a sphere alone on the plate: (5/3) pi r^3, as is each sphere of
+//    a square monolayer);
+//  - core solid fraction: the share of the points of a lattice (spacing `cell_m`) inside a sphere,
+//    in the cylinder r < core_radius_m about the axis (x = y = 0) between one largest diameter above
+//    the plate and one largest diameter below the envelope's surface above the point: the packing
+//    away from its faces, where the fill and the heap can be compared (the fresh concrete, whose
+//    paste fills the voids, keeps its volume as it slumps; a packing of spheres may compact).
+struct HeapBulk {
+  double solid_volume_m3 = 0;      // sum of 4/3 pi r^3
+  double envelope_volume_m3 = 0;   // under the surface
+  double core_solid_fraction = 0;  // 0 when the core holds no lattice point
+  long core_points = 0;            // lattice points in the core
+};
+HeapBulk heap_bulk(const std::vector<Vec3>& positions, const std::vector<double>& radii, double cell_m,
+                   double core_radius_m);
 
 }  // namespace pumpsim::dem

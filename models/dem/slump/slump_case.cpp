@@ -37,6 +37,12 @@ ElasticMaterial elastic_material(const std::string& name, const Material& m, dou
   return e;
 }
 
+// The bulk's cell (measure.hpp heap_bulk). Assumed: a quarter of the smallest sphere's diameter at
+// the shared default (8 mm MP), which gives the closed forms within 1 % (tests/dem_slump). Its core
+// (bulk_core_radius below) is the cone's top radius less one largest diameter: inside it the fill's
+// surface is its flat top, not the cone's steep wall, and the heap's is its thick centre.
+constexpr double kBulkCell_m = 0.002;
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -76,6 +82,7 @@ void save_progress(StateWriter& w, const SlumpResult& r) {
   w.vec(r.fill_profile.height_m);
   w.pod(r.lift_start_s);
   w.pod(r.cone_cleared_s);
+  w.pod(r.fill_bulk);
 }
 
 void load_progress(StateReader& in, SlumpResult& r) {
@@ -96,6 +103,7 @@ void load_progress(StateReader& in, SlumpResult& r) {
   in.vec(r.fill_profile.height_m);
   in.into(r.lift_start_s);
   in.into(r.cone_cleared_s);
+  in.into(r.fill_bulk);
 }
 
 }  // namespace
@@ -231,6 +239,7 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
   SlumpGauge history_gauge = gauge;
   history_gauge.angle_step_deg = 5;
   const double d_max = gauge.column_m;
+  const double bulk_core_radius = std::max(0.0, cone.top_radius_m - d_max);
 
   std::unique_ptr<VtkSnapshotObserver> snapshots;
   if (!spec.snapshot_folder.empty() && spec.snapshot_interval_s > 0)
@@ -331,9 +340,14 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
     r.concrete_density_kg_m3 = r.particle_mass_kg / cone.volume_m3();
     r.fill_height_m = top_height_m(p0.position, p0.radius, gauge);
     r.fill_profile = height_profile(p0.position, p0.radius, gauge, 0, 1.5 * cone.bottom_radius_m, 0.5 * d_max);
+    r.fill_bulk = heap_bulk(p0.position, p0.radius, kBulkCell_m, bulk_core_radius);
+    if (!spec.snapshot_folder.empty()) {  // the struck-off fill, as the lift starts
+      ensure_directory(spec.snapshot_folder);
+      write_vtk_snapshot(join_path(spec.snapshot_folder, "slump_fill.vtk"), p0, sim.time_s());
+    }
     if (r.fill_height_m < 0.97 * cone.height_m)
       r.notes.push_back(fmt::format("the settled fill reaches {:.0f} mm at the axis, below the {:.0f} mm rim; the "
-                                    "slump is measured from the fill height",
+                                    "slump, from the cone's height as the standard's, includes that shortfall",
                                     units::m_to_mm(r.fill_height_m), units::m_to_mm(cone.height_m)));
 
     // 3. Lift, then flow until it stops.
@@ -345,7 +359,7 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
   while (sim.time_s() - r.lift_start_s < spec.max_flow_time_s) {
     advance();
     if (sim.step_count() % sample_every != 0) continue;
-    const SlumpSample s = sample(r.fill_height_m);
+    const SlumpSample s = sample(cone.height_m);
     if (stage == SlumpStage::Lift && s.cone_lift_m > s.top_height_m + d_max) {
       stage = SlumpStage::Flow;
       r.cone_cleared_s = s.time_s;
@@ -364,8 +378,9 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
   // 4. Final measures.
   const auto& p = sim.particles();
   r.top_height_m = top_height_m(p.position, p.radius, gauge);
-  r.slump_m = r.fill_height_m - r.top_height_m;
+  r.slump_m = cone.height_m - r.top_height_m;  // GB/T 50080: the cone height minus the highest point
   r.flow = slump_flow(p.position, p.radius, gauge);
+  r.heap_bulk = heap_bulk(p.position, p.radius, kBulkCell_m, bulk_core_radius);
   const double half_length = std::max(0.6 * r.flow.largest_m + 0.05, 1.5 * cone.bottom_radius_m);
   r.final_profile_largest = height_profile(p.position, p.radius, gauge, r.flow.largest_angle_rad, half_length, 0.5 * d_max);
   r.final_profile_perpendicular = height_profile(p.position, p.radius, gauge, r.flow.largest_angle_rad + 0.5 * units::pi,

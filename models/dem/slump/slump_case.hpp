@@ -85,8 +85,8 @@ struct SlumpSample {
   double cone_lift_m = 0;        // height of the cone's rim above the plate
   double kinetic_energy_J = 0;
   double rms_speed_m_s = 0;
-  double top_height_m = 0;       // top of the concrete at the axis (measure.hpp)
-  double slump_m = 0;            // fill height - top height (0 before the lift)
+  double top_height_m = 0;       // highest point of the concrete near the axis (measure.hpp)
+  double slump_m = 0;            // cone height - highest point (GB/T 50080; 0 before the lift)
   double spread_x_m = 0, spread_y_m = 0;  // diameters along the plate's x and y axes
   double slump_flow_m = 0;       // the standard's mean of two perpendicular diameters
   long off_plate = 0;            // particles beyond the plate's edge
@@ -101,9 +101,13 @@ struct SlumpResult {
   long generated = 0, struck_off = 0, particles = 0, cap_particles = 0, mp_particles = 0;
   double particle_mass_kg = 0;           // after strike-off
   double concrete_density_kg_m3 = 0;     // mass / cone volume (the bulk density the fill reached)
-  double fill_height_m = 0;              // top at the axis when the lift starts
-  double top_height_m = 0;               // at the end
-  double slump_m = 0;                    // fill height - final top height
+  double fill_height_m = 0;              // highest point of the fill when the lift starts
+  // The bulk (measure.hpp heap_bulk: the envelope volume, the core's solid fraction) of the fill
+  // when the lift starts and of the heap at the end: the concrete keeps its volume, a packing may
+  // compact.
+  HeapBulk fill_bulk, heap_bulk;
+  double top_height_m = 0;               // highest point at the end
+  double slump_m = 0;                    // cone height - final highest point (GB/T 50080)
   SlumpFlow flow;                        // final
   long off_plate = 0, below_plate = 0, carried_by_cone = 0;
   long particles_at_end = 0;

@@ -38,6 +38,18 @@ nlohmann::json slump_summary_json(const SlumpResult& r, const SlumpSpec& spec, c
   j["particle_mass_kg"] = r.particle_mass_kg;
   j["mass_at_end_kg"] = r.mass_at_end_kg;
   j["fill_bulk_density_kg_m3"] = r.concrete_density_kg_m3;
+  const auto bulk = [](const HeapBulk& b) {
+    return nlohmann::json{{"solid_volume_L", b.solid_volume_m3 * 1e3},
+                          {"envelope_volume_L", b.envelope_volume_m3 * 1e3},
+                          {"core_solid_fraction", b.core_solid_fraction},
+                          {"core_points", b.core_points}};
+  };
+  j["bulk"] = {{"fill", bulk(r.fill_bulk)},
+               {"heap", bulk(r.heap_bulk)},
+               {"envelope_volume_change_percent",
+                r.fill_bulk.envelope_volume_m3 > 0
+                    ? 100 * (r.heap_bulk.envelope_volume_m3 / r.fill_bulk.envelope_volume_m3 - 1)
+                    : 0.0}};
   j["wall_time_s"] = r.wall_time_s;
   j["particle_steps_per_s"] = r.particle_steps_per_s;
   j["cpu_time_s"] = r.cpu_time_s;
