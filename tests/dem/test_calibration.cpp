@@ -110,3 +110,18 @@ TEST_CASE("CLI: pumpsim dem oblique writes the sweep table and refuses a bad fla
   std::filesystem::remove_all(dir);
   CHECK(run_pumpsim_args(words("dem impact --angle-deg 30")).exit_code == 2);  // --angle-deg needs --wall
 }
+
+TEST_CASE("Materials: the paper's glass, fine glass and steel come from data/materials.csv, as sections 2.1.2 and 2.3 give them",
+          "[dem][calibration]") {
+  // The rows' values to the last bit of the paper's numbers (E = 2 G (1 + nu)).
+  const ElasticMaterial glass = paper_glass(), fine = paper_fine_glass(), steel = paper_steel();
+  CHECK(glass.density_kg_m3 == 2530);
+  CHECK(glass.youngs_modulus_Pa == 2 * 1.97e9 * (1 + 0.25));
+  CHECK(glass.poisson_ratio == 0.25);
+  CHECK(fine.density_kg_m3 == 2487);
+  CHECK(fine.youngs_modulus_Pa == 2 * 1.93e9 * (1 + 0.26));
+  CHECK(fine.poisson_ratio == 0.26);
+  CHECK(steel.density_kg_m3 == 7750);
+  CHECK(steel.youngs_modulus_Pa == 2 * 72.797e9 * (1 + 0.305));
+  CHECK(steel.poisson_ratio == 0.305);
+}

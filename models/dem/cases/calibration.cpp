@@ -2,10 +2,14 @@
 
 #include <cmath>
 #include <fmt/format.h>
+#include <map>
 #include <stdexcept>
 
 #include "models/dem/engine/simulation.hpp"
+#include "src/core/errors.hpp"
+#include "src/core/materials.hpp"
 #include "src/core/units.hpp"
+#include "src/io/tables.hpp"
 
 namespace pumpsim::dem {
 
@@ -27,9 +31,25 @@ std::string calibration_test_name(CalibrationTest t) {
   return "?";
 }
 
-ElasticMaterial paper_glass() { return {"glass", 2530, 2 * 1.97e9 * (1 + 0.25), 0.25}; }
-ElasticMaterial paper_fine_glass() { return {"fine glass", 2487, 2 * 1.93e9 * (1 + 0.26), 0.26}; }
-ElasticMaterial paper_steel() { return {"steel", 7750, 2 * 72.797e9 * (1 + 0.305), 0.305}; }
+namespace {
+// The equipment's rows of data/materials.csv (the one source of the materials), read once.
+ElasticMaterial bundled_material(const std::string& row, const char* name) {
+  static const std::map<std::string, Material> table = load_materials(data_path("materials.csv"));
+  const auto it = table.find(row);
+  const std::string path = data_path("materials.csv");
+  if (it == table.end())
+    throw InputError(path, 0, 0, fmt::format("expected a row '{}' (the DEM's {})", row, name));
+  const Material& m = it->second;
+  if (!m.shear_modulus_Pa || !m.poisson_ratio)
+    throw InputError(path, 0, 0,
+                     fmt::format("expected the shear modulus and Poisson's ratio of '{}' (the DEM's {})", row, name));
+  return {name, m.density_kg_m3, 2 * *m.shear_modulus_Pa * (1 + *m.poisson_ratio), *m.poisson_ratio};
+}
+}  // namespace
+
+ElasticMaterial paper_glass() { return bundled_material("coarse_glass", "glass"); }
+ElasticMaterial paper_fine_glass() { return bundled_material("fine_glass", "fine glass"); }
+ElasticMaterial paper_steel() { return bundled_material("stainless_steel", "steel"); }
 
 ElasticMaterial scaled_material(ElasticMaterial m, double modulus_scale, double density_kg_m3) {
   m.youngs_modulus_Pa *= modulus_scale;

@@ -21,7 +21,9 @@ std::string calibration_test_name(CalibrationTest test);
 
 // The paper's glass (section 2.1.2: 2530 kg/m3, G = 1.97 GPa, nu = 0.25), fine glass (section
 // 2.1.2: 2487 kg/m3, G = 1.93 GPa, nu = 0.26; the MP of the pump case) and stainless steel
-// (section 2.3: 7750 kg/m3, G = 72.797 GPa, nu = 0.305); E = 2 G (1 + nu).
+// (section 2.3: 7750 kg/m3, G = 72.797 GPa, nu = 0.305), from their rows of data/materials.csv
+// (coarse_glass, fine_glass, stainless_steel; InputError naming the file if one is missing);
+// E = 2 G (1 + nu).
 ElasticMaterial paper_glass();
 ElasticMaterial paper_fine_glass();
 ElasticMaterial paper_steel();
