@@ -114,7 +114,7 @@ TEST_CASE("Pump case: one short horizontal run, checked end to end", "[dem_pump]
       CHECK(j.contains(key));
     for (const char* stage : {"horizontal", "bend", "vertical"}) CHECK(j["stage_mean_pressure_MPa"].contains(stage));
     CHECK(j["contacts"]["horizontal"].contains("CAP-CAP"));
-    CHECK(j["contacts"]["horizontal"]["CAP-pipe"].get<double>() > 0);
+    CHECK(j["contacts"]["horizontal"]["CAP-wall"].get<double>() > 0);  // the inputs' pair names
   }
   SECTION("the piston in the simulation follows its start-up ramp") {
     const PumpResult& r = short_run();

@@ -587,3 +587,28 @@ TEST_CASE("DEM evidence: a stage with the whole plug in the bend has no velocity
              Contains("| bend | 5 | not sampled (no particle in a straight part)") && Contains("plug flow"));
   fs::remove(path);
 }
+
+TEST_CASE("DEM evidence: the pair names are the inputs' (CAP-wall, MP-wall, MP-CAP), a summary with the earlier -pipe names still reads",
+          "[dem_pump][dem_model]") {
+  PumpCaseSpec spec = default_pump_case();
+  PumpResult r;
+  r.stages.samples = {10, 0, 0};
+  r.stages.pressure_Pa = {1000, 0, 0};
+  r.stages.velocity_profile[0] = {1.0, 1.0, 0.99, 0.98, 0.97};
+  r.stages.contacts[0] = {100, 20, 300, 80, 900};  // CAP-CAP, CAP-wall, MP-CAP, MP-wall, MP-MP
+  nlohmann::json j = nlohmann::json::parse(pump_summary_json(spec, r));
+  auto& c = j["contacts"]["horizontal"];
+  for (const char* name : {"CAP-CAP", "CAP-wall", "MP-CAP", "MP-wall", "MP-MP"}) CHECK(c.contains(name));
+  const fs::path now = scratch("names_now.json");
+  std::ofstream(now) << j.dump();
+  CHECK(load_dem_evidence(now.string()).stages.at(0).cap_wall_contact_share == Approx(20.0 / 100.0));
+  c["CAP-pipe"] = c["CAP-wall"];
+  c["MP-pipe"] = c["MP-wall"];
+  c.erase("CAP-wall");
+  c.erase("MP-wall");
+  const fs::path before = scratch("names_before.json");
+  std::ofstream(before) << j.dump();
+  CHECK(load_dem_evidence(before.string()).stages.at(0).cap_wall_contact_share == Approx(20.0 / 100.0));
+  fs::remove(now);
+  fs::remove(before);
+}

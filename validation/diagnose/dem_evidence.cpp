@@ -78,8 +78,10 @@ DemEvidence load_dem_evidence(const std::string& path) {
     }
     v.cap_wall_force_share = number(share, stage, path, "wall_normal_force_share_CAP.");
     const json& c = member(contacts, stage, path, "contacts.");
-    const double cap = number(c, "CAP-pipe", path, fmt::format("contacts.{}.", stage));
-    const double mp = number(c, "MP-pipe", path, fmt::format("contacts.{}.", stage));
+    // The inputs' pair names; a summary written before the outputs took them says "-pipe".
+    const bool old_names = !c.contains("CAP-wall") && c.contains("CAP-pipe");
+    const double cap = number(c, old_names ? "CAP-pipe" : "CAP-wall", path, fmt::format("contacts.{}.", stage));
+    const double mp = number(c, old_names ? "MP-pipe" : "MP-wall", path, fmt::format("contacts.{}.", stage));
     v.cap_wall_contact_share = cap + mp > 0 ? cap / (cap + mp) : 0.0;
     e.stages.push_back(v);
   }

@@ -30,7 +30,7 @@ struct DemStageView {
   std::array<double, 5> velocity_over_piston{};  // radial bins r/R = 0.1, 0.3, 0.5, 0.7, 0.9
   bool profile_sampled = true;          // false: no particle in a straight part in this stage
   double cap_wall_force_share = 0;      // of the wall normal force
-  double cap_wall_contact_share = 0;    // CAP-pipe / (CAP-pipe + MP-pipe) contacts
+  double cap_wall_contact_share = 0;    // CAP-wall / (CAP-wall + MP-wall) contacts (the pipe)
 };
 
 struct DemEvidence {

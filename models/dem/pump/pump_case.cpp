@@ -13,10 +13,10 @@
 #include "models/dem/cases/calibration.hpp"
 #include "models/dem/engine/limits.hpp"
 #include "models/dem/engine/simulation.hpp"
-#include "models/dem/engine/limits.hpp"
 #include "models/dem/io/checkpoint.hpp"
 #include "models/dem/io/progress.hpp"
 #include "models/dem/io/vtk.hpp"
+#include "models/dem/mix/contact_parameters.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
 #include "src/io/output.hpp"
@@ -25,8 +25,10 @@
 namespace pumpsim::dem {
 
 const char* contact_pair_name(int pair) {
-  static const char* names[] = {"CAP-CAP", "CAP-pipe", "CAP-MP", "MP-pipe", "MP-MP"};
-  return names[pair];
+  // The pair names of the inputs (data/contact_parameters.csv, mix/contact_parameters.hpp).
+  static constexpr PairType pairs[] = {PairType::CapCap, PairType::CapWall, PairType::MpCap, PairType::MpWall,
+                                       PairType::MpMp};
+  return to_string(pairs[pair]);
 }
 
 double ramped_piston_speed_m_s(double time_s, double speed_m_s, double ramp_s) {
@@ -137,7 +139,7 @@ WorstOverlap worst_overlap(const Simulation& sim) {
     if (f <= worst.fraction) return;
     worst.fraction = f;
     const bool ci = p.phase[i] == kPhaseCap, cj = p.phase[j] == kPhaseCap;
-    worst.pair = ci && cj ? "CAP-CAP" : (ci || cj ? "CAP-MP" : "MP-MP");
+    worst.pair = to_string(ci && cj ? PairType::CapCap : (ci || cj ? PairType::MpCap : PairType::MpMp));
     const Vec3 n = (p.position[j] - p.position[i]) * (1.0 / norm(p.position[j] - p.position[i]));
     worst.where = p.position[i] + n * (p.radius[i] - 0.5 * overlap);
   });

@@ -91,7 +91,7 @@ struct StageMeans {
 
 // Contact numbers by pair type, in the paper's naming (Figures 20-22).
 enum ContactPair { kCapCap = 0, kCapPipe = 1, kCapMp = 2, kMpPipe = 3, kMpMp = 4 };
-const char* contact_pair_name(int pair);  // "CAP-CAP", "CAP-pipe", "CAP-MP", "MP-pipe", "MP-MP"
+const char* contact_pair_name(int pair);  // "CAP-CAP", "CAP-wall", "MP-CAP", "MP-wall", "MP-MP" (the inputs' names)
 
 struct PumpSample {
   double time_s = 0, piston_travel_m = 0;  // the piston face's arc length (measured on the wall)
