@@ -3,6 +3,7 @@
 // uninterrupted run ends, the observers' state included; a damaged or half-written checkpoint
 // never replaces the last good one.
 #include <catch2/catch.hpp>
+#include <functional>
 #include <algorithm>
 #include <csignal>
 #include <cstdio>
@@ -337,43 +338,17 @@ TEST_CASE("Progress after a resume: the percentage and time left are of the whol
   CHECK(none.seconds_left == 0);
 }
 
-TEST_CASE("Progress after a resume: the observer's line counts the steps of the sessions before",
-          "[dem][checkpoint][progress]") {
-  // The line comes after every 64th step once the quiet time (0 here) has passed: after 64 steps of
-  // a 1000-step run, a fresh observer says 6 % (64 / 1000), one resumed at step 600 says 66 %.
-  const auto line_after_64_steps = [](std::int64_t steps_before) {
-    std::FILE* sink = std::tmpfile();
-    REQUIRE(sink);
-    Simulation sim = small_bed(1);
-    {
-      ProgressObserver progress("bed", 1000, 0.0, sink);
-      if (steps_before > 0) progress.count_from(steps_before);
-      sim.run(64, {&progress});
-    }
-    std::rewind(sink);
-    char text[256] = {};
-    const bool got_line = std::fgets(text, sizeof text, sink) != nullptr;
-    std::fclose(sink);
-    REQUIRE(got_line);
-    return std::string(text);
-  };
-  CHECK_THAT(line_after_64_steps(0), Catch::StartsWith("bed: 6% t="));
-  CHECK_THAT(line_after_64_steps(600), Catch::StartsWith("bed: 66% t="));
-}
-
-TEST_CASE("Progress of a run without a step count: time elapsed instead of a percentage, and the case's detail",
-          "[dem][progress]") {
-  CHECK(open_progress_text(0.084, 3.1e6, 12) == "t=0.0840 s  3.10e+06 particle-steps/s  12 s elapsed");
+namespace {
+// The first line a progress observer (label, total steps, quiet time 0, set up by `configure`)
+// writes over 64 steps of the small bed: the line comes after every 64th step.
+std::string first_progress_line(const std::string& label, std::int64_t total_steps,
+                                const std::function<void(ProgressObserver&)>& configure) {
   std::FILE* sink = std::tmpfile();
   REQUIRE(sink);
   Simulation sim = small_bed(1);
-  int asked = 0;
   {
-    ProgressObserver progress("slump B1", 0, 0.0, sink);  // the slump case's: until its stop rule
-    progress.set_detail([&] {
-      ++asked;
-      return std::string("flow cone +3 mm");
-    });
+    ProgressObserver progress(label, total_steps, 0.0, sink);
+    configure(progress);
     sim.run(64, {&progress});
   }
   std::rewind(sink);
@@ -381,7 +356,30 @@ TEST_CASE("Progress of a run without a step count: time elapsed instead of a per
   const bool got_line = std::fgets(text, sizeof text, sink) != nullptr;
   std::fclose(sink);
   REQUIRE(got_line);
-  const std::string line(text);
+  return std::string(text);
+}
+}  // namespace
+
+TEST_CASE("Progress after a resume: the observer's line counts the steps of the sessions before",
+          "[dem][checkpoint][progress]") {
+  // After 64 steps of a 1000-step run, a fresh observer says 6 % (64 / 1000), one resumed at step
+  // 600 says 66 %.
+  CHECK_THAT(first_progress_line("bed", 1000, [](ProgressObserver&) {}), Catch::StartsWith("bed: 6% t="));
+  CHECK_THAT(first_progress_line("bed", 1000, [](ProgressObserver& p) { p.count_from(600); }),
+             Catch::StartsWith("bed: 66% t="));
+}
+
+TEST_CASE("Progress of a run without a step count: time elapsed instead of a percentage, and the case's detail",
+          "[dem][progress]") {
+  CHECK(open_progress_text(0.084, 3.1e6, 12) == "t=0.0840 s  3.10e+06 particle-steps/s  12 s elapsed");
+  int asked = 0;
+  // The slump case's: total steps 0, until its stop rule.
+  const std::string line = first_progress_line("slump B1", 0, [&](ProgressObserver& p) {
+    p.set_detail([&] {
+      ++asked;
+      return std::string("flow cone +3 mm");
+    });
+  });
   CHECK_THAT(line, Catch::StartsWith("slump B1: t="));
   CHECK_THAT(line, Catch::Contains(" s elapsed  flow cone +3 mm"));
   CHECK(line.find('%') == std::string::npos);
