@@ -63,7 +63,7 @@ fi
 
 start=$SECONDS
 # The sources of src/, models/ and validation/, or (unity) their batches and the sources kept out
-# of a batch (those with flags of their own, engine/pair_batch.cpp).
+# of a batch (those with flags of their own, engine/contact_batch.cpp).
 mapfile -t files < <(grep -o '"file": *"[^"]*"' "$build/compile_commands.json" |
   sed -E 's/"file": *"(.*)"/\1/' | grep -E "^($root|$build_abs)/(src|models|validation)/" | sort -u)
 # clang does not know GCC's -mtune-ctrl (models/dem/CMakeLists.txt): clang-tidy reads a copy of

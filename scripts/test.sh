@@ -6,7 +6,7 @@
 #      compilation database, one unity batch at a time (their output is printed when the sanitized
 #      build is done; a finding fails the script there);
 #   3. builds it again with AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/, gcc, -Og,
-#      assertions on, the batched pair laws for the x86-64 baseline only) and runs the whole test
+#      assertions on, the batched contact laws for the x86-64 baseline only) and runs the whole test
 #      suite under them (but the golden outputs, which hold the Release build's bits): any report fails;
 #   4. runs the whole test suite on the Release build.
 # Both builds are unity builds (CMAKE_UNITY_BUILD, 10 files a translation unit): the headers

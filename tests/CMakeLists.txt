@@ -18,7 +18,7 @@ endif()
 file(GLOB TEST_AREAS LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(area ${TEST_AREAS})
   # The golden outputs hold the Release build's bits (tests/golden/README.md): the sanitized build
-  # runs other code (-O1, the baseline pair laws without FMA), so it does not compare them.
+  # runs other code (-O1, the baseline contact laws without FMA), so it does not compare them.
   if(area STREQUAL "golden" AND PUMPSIM_SANITIZE)
     continue()
   endif()

@@ -34,7 +34,7 @@ file(GLOB FUZZ_MODEL_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/models/analytical/*.cpp ${PROJECT_SOURCE_DIR}/validation/effects/*.cpp
      ${PROJECT_SOURCE_DIR}/validation/diagnose/corrected_model.cpp
      ${PROJECT_SOURCE_DIR}/models/dem/engine/*.cpp ${PROJECT_SOURCE_DIR}/models/dem/contact/*.cpp
-     ${PROJECT_SOURCE_DIR}/models/dem/io/checkpoint.cpp)
+     ${PROJECT_SOURCE_DIR}/models/dem/output/checkpoint.cpp)
 add_library(pumpsim_models_fuzzing STATIC ${FUZZ_MODEL_SOURCES})
 target_compile_options(pumpsim_models_fuzzing PRIVATE -fsanitize=fuzzer-no-link -fno-math-errno)
 target_link_libraries(pumpsim_models_fuzzing PUBLIC pumpsim_core_fuzzing OpenMP::OpenMP_CXX PRIVATE pumpsim_warnings)

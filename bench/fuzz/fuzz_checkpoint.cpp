@@ -13,7 +13,7 @@
 #include "bench/fuzz/fuzz_checks.hpp"
 #include "models/dem/engine/simulation.hpp"
 #include "models/dem/engine/walls.hpp"
-#include "models/dem/io/checkpoint.hpp"
+#include "models/dem/output/checkpoint.hpp"
 #include "src/core/errors.hpp"
 
 using namespace pumpsim;

@@ -4,8 +4,8 @@ target_link_libraries(pumpsim_dem PUBLIC pumpsim_core pumpsim_analytical OpenMP:
 # sqrt() without the errno branch: the hot loops call it several times a contact; the results
 # are the same bits (IEEE sqrt), only the library call for a negative argument goes away.
 target_compile_options(pumpsim_dem PRIVATE -fno-math-errno)
-# The batched pair laws (engine/pair_batch.cpp) vectorise only if a division or square root may be
+# The batched contact laws (engine/contact_batch.cpp) vectorise only if a division or square root may be
 # computed for a lane whose result is then not used: no FP traps are relied on anywhere. Their
 # loads by index as hardware gathers (GCC's generic tuning emulates them with scalar loads): 2-3 %
 # faster on the bench (bench/ab_pumpsim.sh).
-set_source_files_properties(engine/pair_batch.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-mtune-ctrl=use_gather_2parts,use_gather_4parts,use_gather")
+set_source_files_properties(engine/contact_batch.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-mtune-ctrl=use_gather_2parts,use_gather_4parts,use_gather")

@@ -320,7 +320,7 @@ int cmd_dem_bench(const Args& args) {
       ("state", po::value<std::string>(), "settled bed file: loaded if it exists, else written")
       ("liggghts-dump", po::value<std::string>(), "start from LIGGGHTS's settled bed instead: a text dump "
                                                   "(custom id x y z vx vy vz omegax omegay omegaz radius)")
-      ("scalar-pairs", po::bool_switch(), "the sphere-sphere and sphere-wall laws in the scalar loops "
+      ("scalar-contacts", po::bool_switch(), "the sphere-sphere and sphere-wall laws in the scalar loops "
                                           "instead of vectorised batches (the same forces to round-off; "
                                           "for comparison)")
       ("json", po::bool_switch(), "print the result as JSON");
@@ -339,7 +339,7 @@ int cmd_dem_bench(const Args& args) {
   in.settle_steps = static_cast<std::int64_t>(quantity(vm, "settle-steps", "", 0, 1e9));
   in.threads = static_cast<int>(quantity(vm, "threads", "", 1, 256));
   in.cohesion_and_rolling = !vm["no-cohesion"].as<bool>();
-  in.batched_pairs = !vm["scalar-pairs"].as<bool>();
+  in.batched_contacts = !vm["scalar-contacts"].as<bool>();
   if (vm.count("state")) in.state_path = vm["state"].as<std::string>();
   if (vm.count("liggghts-dump")) in.liggghts_dump_path = vm["liggghts-dump"].as<std::string>();
   if (vm.count("state") && vm.count("liggghts-dump")) throw UsageError("--state and --liggghts-dump: give one bed");
@@ -350,15 +350,15 @@ int cmd_dem_bench(const Args& args) {
                         {"cohesion_and_rolling", r.cohesion_and_rolling}, {"time_step_s", r.time_step_s},
                         {"settle_seconds", r.settle_seconds}, {"wall_seconds", r.wall_seconds},
                         {"cpu_seconds", r.cpu_seconds}, {"neighbour_builds", r.neighbour_builds},
-                        {"list_pairs_per_particle", r.list_pairs_per_particle},
+                        {"neighbours_per_particle", r.neighbours_per_particle},
                         {"particle_steps_per_second", r.particle_steps_per_second},
                         {"contacts_per_particle", r.contacts_per_particle}, {"bed_height_m", r.bed_height_m},
                         {"centre_of_mass_z_m", r.centre_of_mass_z_m}, {"kinetic_energy_J", r.kinetic_energy_J},
-                        {"pair_kernel", r.pair_kernel}};
+                        {"kernel", r.kernel}};
     fmt::print("{}\n", j.dump(2));
   } else {
-    fmt::print("{} particles, {} steps, {} thread(s), pair kernel {}: {:.3e} particle-steps/s ({:.2f} s)\n",
-               r.particles, r.steps, r.threads, r.pair_kernel, r.particle_steps_per_second, r.wall_seconds);
+    fmt::print("{} particles, {} steps, {} thread(s), contact kernel {}: {:.3e} particle-steps/s ({:.2f} s)\n",
+               r.particles, r.steps, r.threads, r.kernel, r.particle_steps_per_second, r.wall_seconds);
     fmt::print("contacts per particle {:.3f}, centre of mass z {:.5f} m, bed height {:.4f} m\n",
                r.contacts_per_particle, r.centre_of_mass_z_m, r.bed_height_m);
   }

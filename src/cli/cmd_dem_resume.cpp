@@ -1,14 +1,14 @@
 // `pumpsim dem resume DIR`: continues a DEM run (dem pump, dem slump) from DIR/checkpoint. The
 // checkpoint names the command that started the run; it runs again with --resume, so the same
 // parser rebuilds the case (spec, walls' motions, observers) and the case loads the saved state in
-// place of its fresh one (models/dem/io/checkpoint.hpp). The outputs are those of the
+// place of its fresh one (models/dem/output/checkpoint.hpp). The outputs are those of the
 // uninterrupted run, bit for bit (same seed, same thread count: the thread count is in the state).
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include "models/dem/io/checkpoint.hpp"
+#include "models/dem/output/checkpoint.hpp"
 #include "src/cli/cli.hpp"
 #include "src/cli/dem_flags.hpp"
 #include "src/core/errors.hpp"

@@ -106,7 +106,7 @@ int cmd_dem_slump(const Args& args) {
   const std::string out = vm["out"].as<std::string>();
   const std::string source_note = vm["source-note"].as<std::string>();
   if (source_note.find('"') != std::string::npos) throw UsageError("--source-note must not hold a double quote");
-  // The run control (checkpoints, resume: models/dem/io/checkpoint.hpp); its command words, those
+  // The run control (checkpoints, resume: models/dem/output/checkpoint.hpp); its command words, those
   // of the run without --resume and --stop-at-step (one session's), are the provenance.
   dem::RunControl control(checkpoint_options(vm, "slump", args, out));
   std::string command = "pumpsim";

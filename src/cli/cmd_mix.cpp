@@ -7,7 +7,7 @@
 #include <optional>
 
 #include "models/dem/mix/mix_inputs.hpp"
-#include "models/dem/mix/particles.hpp"
+#include "models/dem/mix/particle_classes.hpp"
 #include "src/cli/cli.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"

@@ -1,9 +1,9 @@
 // The flags of a reduced DEM case, shared by `pumpsim dem pump` and `pumpsim dem slump`: the
 // reduction (models/dem/cases/reduction.hpp) and the run control of long runs (checkpoints,
-// models/dem/io/checkpoint.hpp).
+// models/dem/output/checkpoint.hpp).
 #pragma once
 #include "models/dem/cases/reduction.hpp"
-#include "models/dem/io/checkpoint.hpp"
+#include "models/dem/output/checkpoint.hpp"
 #include "models/dem/pump/pump_setup.hpp"
 #include "src/cli/cli.hpp"
 

@@ -51,7 +51,7 @@ class InfeasibleError : public std::runtime_error {
 };
 
 // A long run stopped on request (SIGINT, SIGTERM, --stop-at-step) after writing a checkpoint; the
-// message says how to resume (models/dem/io/checkpoint.hpp).
+// message says how to resume (models/dem/output/checkpoint.hpp).
 class InterruptedError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

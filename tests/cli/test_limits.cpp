@@ -7,7 +7,7 @@
 
 #include "models/dem/engine/limits.hpp"
 #include "models/dem/mix/mix_inputs.hpp"
-#include "models/dem/mix/particles.hpp"
+#include "models/dem/mix/particle_classes.hpp"
 #include "models/dem/pump/plug.hpp"
 #include "src/core/errors.hpp"
 #include "tests/dem_pump/run_pumpsim.hpp"

@@ -1,4 +1,4 @@
-// Checkpoints (models/dem/io/checkpoint.hpp) on a small bed of spheres in a tube: a run stopped at a
+// Checkpoints (models/dem/output/checkpoint.hpp) on a small bed of spheres in a tube: a run stopped at a
 // chosen step (or by SIGINT) and resumed from its checkpoint ends bit for bit where the
 // uninterrupted run ends, the observers' state included; a damaged or half-written checkpoint
 // never replaces the last good one.
@@ -14,8 +14,8 @@
 #include <random>
 
 #include "models/dem/engine/simulation.hpp"
-#include "models/dem/io/checkpoint.hpp"
-#include "models/dem/io/progress.hpp"
+#include "models/dem/output/checkpoint.hpp"
+#include "models/dem/output/progress.hpp"
 #include "src/core/errors.hpp"
 #include "src/io/output.hpp"
 

@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include "models/dem/engine/simulation.hpp"
-#include "models/dem/io/checkpoint.hpp"
+#include "models/dem/output/checkpoint.hpp"
 #include "src/core/errors.hpp"
 #include "src/io/process.hpp"
 #include "tests/dem/test_checkpoint_compare.hpp"

@@ -10,9 +10,9 @@
 
 #include "models/dem/contact/registry.hpp"
 #include "models/dem/engine/simulation.hpp"
-#include "models/dem/io/progress.hpp"
-#include "models/dem/io/time_series.hpp"
-#include "models/dem/io/vtk.hpp"
+#include "models/dem/output/progress.hpp"
+#include "models/dem/output/time_series.hpp"
+#include "models/dem/output/vtk.hpp"
 #include "src/core/units.hpp"
 
 using namespace pumpsim::dem;
@@ -219,7 +219,7 @@ TEST_CASE("Engine: 2 threads give 1 thread's forces when the spheres' order is s
 
 TEST_CASE("Engine: the batched pair and wall laws give the scalar loop's forces, for every combination of laws",
           "[dem]") {
-  // One step from the same packed bed with the laws vectorised over batches (engine/pair_batch.hpp;
+  // One step from the same packed bed with the laws vectorised over batches (engine/contact_batch.hpp;
   // sphere-sphere and sphere-wall) and in the scalar loop: the same forces and torques to round-off (FMA contracts in the
   // vectorised variants). A law left out or a wrong entry of the batch table is off by O(1).
   // (Over many steps the two drift apart: CDT's torque turns with omega / |omega|, so a spin
@@ -242,9 +242,9 @@ TEST_CASE("Engine: the batched pair and wall laws give the scalar loop's forces,
             const MaterialSet materials = engine_bed_materials(normal == NormalLaw::Jkr ? 0.5 : 0);
             batched.change_model(materials, model, batched.config());
             scalar.change_model(materials, model, scalar.config());
-            scalar.set_batched_pairs(false);
-            CHECK(std::string(batched.pair_kernel_variant()) != "scalar");
-            CHECK(std::string(scalar.pair_kernel_variant()) == "scalar");
+            scalar.set_batched_contacts(false);
+            CHECK(std::string(batched.kernel_variant()) != "scalar");
+            CHECK(std::string(scalar.kernel_variant()) == "scalar");
             batched.step();
             scalar.step();
             CHECK(batched.contact_count() > 100);
@@ -269,7 +269,7 @@ TEST_CASE("Engine: the batched pair and wall laws give the scalar loop's forces,
   // EPSD keeps its rolling springs in the scalar loop.
   ContactModel epsd = bed_model();
   epsd.rolling = RollingLaw::Epsd;
-  CHECK(std::string(engine_small_bed(1, 50, epsd).pair_kernel_variant()) == "scalar");
+  CHECK(std::string(engine_small_bed(1, 50, epsd).kernel_variant()) == "scalar");
 }
 
 TEST_CASE("Engine: a contact that ends forgets its tangential spring (pair and wall, batched and scalar)", "[dem]") {
@@ -295,7 +295,7 @@ TEST_CASE("Engine: a contact that ends forgets its tangential spring (pair and w
     sim.add_wall(make_plane("floor", 0, {0, 0, 0}, {0, 0, 1}));
     sim.add_particle({}, {}, r, 0);
     sim.add_particle({}, {}, r, 0);
-    sim.set_batched_pairs(batched);
+    sim.set_batched_contacts(batched);
     sim.initialize();
     place(sim);
     return sim;

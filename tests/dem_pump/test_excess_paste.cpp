@@ -4,7 +4,7 @@
 
 #include "models/dem/mix/excess_paste.hpp"
 #include "models/dem/mix/mix_inputs.hpp"
-#include "models/dem/mix/particles.hpp"
+#include "models/dem/mix/particle_classes.hpp"
 #include "src/core/errors.hpp"
 #include "tests/dem_pump/run_pumpsim.hpp"
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "models/dem/mix/mix_inputs.hpp"
-#include "models/dem/mix/particles.hpp"
+#include "models/dem/mix/particle_classes.hpp"
 #include "models/dem/pump/plug.hpp"
 #include "src/core/errors.hpp"
 

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include "models/dem/io/checkpoint.hpp"
+#include "models/dem/output/checkpoint.hpp"
 #include "src/core/errors.hpp"
 #include "tests/dem/test_checkpoint_compare.hpp"
 

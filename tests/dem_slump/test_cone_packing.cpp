@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "models/dem/mix/mix_inputs.hpp"
-#include "models/dem/mix/particles.hpp"
+#include "models/dem/mix/particle_classes.hpp"
 #include "models/dem/slump/cone.hpp"
 #include "models/dem/mix/packing.hpp"
 #include "src/core/errors.hpp"

@@ -21,12 +21,12 @@ namespace fs = std::filesystem;
 namespace {
 
 // The DEM runs: 1 OpenMP thread (the engine gives the same bits for the same input, build, CPU
-// variant of the pair laws and thread count; a second thread sums the forces in another order).
+// variant of the contact laws and thread count; a second thread sums the forces in another order).
 const char* const kDemWhy =
-    "1 thread: the run is bit for bit repeatable on one build and CPU variant of the pair laws "
-    "(bench's pair_kernel names the variant the stored files were made with). "
+    "1 thread: the run is bit for bit repeatable on one build and CPU variant of the contact laws "
+    "(bench's kernel names the variant the stored files were made with). "
     "The tolerance admits the last-bit changes of a refactor that reorders no sum and changes no "
-    "formula (measured: the batched against the scalar pair loop moves the bench by at most 1.2e-11 "
+    "formula (measured: the batched against the scalar contact loop moves the bench by at most 1.2e-11 "
     "relative); a change that reorders a sum or rewrites a force formula moves a granular run by "
     "far more (chaos: 2 threads against 1 move the pump's loss by 0.5 %, its bend contact rise by 66 %) "
     "and must regenerate the stored files in its own commit";

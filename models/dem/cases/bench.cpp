@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "models/dem/engine/simulation.hpp"
-#include "models/dem/io/progress.hpp"
+#include "models/dem/output/progress.hpp"
 #include "src/core/errors.hpp"
 
 namespace pumpsim::dem {
@@ -145,8 +145,8 @@ BenchResult run_bench(const BenchInput& in) {
   cfg.threads = in.threads;
   Simulation sim = std::move(settled);
   sim.change_model(bench_materials(in.cohesion_and_rolling), bench_model(in.cohesion_and_rolling), cfg);
-  sim.set_batched_pairs(in.batched_pairs);
-  res.pair_kernel = sim.pair_kernel_variant();
+  sim.set_batched_contacts(in.batched_contacts);
+  res.kernel = sim.kernel_variant();
   sim.step();  // the first step (a list build if none was saved) outside the timed loop
   ProgressObserver progress("bench", in.steps);
   std::vector<Observer*> obs;
@@ -169,7 +169,7 @@ BenchResult run_bench(const BenchInput& in) {
   res.bed_height_m = 2 * res.centre_of_mass_z_m;
   res.kinetic_energy_J = sim.kinetic_energy_J();
   res.neighbour_builds = sim.neighbour_builds() - builds_before;
-  res.list_pairs_per_particle = static_cast<double>(sim.neighbour_pairs()) / static_cast<double>(in.particles);
+  res.neighbours_per_particle = static_cast<double>(sim.neighbour_count()) / static_cast<double>(in.particles);
   return res;
 }
 

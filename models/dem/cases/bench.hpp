@@ -20,7 +20,7 @@ struct BenchInput {
   // radius` text dump of its settled.restart (the sanity check: both codes on the same bed).
   std::string liggghts_dump_path;
   bool progress = false;
-  bool batched_pairs = true;         // false: the scalar pair loop (--scalar-pairs)
+  bool batched_contacts = true;         // false: the scalar contact loop (--scalar-contacts)
 };
 
 struct BenchResult {
@@ -37,8 +37,8 @@ struct BenchResult {
   double bed_height_m = 0;          // 2 x centre of mass height (a uniform bed)
   double kinetic_energy_J = 0;
   std::int64_t neighbour_builds = 0;  // during the timed phase
-  double list_pairs_per_particle = 0;  // Verlet-list pairs / particles at the end (LIGGGHTS: "Ave neighs/atom")
-  std::string pair_kernel;            // Simulation::pair_kernel_variant()
+  double neighbours_per_particle = 0;  // Verlet-list pairs / particles at the end (LIGGGHTS: "Ave neighs/atom")
+  std::string kernel;            // Simulation::kernel_variant()
 };
 
 BenchResult run_bench(const BenchInput& input);

@@ -10,7 +10,7 @@
 namespace pumpsim::dem {
 
 // (d + Ri - Rj)(d - Ri + Rj) = d^2 - (Ri - Rj)^2; inv_d = 1 / d (the caller has it).
-inline double sjkr_pair_area(double ri, double rj, double d, double inv_d) {
+inline double sjkr_sphere_area(double ri, double rj, double d, double inv_d) {
   const double diff = ri - rj;
   return -units::pi / 4 * ((d - ri - rj) * (d * d - diff * diff) * (d + ri + rj)) * (inv_d * inv_d);
 }

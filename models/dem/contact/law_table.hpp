@@ -1,17 +1,17 @@
 // Every contact law of the engine, one row each (LAMMPS's gran_sub_mod_register, LIGGGHTS's
 // per-law macro). From these rows come the law enums, the keywords and their parsing, describe(),
 // --help's list, the combinations the kernel is compiled for (select_kernel in
-// engine/force_kernel.cpp, the batch functions of engine/pair_batch.cpp) and whether a law keeps a
+// engine/force_kernel.cpp, the batch functions of engine/contact_batch.cpp) and whether a law keeps a
 // spring per contact or runs in the vectorised batch.
 //
 // A row: X(Enumerator, code, keyword, spring, batched, summary)
 //   code     the enum's value, which state files store: never change or reuse one
 //   spring   1 when the law keeps a history per contact (the engine stores and rotates it)
-//   batched  1 when the law runs in the vectorised batch (engine/pair_batch.hpp); a combination
+//   batched  1 when the law runs in the vectorised batch (engine/contact_batch.hpp); a combination
 //            with a law that does not runs in the scalar loops
 //   summary  the equation and its source (--help, docs)
 // Adding a law: its formulas in its own header beside this one (normal.hpp, rolling.hpp, ...), its
-// row here, and its branch in compose_contact (pair_kernel.hpp), which calls those formulas.
+// row here, and its branch in compose_contact (contact_kernel.hpp), which calls those formulas.
 // A combination that cannot be run is refused in laws_compatible() below.
 #pragma once
 #include <cstddef>

@@ -1,6 +1,6 @@
 // The contact model: one law of each kind, chosen by keyword ("none" for the optional kinds), and
 // the check of combinations done once at set-up (message names both laws). The laws, their
-// keywords and summaries are the rows of law_table.hpp; the composer (pair_kernel.hpp) takes the
+// keywords and summaries are the rows of law_table.hpp; the composer (contact_kernel.hpp) takes the
 // chosen enums as template arguments, so the hot loop has no virtual call.
 #pragma once
 #include <string>

@@ -1,7 +1,7 @@
 // The forces (LAMMPS's PairGranular and FixWallGran in one pass): the templated kernel, one
 // compiled instance per combination of contact laws, chosen once per run (select_kernel); each
 // thread a block of spheres: its pairs (gathered into batches for the vectorised laws of
-// engine/pair_batch.hpp, or the scalar loop), its wall contacts, then the halos' sums, gravity and
+// engine/contact_batch.hpp, or the scalar loop), its wall contacts, then the halos' sums, gravity and
 // the second half-kick. compute_forces adds the lubricating layer and sums the clumps.
 #include <omp.h>
 
@@ -9,7 +9,7 @@
 #include <cmath>
 #include <type_traits>
 
-#include "models/dem/contact/pair_kernel.hpp"
+#include "models/dem/contact/contact_kernel.hpp"
 #include "models/dem/engine/simulation_impl.hpp"
 
 namespace pumpsim::dem {
@@ -57,7 +57,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
   const std::int32_t* __restrict nb = im.list.neighbours.data();
   Vec3* __restrict shear = im.list.shear.data();
   Vec3* __restrict roll = im.list.rolling.data();
-  const double* __restrict pair_cbrt = im.list.pair_cbrt_r_star.data();
+  const double* __restrict neighbour_cbrt = im.list.neighbour_cbrt_r_star.data();
   const double* __restrict cbrt_rad = im.list.cbrt_radius.data();
   const std::size_t np = im.n_phases, nwm = im.n_wall_materials;
   double max_overlap = 0;
@@ -81,39 +81,39 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       const std::int64_t target = static_cast<std::int64_t>(rows[n]) * k / nt;
       return static_cast<std::size_t>(std::lower_bound(rows, rows + n, target) - rows);
     };
-    const std::size_t pair_begin = t == 0 ? 0 : share_start(t), pair_end = t == nt - 1 ? n : share_start(t + 1);
-    std::size_t top = pair_end;
-    for (std::size_t i = pair_begin; i < pair_end; ++i)
+    const std::size_t block_begin = t == 0 ? 0 : share_start(t), block_end = t == nt - 1 ? n : share_start(t + 1);
+    std::size_t top = block_end;
+    for (std::size_t i = block_begin; i < block_end; ++i)
       if (rows[i + 1] > rows[i]) top = std::max(top, static_cast<std::size_t>(nb[rows[i + 1] - 1]) + 1);
-    im.thread_end[t] = pair_end;
+    im.thread_end[t] = block_end;
     im.thread_top[t] = top;
-    im.halo_force[t].assign(top - pair_end, Vec3{});
-    im.halo_torque[t].assign(top - pair_end, Vec3{});
-    im.halo_count[t].assign(top - pair_end, 0);
+    im.halo_force[t].assign(top - block_end, Vec3{});
+    im.halo_torque[t].assign(top - block_end, Vec3{});
+    im.halo_count[t].assign(top - block_end, 0);
     Vec3* __restrict f = p.force.data();
     Vec3* __restrict tq = p.torque.data();
     std::int32_t* __restrict cnt = p.contact_count.data();
-    std::fill(f + pair_begin, f + pair_end, Vec3{});
-    std::fill(tq + pair_begin, tq + pair_end, Vec3{});
-    std::fill(cnt + pair_begin, cnt + pair_end, 0);
+    std::fill(f + block_begin, f + block_end, Vec3{});
+    std::fill(tq + block_begin, tq + block_end, Vec3{});
+    std::fill(cnt + block_begin, cnt + block_end, 0);
     const BlockSums sums{f,
                          tq,
                          cnt,
                          im.halo_force[t].data(),
                          im.halo_torque[t].data(),
                          im.halo_count[t].data(),
-                         pair_end};
+                         block_end};
     Vec3* wf = im.thread_wall_force[t].data();
     Vec3* wt = im.thread_wall_torque[t].data();
     std::fill(wf, wf + nw, Vec3{});
     std::fill(wt, wt + nw, Vec3{});
     if (kBatched && im.batch != nullptr) {
       // Gather the pairs in reach into the thread's batch, run the laws over it vectorised
-      // (pair_batch.hpp), scatter back in the batch's order (each pair's force and torques added
+      // (contact_batch.hpp), scatter back in the batch's order (each pair's force and torques added
       // to i and to j in place, so the sums' order is fixed for a thread count).
-      PairBatch& b = im.thread_batch[t];
+      ContactBatch& b = im.thread_batch[t];
       b.size = 0;
-      const PairSources sources{v, w, rad, mass, pair_cbrt};
+      const ContactSources sources{v, w, rad, mass, neighbour_cbrt};
       const auto flush = [&] {
         im.batch(b, sources, im.pair_columns, dt);
         // Locals, not the captures: the loop keeps them in registers.
@@ -149,10 +149,10 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       Vec3* __restrict springs = shear;
       const double reach_beyond = range;
       int size = 0;  // b.size, in a register
-      for (std::size_t i = pair_begin; i < pair_end; ++i) {
+      for (std::size_t i = block_begin; i < block_end; ++i) {
         const Vec3 xi = xs[i];
         const double ri = radii[i];
-        const auto pair_row = static_cast<std::int32_t>(phases[i] * np);
+        const auto param_row = static_cast<std::int32_t>(phases[i] * np);
         const std::int32_t k_end = row_start[i + 1];
         for (std::int32_t k = row_start[i]; k < k_end; ++k) {
           const std::int32_t j = list[k];
@@ -163,14 +163,14 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
           b.slot[e] = k;
           b.i[e] = static_cast<std::int32_t>(i);
           b.j[e] = j;
-          b.params[e] = pair_row + phases[j];
+          b.params[e] = param_row + phases[j];
           b.dx[e] = d.x, b.dy[e] = d.y, b.dz[e] = d.z, b.dist2[e] = dist2;
           if constexpr (kShearSpring) {
             b.sx[e] = springs[k].x, b.sy[e] = springs[k].y, b.sz[e] = springs[k].z;
             springs[k] = {};
           }
           size = e + (dist2 < reach * reach);
-          if (size == kPairBatchSize) {
+          if (size == kContactBatchSize) {
             b.size = size;
             flush();
             size = 0;
@@ -180,7 +180,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       b.size = size;
       flush();
     } else {
-      for (std::size_t i = pair_begin; i < pair_end; ++i) {
+      for (std::size_t i = block_begin; i < block_end; ++i) {
         const Vec3 xi = x[i], vi = v[i], wi = w[i];
         const double ri = rad[i], mi = mass[i];
         const PairParameters* pp_row = &im.pair_params[phase[i] * np];
@@ -198,8 +198,8 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
             continue;
           }
           double arm_i, arm_j;
-          ContactGeometry g = pair_contact_geometry(d, dist2, ri, rj, mi, mass[j], vi - v[j], wi, w[j], arm_i, arm_j);
-          if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = pair_cbrt[k];
+          ContactGeometry g = sphere_contact_geometry(d, dist2, ri, rj, mi, mass[j], vi - v[j], wi, w[j], arm_i, arm_j);
+          if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = neighbour_cbrt[k];
           ContactResult res;
           if (!compose_contact<N, D, T, R, C>(pp_row[phase[j]], g, dt, shear[k], roll[k], res)) continue;
           fi += res.force;
@@ -221,13 +221,13 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       // The thread's spheres wall by wall (a sphere's wall forces added in wall order), in chunks:
       // the chunk's spheres that may touch are flagged and listed without a branch per sphere (the
       // others' histories zeroed), then their contacts computed.
-      constexpr int kChunk = kPairBatchSize;  // a chunk's contacts fit one wall batch
+      constexpr int kChunk = kContactBatchSize;  // a chunk's contacts fit one wall batch
       std::uint8_t may[kChunk];
       std::int32_t listed[kChunk];
       for (std::size_t iw = 0; iw < nw; ++iw) {
         const Wall& wall = sim.walls_[iw];
-        for (std::size_t begin = pair_begin; begin < pair_end; begin += kChunk) {
-          const int size = static_cast<int>(std::min<std::size_t>(kChunk, pair_end - begin));
+        for (std::size_t begin = block_begin; begin < block_end; begin += kChunk) {
+          const int size = static_cast<int>(std::min<std::size_t>(kChunk, block_end - begin));
           wall_may_touch_all(wall, x + begin, rad + begin, size, range, may);
           int count = 0;
           for (int e = 0; e < size; ++e) {
@@ -322,7 +322,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
     const Vec3 gravity = sim.config_.gravity_m_s2;
     const bool kick = im.kick_after_forces;
     const double h = 0.5 * dt;
-    for (std::size_t i = pair_begin; i < pair_end; ++i) {
+    for (std::size_t i = block_begin; i < block_end; ++i) {
       for (int k = 0; k < t; ++k) {
         if (i >= im.thread_top[k]) continue;
         const std::size_t slot = i - im.thread_end[k];

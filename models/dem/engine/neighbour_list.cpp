@@ -142,7 +142,7 @@ void NeighbourList::compact(const std::vector<std::int32_t>& new_index) {
       nb.push_back(j);
       sh.push_back(shear[k]);
       ro.push_back(rolling[k]);
-      if (!pair_cbrt_r_star.empty()) cb.push_back(pair_cbrt_r_star[k]);
+      if (!neighbour_cbrt_r_star.empty()) cb.push_back(neighbour_cbrt_r_star[k]);
     }
     rows.push_back(static_cast<std::int32_t>(nb.size()));
     xb.push_back(position_at_build[i]);
@@ -151,12 +151,12 @@ void NeighbourList::compact(const std::vector<std::int32_t>& new_index) {
   neighbours = std::move(nb);
   shear = std::move(sh);
   rolling = std::move(ro);
-  pair_cbrt_r_star = std::move(cb);
+  neighbour_cbrt_r_star = std::move(cb);
   position_at_build = std::move(xb);
 }
 
 void NeighbourList::size_cube_roots(bool jkr, std::size_t n) {
-  pair_cbrt_r_star.assign(jkr ? neighbours.size() : 0, 0.0);
+  neighbour_cbrt_r_star.assign(jkr ? neighbours.size() : 0, 0.0);
   cbrt_radius.assign(jkr ? n : 0, 0.0);
 }
 
@@ -165,7 +165,7 @@ void NeighbourList::fill_cube_roots(const Particles& p, std::size_t begin, std::
   for (std::size_t i = begin; i < end; ++i) {
     cbrt_radius[i] = std::cbrt(p.radius[i]);
     for (auto k = row_start[i]; k < row_start[i + 1]; ++k)
-      pair_cbrt_r_star[k] = std::cbrt(effective_radius(p.radius[i], p.radius[neighbours[k]]));
+      neighbour_cbrt_r_star[k] = std::cbrt(effective_radius(p.radius[i], p.radius[neighbours[k]]));
   }
 }
 

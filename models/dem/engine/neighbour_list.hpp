@@ -17,7 +17,7 @@ struct NeighbourList {
   std::vector<Vec3> shear, rolling;
   // Under JKR, R*^(1/3) of each listed pair and R^(1/3) of each sphere (its R* on a wall), filled
   // with the list: the radii do not change, so the kernel needs no cube root.
-  std::vector<double> pair_cbrt_r_star, cbrt_radius;
+  std::vector<double> neighbour_cbrt_r_star, cbrt_radius;
   std::vector<Vec3> position_at_build;
   bool valid = false;
 

@@ -1,6 +1,6 @@
 // Spheres in structure-of-arrays form: one array per quantity, index i is particle i. A sphere's
 // phase is an index into MaterialSet::phases; what a phase stands for is the case's (the pump and
-// slump cases: models/dem/mix/particles.hpp).
+// slump cases: models/dem/mix/particle_classes.hpp).
 #pragma once
 #include <cstdint>
 #include <vector>

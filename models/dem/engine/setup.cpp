@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 #include <stdexcept>
 
-#include "models/dem/contact/pair_kernel.hpp"
+#include "models/dem/contact/contact_kernel.hpp"
 #include "models/dem/engine/simulation_impl.hpp"
 #include "src/core/units.hpp"
 
@@ -195,20 +195,20 @@ void Simulation::initialize() {
 }
 
 void Simulation::Impl::select_batch(const ContactModel& m, int threads) {
-  const bool on = batched_pairs && !audit;
-  batch = on ? pair_batch_function(m) : nullptr;
+  const bool on = batched_contacts && !audit;
+  batch = on ? contact_batch_function(m) : nullptr;
   wall_batch = on ? wall_batch_function(m) : nullptr;
-  thread_batch.assign(batch ? threads : 0, PairBatch{});
+  thread_batch.assign(batch ? threads : 0, ContactBatch{});
   thread_wall_batch.assign(wall_batch ? threads : 0, WallBatch{});
 }
 
-void Simulation::set_batched_pairs(bool on) {
-  impl_->batched_pairs = on;
+void Simulation::set_batched_contacts(bool on) {
+  impl_->batched_contacts = on;
   if (impl_->initialized) impl_->select_batch(model_, config_.threads);
 }
 
-const char* Simulation::pair_kernel_variant() const {
-  return impl_->batch ? pair_batch_instruction_set() : "scalar";
+const char* Simulation::kernel_variant() const {
+  return impl_->batch ? contact_batch_instruction_set() : "scalar";
 }
 
 void Simulation::change_model(MaterialSet materials, ContactModel model, SimulationConfig config) {

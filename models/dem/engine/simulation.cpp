@@ -144,12 +144,12 @@ LayerStepRecord Simulation::layer_record() const { return impl_->layer.last(); }
 std::vector<Vec3> Simulation::layer_force_by_wall() const { return impl_->layer.force_on_particles_by_wall(); }
 void Simulation::set_energy_audit(bool on) {
   impl_->audit = on;
-  set_batched_pairs(impl_->batched_pairs);
+  set_batched_contacts(impl_->batched_contacts);
 }
 double Simulation::contact_power_W() const { return impl_->contact_power; }
 double Simulation::layer_power_W() const { return impl_->layer_power; }
 std::int64_t Simulation::contact_count() const { return impl_->contacts; }
-std::int64_t Simulation::neighbour_pairs() const {
+std::int64_t Simulation::neighbour_count() const {
   return static_cast<std::int64_t>(impl_->list.pairs());
 }
 

@@ -133,12 +133,12 @@ class Simulation {
   const PairParameters& wall_pair_parameters(int phase, int wall_material) const;
   void set_gravity(const Vec3& g) { config_.gravity_m_s2 = g; }
   // Without EPSD the sphere-sphere and sphere-wall laws run vectorised over batches
-  // (engine/pair_batch.hpp); off: the scalar loops, for comparison (the same forces to round-off).
+  // (engine/contact_batch.hpp); off: the scalar loops, for comparison (the same forces to round-off).
   // Not saved; on by default.
-  void set_batched_pairs(bool on);
+  void set_batched_contacts(bool on);
   // Which compiled variant the batched laws run here ("x86-64-v4", "x86-64-v3", "baseline"), or
   // "scalar" when the laws are not batched.
-  const char* pair_kernel_variant() const;
+  const char* kernel_variant() const;
 
   // The lubricating layer's last step (all zero without a layer), and its force on the particles
   // by wall (empty without a layer).
@@ -158,7 +158,7 @@ class Simulation {
   double max_overlap_fraction() const;  // last step: max overlap / smaller radius
   std::int64_t contact_count() const;   // particle-particle contacts with force, last step
   std::int64_t neighbour_builds() const { return builds_; }
-  std::int64_t neighbour_pairs() const;  // pairs (j > i) in the current Verlet list
+  std::int64_t neighbour_count() const;  // pairs (j > i) in the current Verlet list
 
   // Full state to / from a binary file (particles, walls' poses and velocities, contact
   // histories, time, step): a run saved and loaded continues bit-identically. Wall motion

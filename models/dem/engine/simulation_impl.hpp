@@ -7,7 +7,7 @@
 
 #include "models/dem/engine/clumps.hpp"
 #include "models/dem/engine/neighbour_list.hpp"
-#include "models/dem/engine/pair_batch.hpp"
+#include "models/dem/engine/contact_batch.hpp"
 #include "models/dem/engine/simulation.hpp"
 #include "models/dem/engine/wall_layer.hpp"
 
@@ -31,7 +31,7 @@ struct Simulation::Impl {
   std::vector<std::size_t> thread_end, thread_top;
   std::vector<std::vector<Vec3>> halo_force, halo_torque, thread_wall_force, thread_wall_torque;
   std::vector<std::vector<std::int32_t>> halo_count;
-  std::vector<PairBatch> thread_batch;
+  std::vector<ContactBatch> thread_batch;
   std::vector<WallBatch> thread_wall_batch;
   // The last step's diagnostics.
   double max_overlap_fraction = 0;
@@ -46,18 +46,18 @@ struct Simulation::Impl {
   // The kernel, chosen once per run from the contact model (force_kernel.cpp).
   using Kernel = void (*)(Simulation&);
   Kernel kernel = nullptr;
-  PairBatchFunction batch = nullptr;       // the pair laws over a batch, when batched_laws()
+  ContactBatchFunction batch = nullptr;       // the contact laws over a batch, when batched_laws()
   WallBatchFunction wall_batch = nullptr;  // and the wall laws
   PairParameterColumns pair_columns;       // pair_params as columns, for the batch
   PairParameterColumns wall_columns;       // wall_params as columns
-  bool batched_pairs = true;
+  bool batched_contacts = true;
   bool audit = false;  // energy audit: scalar laws, contact power summed
   WallLayer layer;     // the lubricating layer (inactive without one)
 
   template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
   static void force_kernel(Simulation& sim);
   static Kernel select_kernel(const ContactModel& m);
-  // The batch functions for the model, or none (set_batched_pairs(false) or the energy audit).
+  // The batch functions for the model, or none (set_batched_contacts(false) or the energy audit).
   void select_batch(const ContactModel& m, int threads);
 };
 

@@ -1,6 +1,6 @@
 // The engine's state file (Simulation::save / load): particles, walls' poses and velocities,
 // materials and model, the neighbour list with its contact histories, the wall histories, clumps,
-// time and step, in the byte codec of io/checkpoint.hpp (StateWriter / StateReader), so that a run
+// time and step, in the byte codec of output/checkpoint.hpp (StateWriter / StateReader), so that a run
 // saved and loaded continues bit-identically.
 #include <limits>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "models/dem/engine/simulation_impl.hpp"
-#include "models/dem/io/checkpoint.hpp"
+#include "models/dem/output/checkpoint.hpp"
 #include "src/core/errors.hpp"
 #include "src/io/output.hpp"
 

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "models/dem/engine/vec3.hpp"
-#include "models/dem/mix/particles.hpp"
+#include "models/dem/mix/particle_classes.hpp"
 
 namespace pumpsim::dem {
 

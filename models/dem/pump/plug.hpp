@@ -10,7 +10,7 @@
 
 #include "models/dem/engine/vec3.hpp"
 #include "models/dem/mix/packing.hpp"
-#include "models/dem/mix/particles.hpp"
+#include "models/dem/mix/particle_classes.hpp"
 
 namespace pumpsim::dem {
 

@@ -13,9 +13,9 @@
 #include "models/dem/cases/calibration.hpp"
 #include "models/dem/engine/limits.hpp"
 #include "models/dem/engine/simulation.hpp"
-#include "models/dem/io/checkpoint.hpp"
-#include "models/dem/io/progress.hpp"
-#include "models/dem/io/vtk.hpp"
+#include "models/dem/output/checkpoint.hpp"
+#include "models/dem/output/progress.hpp"
+#include "models/dem/output/vtk.hpp"
 #include "models/dem/mix/contact_parameters.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
@@ -24,11 +24,9 @@
 
 namespace pumpsim::dem {
 
-const char* contact_pair_name(int pair) {
+const char* counted_pair_name(int index) {
   // The pair names of the inputs (data/contact_parameters.csv, mix/contact_parameters.hpp).
-  static constexpr PairType pairs[] = {PairType::CapCap, PairType::CapWall, PairType::MpCap, PairType::MpWall,
-                                       PairType::MpMp};
-  return to_string(pairs[pair]);
+  return to_string(kCountedPairs[static_cast<std::size_t>(index)]);
 }
 
 double ramped_piston_speed_m_s(double time_s, double speed_m_s, double ramp_s) {
@@ -95,7 +93,7 @@ void place_piston(const PipePath& path, double s, double speed, Wall& w) {
 // of cell 2 R_max (for the sampled contact numbers and the failure report; the engine's own
 // neighbour list is private to it).
 template <class F>
-void for_each_touching_pair(const Particles& p, F&& touching) {
+void for_each_contact(const Particles& p, F&& touching) {
   double r_max = 0;
   for (double r : p.radius) r_max = std::max(r_max, r);
   if (r_max <= 0) return;
@@ -134,7 +132,7 @@ struct WorstOverlap {
 WorstOverlap worst_overlap(const Simulation& sim) {
   const Particles& p = sim.particles();
   WorstOverlap worst;
-  for_each_touching_pair(p, [&](int i, int j, double overlap) {
+  for_each_contact(p, [&](int i, int j, double overlap) {
     const double f = overlap / std::min(p.radius[i], p.radius[j]);
     if (f <= worst.fraction) return;
     worst.fraction = f;
@@ -170,7 +168,7 @@ class PumpObserver : public Observer {
   }
   std::vector<PumpSample> samples;
   StageMeans stages;
-  // Checkpoints (models/dem/io/checkpoint.hpp): the samples and the stage sums so far.
+  // Checkpoints (models/dem/output/checkpoint.hpp): the samples and the stage sums so far.
   void save(StateWriter& w) const {
     w.vec(samples);
     w.pod(stages);
@@ -262,9 +260,9 @@ class PumpObserver : public Observer {
  private:
   void count_contacts(const Simulation& sim, PumpSample& s) {
     const Particles& p = sim.particles();
-    for_each_touching_pair(p, [&](int i, int j, double) {
+    for_each_contact(p, [&](int i, int j, double) {
       const bool ci = p.phase[i] == kPhaseCap, cj = p.phase[j] == kPhaseCap;
-      ++s.contacts[ci && cj ? kCapCap : (ci || cj ? kCapMp : kMpMp)];
+      ++s.contacts[counted_pair_index(ci && cj ? PairType::CapCap : (ci || cj ? PairType::MpCap : PairType::MpMp))];
     });
     // Pipe contacts and the normal force they carry (JKR at the overlap, the engine's functions).
     double cap_force = 0, all_force = 0;
@@ -273,7 +271,7 @@ class PumpObserver : public Observer {
         const auto g = wall_contact_geometry(sim.walls()[w], p.position[i], p.radius[i]);
         if (!g.candidate || g.overlap <= 0) continue;
         const bool cap = p.phase[i] == kPhaseCap;
-        ++s.contacts[cap ? kCapPipe : kMpPipe];
+        ++s.contacts[counted_pair_index(cap ? PairType::CapWall : PairType::MpWall)];
         const PairParameters& pp = sim.wall_pair_parameters(p.phase[i], sim.walls()[w].material);
         const double a = jkr_contact_radius(pp.effective_youngs_Pa, p.radius[i], pp.surface_energy_J_m2, g.overlap);
         const double f = std::fabs(
@@ -552,7 +550,7 @@ void write_pump_outputs(const PumpCaseSpec& spec, const PumpResult& r) {
   cp.x_label = "time (s)";
   cp.y_label = "contacts";
   for (int c2 = 0; c2 < 5; ++c2) {
-    PlotSeries s{contact_pair_name(c2), {}, {}, "lines", 7};
+    PlotSeries s{counted_pair_name(c2), {}, {}, "lines", 7};
     for (const auto& sm : r.samples) {
       s.x.push_back(sm.time_s);
       s.y.push_back(static_cast<double>(sm.contacts[c2]));
@@ -574,7 +572,7 @@ std::string pump_summary_json(const PumpCaseSpec& spec, const PumpResult& r) {
   for (int k = 0; k < 3; ++k) {
     stage_p[names[k]] = r.stages.samples[k] > 0 ? json(units::pa_to_mpa(r.stages.pressure_Pa[k])) : json(nullptr);
     json c;
-    for (int p = 0; p < 5; ++p) c[contact_pair_name(p)] = r.stages.contacts[k][p];
+    for (int p = 0; p < 5; ++p) c[counted_pair_name(p)] = r.stages.contacts[k][p];
     contacts[names[k]] = c;
     json bins = json::array();
     for (double u : r.stages.velocity_profile[k]) bins.push_back(std::isfinite(u) ? json(u) : json(nullptr));
@@ -618,7 +616,7 @@ std::string pump_summary_json(const PumpCaseSpec& spec, const PumpResult& r) {
                                  : json(nullptr);
   json rise;
   for (int p = 0; p < 5; ++p)
-    rise[contact_pair_name(p)] = std::isfinite(r.bend_rise_percent[p]) ? json(r.bend_rise_percent[p]) : json(nullptr);
+    rise[counted_pair_name(p)] = std::isfinite(r.bend_rise_percent[p]) ? json(r.bend_rise_percent[p]) : json(nullptr);
   json j = {
       {"mix", spec.setup.mix_id},
       {"piston_speed_m_s", spec.setup.piston_speed_m_s},

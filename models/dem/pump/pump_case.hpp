@@ -74,7 +74,7 @@ PumpCaseSpec default_pump_case();  // B1, 0.53 m/s, piston 1.865 m along (front 
 struct StageMeans {
   std::array<double, 3> pressure_Pa{};  // horizontal, bend, vertical
   std::array<double, 3> samples{};
-  std::array<std::array<double, 5>, 3> contacts{};  // by stage, by ContactPair (below)
+  std::array<std::array<double, 5>, 3> contacts{};  // by stage, by kCountedPairs (below)
   std::array<std::array<double, 5>, 3> velocity_profile{};  // axial velocity / piston speed,
                                                             // 5 radial bins r/R, by stage: the
                                                             // mean over the particles in a straight
@@ -89,9 +89,16 @@ struct StageMeans {
   std::array<double, 3> layer_band_particles{}, layer_reach_through{}, layer_wetted_area_m2{};
 };
 
-// Contact numbers by pair type, in the paper's naming (Figures 20-22).
-enum ContactPair { kCapCap = 0, kCapPipe = 1, kCapMp = 2, kMpPipe = 3, kMpMp = 4 };
-const char* contact_pair_name(int pair);  // "CAP-CAP", "CAP-wall", "MP-CAP", "MP-wall", "MP-MP" (the inputs' names)
+// The order of the contact counts by pair (StageMeans::contacts, the history's columns, the plot;
+// the paper's Figures 20-22): index = counted_pair_index(PairType).
+inline constexpr std::array<PairType, 5> kCountedPairs = {PairType::CapCap, PairType::CapWall, PairType::MpCap,
+                                                         PairType::MpWall, PairType::MpMp};
+constexpr int counted_pair_index(PairType t) {
+  int i = 0;
+  while (kCountedPairs[static_cast<std::size_t>(i)] != t) ++i;
+  return i;
+}
+const char* counted_pair_name(int index);  // of kCountedPairs: "CAP-CAP", "CAP-wall", ... (the inputs' names)
 
 struct PumpSample {
   double time_s = 0, piston_travel_m = 0;  // the piston face's arc length (measured on the wall)
@@ -148,7 +155,7 @@ struct PumpResult {
 // summary.json left by an earlier run, so the folder does not look complete.
 PumpResult run_pump_case(const PumpCaseSpec& spec);
 class RunControl;
-// The same with checkpoints and resume (models/dem/io/checkpoint.hpp): `control` writes them
+// The same with checkpoints and resume (models/dem/output/checkpoint.hpp): `control` writes them
 // between steps and, resuming, gives the saved state in place of the fresh one.
 PumpResult run_pump_case(const PumpCaseSpec& spec, RunControl& control);
 

@@ -11,7 +11,7 @@
 #include "src/core/mix.hpp"
 #include "models/dem/mix/contact_parameters.hpp"
 #include "models/dem/mix/excess_paste.hpp"
-#include "models/dem/mix/particles.hpp"
+#include "models/dem/mix/particle_classes.hpp"
 #include "models/dem/pump/pipe_path.hpp"
 #include "models/dem/pump/plug.hpp"
 

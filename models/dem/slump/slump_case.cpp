@@ -10,10 +10,10 @@
 #include <optional>
 
 #include "models/dem/engine/limits.hpp"
-#include "models/dem/io/checkpoint.hpp"
-#include "models/dem/io/progress.hpp"
-#include "models/dem/io/vtk.hpp"
-#include "models/dem/mix/particles.hpp"
+#include "models/dem/output/checkpoint.hpp"
+#include "models/dem/output/progress.hpp"
+#include "models/dem/output/vtk.hpp"
+#include "models/dem/mix/particle_classes.hpp"
 #include "models/dem/mix/packing.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
@@ -62,7 +62,7 @@ const char* stage_name(SlumpStage s) {
   return "?";
 }
 
-// Checkpoints (models/dem/io/checkpoint.hpp): what the procedure has measured so far besides the
+// Checkpoints (models/dem/output/checkpoint.hpp): what the procedure has measured so far besides the
 // simulation; the set-up's fields are made again by the resumed run from the same spec and seed.
 void save_progress(StateWriter& w, const SlumpResult& r) {
   w.vec(r.history);
@@ -247,7 +247,7 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
         spec.snapshot_folder, "slump", std::max<std::int64_t>(1, std::llround(spec.snapshot_interval_s / dt)));
 
   double particle_steps = 0;
-  // The progress line (io/progress.hpp): open-ended, the run stops by its stop rule; the detail is
+  // The progress line (output/progress.hpp): open-ended, the run stops by its stop rule; the detail is
   // the last sample's.
   std::optional<ProgressObserver> progress;
   SlumpSample last_sample;
@@ -262,7 +262,7 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
   }
   SlumpStage stage = SlumpStage::Settle;
   FlowStopMonitor settle(spec.settle_stop), stop(spec.flow_stop);
-  // Checkpoints (models/dem/io/checkpoint.hpp): written before a step, when every step before it
+  // Checkpoints (models/dem/output/checkpoint.hpp): written before a step, when every step before it
   // is done (samples, monitors); resuming, the saved state replaces the fresh set-up's simulation
   // (same spec and seed: the same gauge, sampling and snapshot intervals).
   const auto save_state = [&](StateWriter& w) {

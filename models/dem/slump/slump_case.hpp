@@ -132,7 +132,7 @@ struct SlumpResult {
 // InstabilityError when the run becomes unstable.
 SlumpResult run_slump(const SlumpSpec& spec);
 class RunControl;
-// The same with checkpoints and resume (models/dem/io/checkpoint.hpp): `control` writes them
+// The same with checkpoints and resume (models/dem/output/checkpoint.hpp): `control` writes them
 // between steps and, resuming, gives the saved state in place of the fresh one.
 SlumpResult run_slump(const SlumpSpec& spec, RunControl& control);
 

@@ -17,7 +17,7 @@ class VtkSnapshotObserver : public Observer {
   VtkSnapshotObserver(std::string folder, std::string prefix, std::int64_t interval_steps);
   void on_step(const Simulation& sim) override;
   int snapshots_written() const { return written_; }
-  // Resuming a run (models/dem/io/checkpoint.hpp): the snapshots an observer attached from step 0
+  // Resuming a run (models/dem/output/checkpoint.hpp): the snapshots an observer attached from step 0
   // has written by the simulation's step count, so that the next file gets the next number.
   void continue_from(const Simulation& sim) { written_ = static_cast<int>(sim.step_count() / interval_); }
 

@@ -1,4 +1,4 @@
-#include "models/dem/io/vtk.hpp"
+#include "models/dem/output/vtk.hpp"
 
 #include <fmt/format.h>
 

@@ -2,7 +2,7 @@
 // (law_table.hpp: 24 today), each compiled three times (AVX-512, AVX2 + FMA, the x86-64 baseline)
 // and chosen by the loader for the CPU it runs on. FMA contracts a x b + c into one rounding, so
 // the last bits of a run depend on the variant (identical for a given CPU, thread count and seed).
-#include "models/dem/engine/pair_batch.hpp"
+#include "models/dem/engine/contact_batch.hpp"
 
 namespace pumpsim::dem {
 
@@ -17,8 +17,8 @@ namespace pumpsim::dem {
 namespace {
 
 template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
-PUMPSIM_CPU_VARIANTS void batch_pairs(PairBatch& b, const PairSources& s, const PairParameterColumns& p, double dt) {
-  pair_batch_forces<N, D, T, R, C>(b, s, p, dt);
+PUMPSIM_CPU_VARIANTS void batch_contacts(ContactBatch& b, const ContactSources& s, const PairParameterColumns& p, double dt) {
+  contact_batch_forces<N, D, T, R, C>(b, s, p, dt);
 }
 
 template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
@@ -33,10 +33,10 @@ template <class N, class D, class T, class R, class C> constexpr bool has_batch(
 
 }  // namespace
 
-PairBatchFunction pair_batch_function(const ContactModel& m) {
-  return with_laws(m, [](auto n, auto d, auto t, auto r, auto c) -> PairBatchFunction {
+ContactBatchFunction contact_batch_function(const ContactModel& m) {
+  return with_laws(m, [](auto n, auto d, auto t, auto r, auto c) -> ContactBatchFunction {
     using N = decltype(n); using D = decltype(d); using T = decltype(t); using R = decltype(r); using C = decltype(c);
-    if constexpr (has_batch<N, D, T, R, C>()) return &batch_pairs<N::value, D::value, T::value, R::value, C::value>;
+    if constexpr (has_batch<N, D, T, R, C>()) return &batch_contacts<N::value, D::value, T::value, R::value, C::value>;
     else return nullptr;
   });
 }
@@ -49,7 +49,7 @@ WallBatchFunction wall_batch_function(const ContactModel& m) {
   });
 }
 
-const char* pair_batch_instruction_set() {
+const char* contact_batch_instruction_set() {
 #if PUMPSIM_HAS_VARIANTS
   __builtin_cpu_init();
   if (__builtin_cpu_supports("x86-64-v4")) return "x86-64-v4";

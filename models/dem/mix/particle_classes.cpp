@@ -1,4 +1,4 @@
-#include "models/dem/mix/particles.hpp"
+#include "models/dem/mix/particle_classes.hpp"
 
 #include <cmath>
 #include <fmt/format.h>

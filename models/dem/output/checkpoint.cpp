@@ -1,4 +1,4 @@
-#include "models/dem/io/checkpoint.hpp"
+#include "models/dem/output/checkpoint.hpp"
 
 #include <chrono>
 #include <filesystem>

@@ -37,7 +37,7 @@ struct ContactResult {
 
 // The geometry of a sphere-sphere contact from the centres' offset d = x_i - x_j (|d|^2 = dist2),
 // radii, masses, vi - vj and the spins; arm_i, arm_j: the lever arms to the contact point.
-[[gnu::always_inline]] inline ContactGeometry pair_contact_geometry(const Vec3& d, double dist2, double ri, double rj,
+[[gnu::always_inline]] inline ContactGeometry sphere_contact_geometry(const Vec3& d, double dist2, double ri, double rj,
                                                                    double mi, double mj, const Vec3& dv,
                                                                    const Vec3& wi, const Vec3& wj, double& arm_i,
                                                                    double& arm_j) {
@@ -53,7 +53,7 @@ struct ContactResult {
   g.r_star = ri * rj * (mi + mj) * q;
   g.m_star = mi * mj * rsum * q;
   g.rolling_radius = g.r_star;
-  g.sjkr_area = sjkr_pair_area(ri, rj, dist, inv_dist);
+  g.sjkr_area = sjkr_sphere_area(ri, rj, dist, inv_dist);
   g.cbrt_r_star = 0;
   return g;
 }
@@ -75,7 +75,7 @@ inline void clear_histories(Vec3& shear, Vec3& rolling_spring) {
 }
 
 // Returns false (and clears the histories) when the bodies do not interact.
-// kLanes: called for one contact per vector lane (engine/pair_batch.hpp): no early return and no
+// kLanes: called for one contact per vector lane (engine/contact_batch.hpp): no early return and no
 // loop that exits early; a lane out of contact computes a zero-overlap contact, then drops it (its
 // histories cleared, false returned), so a lane in contact gets the same bits as the scalar call.
 template <NormalLaw kNormal, DampingLaw kDamping, TangentialLaw kTangential, RollingLaw kRolling,

@@ -1,4 +1,4 @@
-#include "models/dem/io/progress.hpp"
+#include "models/dem/output/progress.hpp"
 
 #include <algorithm>
 #include <atomic>

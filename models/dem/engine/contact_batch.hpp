@@ -1,6 +1,6 @@
 // Sphere-sphere contacts in batches (structure of arrays), so that the contact laws run
 // vectorised over contacts: the force kernel gathers the pairs in reach into a batch (scalar),
-// pair_batch_forces runs compose_contact over the batch in one vectorised loop (GCC ivdep: `omp
+// contact_batch_forces runs compose_contact over the batch in one vectorised loop (GCC ivdep: `omp
 // simd` would turn the by-reference locals into per-lane arrays, which do not vectorise), and the kernel
 // scatters the forces, torques and springs back (scalar, in the batch's order, so the sums are
 // deterministic for a thread count). Used for every law that the law table marks batched (all but
@@ -10,29 +10,29 @@
 #include <cstdint>
 #include <vector>
 
-#include "models/dem/contact/pair_kernel.hpp"
+#include "models/dem/contact/contact_kernel.hpp"
 #include "models/dem/contact/registry.hpp"
 
 namespace pumpsim::dem {
 
-inline constexpr int kPairBatchSize = 128;  // 128 pairs x 160 bytes: the batch stays in L1
+inline constexpr int kContactBatchSize = 128;  // 128 pairs x 160 bytes: the batch stays in L1
 
-struct PairBatch {
+struct ContactBatch {
   int size = 0;
   // In: which pair (list slot k, spheres i and j, index of the pair parameters) and x_i - x_j
-  // (found by the gather, which keeps the pairs in reach); the rest is read by index (PairSources).
-  std::int32_t slot[kPairBatchSize], i[kPairBatchSize], j[kPairBatchSize], params[kPairBatchSize];
-  double dx[kPairBatchSize], dy[kPairBatchSize], dz[kPairBatchSize], dist2[kPairBatchSize];
+  // (found by the gather, which keeps the pairs in reach); the rest is read by index (ContactSources).
+  std::int32_t slot[kContactBatchSize], i[kContactBatchSize], j[kContactBatchSize], params[kContactBatchSize];
+  double dx[kContactBatchSize], dy[kContactBatchSize], dz[kContactBatchSize], dist2[kContactBatchSize];
   // In and out: the tangential spring (copied in by the gather, a row read where a gather by slot
   // would be three).
-  double sx[kPairBatchSize], sy[kPairBatchSize], sz[kPairBatchSize];
+  double sx[kContactBatchSize], sy[kContactBatchSize], sz[kContactBatchSize];
   // Out: force on i (j gets minus it), torques on i and on j, overlap and smaller radius, whether in
   // contact (the rest of the row is to be ignored when not).
-  double fx[kPairBatchSize], fy[kPairBatchSize], fz[kPairBatchSize];
-  double tix[kPairBatchSize], tiy[kPairBatchSize], tiz[kPairBatchSize];
-  double tjx[kPairBatchSize], tjy[kPairBatchSize], tjz[kPairBatchSize];
-  double overlap[kPairBatchSize], min_radius[kPairBatchSize];
-  double touching[kPairBatchSize];  // 1 or 0 (a double: one vector type in the loop)
+  double fx[kContactBatchSize], fy[kContactBatchSize], fz[kContactBatchSize];
+  double tix[kContactBatchSize], tiy[kContactBatchSize], tiz[kContactBatchSize];
+  double tjx[kContactBatchSize], tjy[kContactBatchSize], tjz[kContactBatchSize];
+  double overlap[kContactBatchSize], min_radius[kContactBatchSize];
+  double touching[kContactBatchSize];  // 1 or 0 (a double: one vector type in the loop)
 };
 
 // Every field of PairParameters (contact/mixing.hpp), once: X(column, field). A field added there
@@ -85,7 +85,7 @@ struct PairParameterColumns {
 };
 
 // What the batch reads by its indices: the spheres' arrays, and the list's R*^(1/3) (JKR) by slot.
-struct PairSources {
+struct ContactSources {
   const Vec3* velocity;
   const Vec3* spin;
   const double* radius;
@@ -104,14 +104,14 @@ inline bool batched_laws(const ContactModel& m) {
 // Contact forces of every pair of the batch (compose_contact with the given laws), the pair
 // parameters of pair e given by parameters_of(b.params[e]).
 template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C, typename ParametersOf>
-[[gnu::always_inline]] inline void pair_batch_loop(PairBatch& b, const PairSources& src, const ParametersOf& parameters_of,
+[[gnu::always_inline]] inline void contact_batch_loop(ContactBatch& b, const ContactSources& src, const ParametersOf& parameters_of,
                                                    double dt) {
 #pragma GCC ivdep
   for (int e = 0; e < b.size; ++e) {
     const std::int32_t i = b.i[e], j = b.j[e], k = b.slot[e];
     const double ri = src.radius[i], rj = src.radius[j];
     double arm_i, arm_j;
-    ContactGeometry g = pair_contact_geometry(Vec3{b.dx[e], b.dy[e], b.dz[e]}, b.dist2[e], ri, rj, src.mass[i],
+    ContactGeometry g = sphere_contact_geometry(Vec3{b.dx[e], b.dy[e], b.dz[e]}, b.dist2[e], ri, rj, src.mass[i],
                                               src.mass[j], src.velocity[i] - src.velocity[j], src.spin[i],
                                               src.spin[j], arm_i, arm_j);
     if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = src.cbrt_r_star[k];
@@ -151,10 +151,10 @@ template <typename Loop>
 }
 
 template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
-[[gnu::always_inline]] inline void pair_batch_forces(PairBatch& b, const PairSources& src,
+[[gnu::always_inline]] inline void contact_batch_forces(ContactBatch& b, const ContactSources& src,
                                                      const PairParameterColumns& params, double dt) {
   with_pair_parameters(params, [&](const auto& parameters_of) __attribute__((always_inline)) {
-    pair_batch_loop<N, D, T, R, C>(b, src, parameters_of, dt);
+    contact_batch_loop<N, D, T, R, C>(b, src, parameters_of, dt);
   });
 }
 
@@ -164,18 +164,18 @@ template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw 
 struct WallBatch {
   int size = 0;
   // In: the wall history's index, the sphere, the index of the pair parameters, and the geometry.
-  std::int32_t slot[kPairBatchSize], i[kPairBatchSize], params[kPairBatchSize];
-  double overlap[kPairBatchSize], nx[kPairBatchSize], ny[kPairBatchSize], nz[kPairBatchSize];
-  double vx[kPairBatchSize], vy[kPairBatchSize], vz[kPairBatchSize];  // relative velocity, contact point
-  double wx[kPairBatchSize], wy[kPairBatchSize], wz[kPairBatchSize];  // relative angular velocity
-  double radius[kPairBatchSize], mass[kPairBatchSize], sjkr_area[kPairBatchSize], cbrt_radius[kPairBatchSize];
-  double px[kPairBatchSize], py[kPairBatchSize], pz[kPairBatchSize];  // contact point (the kernel's, for the wall torque)
+  std::int32_t slot[kContactBatchSize], i[kContactBatchSize], params[kContactBatchSize];
+  double overlap[kContactBatchSize], nx[kContactBatchSize], ny[kContactBatchSize], nz[kContactBatchSize];
+  double vx[kContactBatchSize], vy[kContactBatchSize], vz[kContactBatchSize];  // relative velocity, contact point
+  double wx[kContactBatchSize], wy[kContactBatchSize], wz[kContactBatchSize];  // relative angular velocity
+  double radius[kContactBatchSize], mass[kContactBatchSize], sjkr_area[kContactBatchSize], cbrt_radius[kContactBatchSize];
+  double px[kContactBatchSize], py[kContactBatchSize], pz[kContactBatchSize];  // contact point (the kernel's, for the wall torque)
   // Out: the spring, the force and torque on the sphere, the rolling torque, whether in contact.
-  double sx[kPairBatchSize], sy[kPairBatchSize], sz[kPairBatchSize];
-  double fx[kPairBatchSize], fy[kPairBatchSize], fz[kPairBatchSize];
-  double tx[kPairBatchSize], ty[kPairBatchSize], tz[kPairBatchSize];
-  double rx[kPairBatchSize], ry[kPairBatchSize], rz[kPairBatchSize];
-  double touching[kPairBatchSize];
+  double sx[kContactBatchSize], sy[kContactBatchSize], sz[kContactBatchSize];
+  double fx[kContactBatchSize], fy[kContactBatchSize], fz[kContactBatchSize];
+  double tx[kContactBatchSize], ty[kContactBatchSize], tz[kContactBatchSize];
+  double rx[kContactBatchSize], ry[kContactBatchSize], rz[kContactBatchSize];
+  double touching[kContactBatchSize];
 };
 
 template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C, typename ParametersOf>
@@ -225,11 +225,11 @@ template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw 
 
 // The batch function for the model's laws, compiled for AVX-512, AVX2 + FMA and the baseline and
 // picked at load time for this CPU (GCC's target_clones); nullptr when the laws are not batched.
-using PairBatchFunction = void (*)(PairBatch&, const PairSources&, const PairParameterColumns&, double);
-PairBatchFunction pair_batch_function(const ContactModel& m);
+using ContactBatchFunction = void (*)(ContactBatch&, const ContactSources&, const PairParameterColumns&, double);
+ContactBatchFunction contact_batch_function(const ContactModel& m);
 using WallBatchFunction = void (*)(WallBatch&, const Vec3* springs, const PairParameterColumns&, double);
 WallBatchFunction wall_batch_function(const ContactModel& m);
 // "x86-64-v4", "x86-64-v3" or "baseline": which compiled variant this CPU runs (the bench reports it).
-const char* pair_batch_instruction_set();
+const char* contact_batch_instruction_set();
 
 }  // namespace pumpsim::dem

@@ -1,4 +1,4 @@
-#include "models/dem/io/time_series.hpp"
+#include "models/dem/output/time_series.hpp"
 
 #include <fmt/format.h>
 #include <stdexcept>
