@@ -256,7 +256,9 @@ std::vector<std::string> model_list(const std::string& text) {
     if (const std::string name(trim(item)); !name.empty() && std::find(out.begin(), out.end(), name) == out.end())
       out.push_back(name);
   if (out.empty()) throw UsageError(fmt::format("no model named in '{}': give names (kaplan,jgj) or 'all'", text));
-  for (const auto& name : out) ModelRegistry::global().make(name);  // unknown names fail here
+  // Unknown names fail here (a saved model's file is read and checked when it is made).
+  for (const auto& name : out)
+    if (!ModelRegistry::global().contains(name)) ModelRegistry::global().make(name);
   return out;
 }
 

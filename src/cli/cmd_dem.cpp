@@ -12,6 +12,7 @@
 #include "models/dem/cases/calibration.hpp"
 #include "models/dem/cases/impact.hpp"
 #include "models/dem/engine/simulation.hpp"
+#include "src/cli/data_flags.hpp"
 #include "src/cli/cli.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
@@ -275,6 +276,9 @@ int cmd_dem_calibrate(const Args& args) {
     return kExitOk;
   if (!vm.count("test")) throw UsageError("--test is required (drop, roll, slide or cohesion)");
   dem::CalibrationInput in;
+  const auto tables = dem_tables(vm);
+  in.particle = dem::paper_glass(*tables);
+  in.plate = dem::paper_steel(*tables);
   try {
     in.test = dem::parse_calibration_test(vm["test"].as<std::string>());
   } catch (const std::invalid_argument& e) {

@@ -6,6 +6,7 @@
 
 #include "models/dem/cache/result_cache.hpp"
 #include "models/dem/pump/pump_model.hpp"
+#include "src/cli/data_flags.hpp"
 #include "src/cli/cli.hpp"
 #include "src/core/errors.hpp"
 #include "src/io/output.hpp"
@@ -16,8 +17,9 @@ namespace pumpsim::cli {
 namespace {
 // Copies the cache's results for every row of the bundled pumping test (the default dem model) to
 // the bundled folder, replacing it whole; refuses, writing nothing, when a row has no result.
-int bundle_results(const dem::DemResultCache& cache) {
-  const auto model = dem::DemPressureModel::make_with_cache({}, std::make_shared<dem::DemResultCache>(cache.dir(), ""));
+int bundle_results(const dem::DemResultCache& cache, std::shared_ptr<const dem::DemTables> tables) {
+  const auto model =
+      dem::DemPressureModel::make_with_cache({}, std::move(tables), std::make_shared<dem::DemResultCache>(cache.dir(), ""));
   std::vector<std::string> files, missing;
   for (const auto& row : load_measurements(data_path("pumping_test.csv"))) {
     const auto key = model->cache_key(row.to_case());
@@ -78,7 +80,7 @@ int cmd_dem_cache(const Args& args) {
   const bool bundled = vm["bundled"].as<bool>();
   if (bundled && !list) throw UsageError("--bundled goes with --list (the bundled results are never cleared)");
   const dem::DemResultCache cache(vm.count("dir") ? vm["dir"].as<std::string>() : dem::default_dem_cache_dir());
-  if (bundle) return bundle_results(cache);
+  if (bundle) return bundle_results(cache, dem_tables(vm));
   if (clear) {
     const std::size_t removed = cache.clear();
     fmt::print("removed {} file{} from {}\n", removed, removed == 1 ? "" : "s", cache.dir());

@@ -7,6 +7,7 @@
 
 #include "models/dem/engine/limits.hpp"
 #include "models/dem/pump/pump_case.hpp"
+#include "src/cli/data_flags.hpp"
 #include "src/cli/cli.hpp"
 #include "src/cli/dem_flags.hpp"
 #include "src/core/errors.hpp"
@@ -83,6 +84,7 @@ int cmd_dem_pump(const Args& args) {
                   "--piston-start-m 2.9 --end-time-s 0.2"))
     return kExitOk;
   dem::PumpCaseSpec spec = defaults;
+  spec.setup.tables = dem_tables(vm);
   spec.setup.mix_id = vm["mix"].as<std::string>();
   spec.setup.piston_speed_m_s = quantity(vm, "speed-m-s", "m/s", 0.01, 10);
   spec.setup.reduction = read_reduction(vm);

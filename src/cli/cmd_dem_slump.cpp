@@ -13,6 +13,7 @@
 #include "models/dem/slump/comparison.hpp"
 #include "models/dem/slump/slump_case.hpp"
 #include "models/dem/slump/slump_outputs.hpp"
+#include "src/cli/data_flags.hpp"
 #include "src/cli/cli.hpp"
 #include "src/cli/dem_flags.hpp"
 #include "src/core/errors.hpp"
@@ -90,10 +91,12 @@ int cmd_dem_slump(const Args& args) {
     return kExitOk;
   if (!vm.count("mix")) throw UsageError("--mix is required (a mix id, a comma-separated list, or 'all')");
   if (!vm.count("out")) throw UsageError("--out DIR is required");
-  const std::vector<Mix> mixes = load_mixes(data_path("mixes.csv"));
+  const auto tables = dem_tables(vm);
+  const std::vector<Mix>& mixes = tables->mixes;
   const std::vector<SlumpReference> paper = load_slump_references(data_path("reference_slump.csv"));
   const std::vector<std::string> ids = mix_ids(vm["mix"].as<std::string>(), mixes);
   SlumpSpec spec;
+  spec.tables = tables;
   spec.reduction = read_reduction(vm);
   spec.lift_speed_m_s = quantity(vm, "lift-speed-m-s", "m/s", 1e-3, 10);
   spec.flow_stop.speed_m_s = units::mm_to_m(quantity(vm, "stop-speed-mm-s", "mm/s", 1e-3, 1000));
@@ -156,7 +159,7 @@ int cmd_dem_slump(const Args& args) {
     figures.cone_scale = cone_scale;
     figures.flow_stopped = r.flow_stopped;
     figures.provenance = provenance;
-    const auto rows = comparison_rows(figures, find_mix(mixes, id), paper);
+    const auto rows = comparison_rows(figures, find_mix(mixes, id), tables->mixes_table.file, paper);
     table.insert(table.end(), rows.begin(), rows.end());
     write_slump_outputs(r, s, rows, folder);
     // The table after every mix, so that an interrupted batch keeps what it finished.

@@ -10,6 +10,7 @@
 #include "models/dem/cache/result_cache.hpp"
 #include "models/dem/pump/pipe_path.hpp"
 #include "src/core/units.hpp"
+#include "src/cli/data_flags.hpp"
 #include "src/cli/cli.hpp"
 #include "src/core/errors.hpp"
 #include "src/cli/case_flags.hpp"
@@ -131,7 +132,7 @@ int cmd_diagnose(const Args& args) {
   // DEM's pipe diameter); otherwise what it sees says nothing about these rows.
   std::string dem_note;
   if (dem_evidence) {
-    const double dem_diameter_m = dem::paper_pipe_path().diameter_m;
+    const double dem_diameter_m = dem_tables(vm)->pipe.diameter_m;
     const bool holds = std::any_of(rows.begin(), rows.end(), [&](const MeasuredCase& r) {
       return r.mix_id == dem_evidence->mix_id && std::fabs(r.diameter_m - dem_diameter_m) <= 1e-3 * dem_diameter_m;
     });
@@ -148,7 +149,9 @@ int cmd_diagnose(const Args& args) {
   const std::string slump_file = vm.count("slump-table") ? vm["slump-table"].as<std::string>() : std::string();
   const std::vector<dem::SlumpComparisonRow> slump_rows =
       slump_file.empty() ? std::vector<dem::SlumpComparisonRow>{} : dem::load_slump_comparison(slump_file);
-  std::shared_ptr<const PressureModel> base = ModelRegistry::global().make(vm["model"].as<std::string>());
+  const std::string model_name = vm["model"].as<std::string>();
+  std::shared_ptr<const PressureModel> base =
+      ModelRegistry::global().make(model_name, {}, model_tables(vm, {model_name}));
   const std::string out = vm["out"].as<std::string>();
   check_output_folder(out);
   OutputFolder folder(out);  // written whole or not at all; a second run into it is refused

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "models/dem/export/liggghts.hpp"
+#include "src/cli/data_flags.hpp"
 #include "src/cli/cli.hpp"
 #include "src/cli/dem_flags.hpp"
 #include "src/core/errors.hpp"
@@ -59,6 +60,7 @@ int cmd_export(const Args& args) {
   const Args rest(args.begin() + 1, args.end());
   if (!parse_args(rest, options, vm, usage, description, examples)) return kExitOk;
   dem::LiggghtsExportSpec spec = defaults;
+  spec.setup.tables = dem_tables(vm);
   spec.setup.mix_id = vm["mix"].as<std::string>();
   spec.setup.piston_speed_m_s = quantity(vm, "speed-m-s", "m/s", 0.01, 10);
   spec.setup.reduction.mp_diameter_m = units::mm_to_m(quantity(vm, "mp-diameter-mm", "mm", 1, 50));

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "models/dem/export/liggghts_slump.hpp"
+#include "src/cli/data_flags.hpp"
 #include "src/cli/cli.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
@@ -57,6 +58,7 @@ int cmd_export_liggghts_slump(const Args& args) {
   if (!parse_args(rest, options, vm, usage, description, examples)) return kExitOk;
   dem::LiggghtsSlumpExportSpec spec = defaults;
   dem::SlumpSpec& s = spec.slump;
+  s.tables = dem_tables(vm);
   s.mix_id = vm["mix"].as<std::string>();
   s.reduction.mp_diameter_m = units::mm_to_m(quantity(vm, "mp-diameter-mm", "mm", 1, 50));
   s.reduction.shear_modulus_scale = quantity(vm, "shear-modulus-scale", "", 1e-6, 1);
@@ -103,7 +105,7 @@ int cmd_import_liggghts_slump(const Args& args) {
   if (!parse_args(rest, options, vm, usage, description, examples, &positional)) return kExitOk;
   const std::string dir = vm["dir"].as<std::string>();
   const std::string out = vm.count("out") ? vm["out"].as<std::string>() : dir;
-  const auto r = dem::import_liggghts_slump(dir, out);
+  const auto r = dem::import_liggghts_slump(dir, out, *dem_tables(vm));
   fmt::print("wrote {} ({}, t = {:.4f} s{}): slump {:.1f} mm, slump-flow {:.1f} mm, {} particles\n", r.summary_path,
              r.dump_path, r.time_s, r.finished ? "" : ", the run had not finished", units::m_to_mm(r.slump_m),
              units::m_to_mm(r.slump_flow_m), r.particles);

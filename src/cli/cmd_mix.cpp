@@ -8,6 +8,7 @@
 
 #include "models/dem/mix/mix_inputs.hpp"
 #include "models/dem/mix/particle_classes.hpp"
+#include "src/cli/data_flags.hpp"
 #include "src/cli/cli.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
@@ -108,13 +109,13 @@ void print_one_mix(const MixInputs& in, const MixOptions& o) {
   fmt::print("  (layer: phi_pex for the proportional model, delta in mm for the uniform one)\n");
 }
 
-void print_all_mixes(const MixOptions& o) {
+void print_all_mixes(const dem::DemTables& tables, const MixOptions& o) {
   fmt::print("Excess Paste Theory for every mix ({} paste, {} layer, zeta {}):\n", to_string(o.paste),
              to_string(o.layer), o.zeta ? fmt::format("{:.3f}", *o.zeta) : std::string("default"));
   fmt::print("{:<4} {:>8} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7} {:>9} {:>9}\n", "mix", "abs_m3", "V_a",
              "V_p", "V_pv", "V_pex", "V_c", "V_m", "layer", "eq10_phi");
-  for (const auto& mix : load_mixes(data_path("mixes.csv"))) {
-    const MixInputs in = load_mix_inputs(mix.id);
+  for (const auto& mix : tables.mixes) {
+    const MixInputs in = tables.mix_inputs(mix.id);
     try {
       const auto r = excess_paste_of(in, o.zeta, o.paste, o.layer);
       fmt::print("{:<4} {:>8.4f} {:>7.4f} {:>7.4f} {:>7.4f} {:>7.4f} {:>7.4f} {:>7.4f} {:>9.4f} {:>9.4f}\n",
@@ -184,8 +185,9 @@ int cmd_mix(const Args& args) {
   o.solid_fraction = quantity(vm, "solid-fraction", "", 0.05, 0.74);
 
   const std::string mix_id = vm["mix"].as<std::string>();
-  if (mix_id == "all") print_all_mixes(o);
-  else print_one_mix(load_mix_inputs(mix_id), o);
+  const auto tables = dem_tables(vm);
+  if (mix_id == "all") print_all_mixes(*tables, o);
+  else print_one_mix(tables->mix_inputs(mix_id), o);
   return kExitOk;
 }
 

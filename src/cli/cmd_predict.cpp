@@ -11,6 +11,7 @@
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
+#include "src/cli/data_flags.hpp"
 #include "src/cli/case_flags.hpp"
 #include "src/cli/cli.hpp"
 #include "src/cli/dem_gate.hpp"
@@ -489,7 +490,8 @@ int cmd_predict(const Args& args) {
   const ModelOptions model_options = model_options_from(vm);
   const std::vector<std::string> names = model_list(vm["model"].as<std::string>());
   auto options_by_model = model_options_by_model(vm, names);
-  const bool run_dem = gate_dem_runs(names, options_by_model, {c}, vm.count("run-dem") > 0, "predict");
+  const DataTables tables = model_tables(vm, names);
+  const bool run_dem = gate_dem_runs(names, options_by_model, tables, {c}, vm.count("run-dem") > 0, "predict");
 
   // Where the case leaves the validation data (what the model-error band is measured on).
   std::vector<std::string> calibration_outside;
@@ -511,7 +513,7 @@ int cmd_predict(const Args& args) {
     Estimate e;
     ModelOptions combined = model_options;
     combined.insert(options_by_model[name].begin(), options_by_model[name].end());
-    e.model = ModelRegistry::global().make(name, combined);
+    e.model = ModelRegistry::global().make(name, combined, tables);
     e.name = e.model->name();
     try {
       e.breakdown = e.model->predict(c);

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fmt/format.h>
 
+#include "src/cli/data_flags.hpp"
 #include "src/cli/case_flags.hpp"
 #include "src/cli/cli.hpp"
 #include "src/cli/dem_gate.hpp"
@@ -66,6 +67,7 @@ int cmd_sweep(const Args& args) {
   if (!(base.flow_m3_s > 0)) base.flow_m3_s = units::m3h_to_m3s(15.0);
   const auto names = model_list(vm["models"].as<std::string>());
   auto options_by_model = model_options_by_model(vm, names);
+  const DataTables tables = model_tables(vm, names);
   {
     std::vector<Case> cases;
     for (int i = 0; i < steps; ++i) {
@@ -73,10 +75,10 @@ int cmd_sweep(const Args& args) {
       flag.set(in, from + (to - from) * i / (steps - 1));
       cases.push_back(make_case(in));
     }
-    gate_dem_runs(names, options_by_model, cases, vm.count("run-dem") > 0, "sweep");
+    gate_dem_runs(names, options_by_model, tables, cases, vm.count("run-dem") > 0, "sweep");
   }
   std::vector<std::unique_ptr<PressureModel>> models;
-  for (const auto& name : names) models.push_back(ModelRegistry::global().make(name, options_by_model[name]));
+  for (const auto& name : names) models.push_back(ModelRegistry::global().make(name, options_by_model[name], tables));
 
   // Every point of every model first; nothing is printed or written if one fails.
   std::vector<double> values;

@@ -5,6 +5,7 @@
 #include <memory>
 #include <sstream>
 
+#include "src/cli/data_flags.hpp"
 #include "src/cli/cli.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
@@ -191,7 +192,9 @@ int cmd_synth(const Args& args) {
   o.seed = static_cast<std::uint64_t>(whole(vm, "seed", 1, 0, 4294967295L));
 
   const std::string model_name = vm["model"].as<std::string>();
-  std::shared_ptr<const PressureModel> model = ModelRegistry::global().make(model_name);
+  // The bundled tables: this command's --mixes is a list of mix ids, not a file.
+  std::shared_ptr<const PressureModel> model = ModelRegistry::global().make(
+      model_name, {}, read_data_tables(ModelRegistry::global().tables_for({model_name})));
   o.description = fmt::format("model {}", model_name);
   if (vm.count("effect")) {
     const std::string cov = vm.count("covariate") ? vm["covariate"].as<std::string>() : "";

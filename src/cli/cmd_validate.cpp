@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "src/cli/data_flags.hpp"
 #include "src/cli/case_flags.hpp"
 #include "src/cli/cli.hpp"
 #include "src/cli/dem_gate.hpp"
@@ -68,15 +69,16 @@ int cmd_validate(const Args& args) {
 
   const std::vector<std::string> names = model_list(vm["models"].as<std::string>());
   auto options_by_model = model_options_by_model(vm, names);
+  const DataTables tables = model_tables(vm, names);
   if (std::find(names.begin(), names.end(), "dem") != names.end()) {
     std::vector<Case> cases;
     for (const auto& row : load_measurements(data_file)) cases.push_back(row.to_case());
-    gate_dem_runs(names, options_by_model, cases, vm.count("run-dem") > 0, "validate");
+    gate_dem_runs(names, options_by_model, tables, cases, vm.count("run-dem") > 0, "validate");
   }
   std::vector<std::unique_ptr<PressureModel>> models;
   std::vector<const PressureModel*> pointers;
   for (const auto& name : names) {
-    models.push_back(ModelRegistry::global().make(name, options_by_model[name]));
+    models.push_back(ModelRegistry::global().make(name, options_by_model[name], tables));
     pointers.push_back(models.back().get());
   }
   auto rows = load_measurements(data_file);

@@ -1,3 +1,4 @@
+#include "src/cli/data_flags.hpp"
 #include "src/cli/dem_gate.hpp"
 
 #include <algorithm>
@@ -9,10 +10,10 @@
 
 namespace pumpsim::cli {
 
-int dem_runs_needed(const ModelOptions& dem_options, const std::vector<Case>& cases) {
+int dem_runs_needed(const ModelOptions& dem_options, const DataTables& tables, const std::vector<Case>& cases) {
   ModelOptions options = dem_options;
   options.erase("cached_only");
-  const auto model = ModelRegistry::global().make("dem", options);
+  const auto model = ModelRegistry::global().make("dem", options, tables);
   const auto* dem = dynamic_cast<const dem::DemPressureModel*>(model.get());
   if (!dem) return 0;
   int runs = 0;
@@ -34,12 +35,12 @@ int dem_runs_needed(const ModelOptions& dem_options, const std::vector<Case>& ca
 }
 
 bool gate_dem_runs(const std::vector<std::string>& names, std::map<std::string, ModelOptions>& options_by_model,
-                   const std::vector<Case>& cases, bool run_dem, const std::string& command) {
+                   const DataTables& tables, const std::vector<Case>& cases, bool run_dem, const std::string& command) {
   if (std::find(names.begin(), names.end(), "dem") == names.end()) return false;
   ModelOptions& options = options_by_model["dem"];
   const auto explicit_choice = options.find("cached_only");
   const bool allowed = explicit_choice != options.end() ? explicit_choice->second == 0.0 : run_dem;
-  const int runs = dem_runs_needed(options, cases);
+  const int runs = dem_runs_needed(options, tables, cases);
   if (runs > 0 && !allowed)
     throw InfeasibleError(fmt::format(
         "{} with dem would start {} DEM run{} (no cached or bundled result), about {:.0f} min each on 2 cores, "

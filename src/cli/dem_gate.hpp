@@ -17,13 +17,13 @@ inline constexpr double kDemRunMinutes = 3.0;
 
 // The number of cases the dem model (with these options) has no cached or bundled result for;
 // cases it refuses outright are not counted (they start no run).
-int dem_runs_needed(const ModelOptions& dem_options, const std::vector<Case>& cases);
+int dem_runs_needed(const ModelOptions& dem_options, const DataTables& tables, const std::vector<Case>& cases);
 
 // When `names` holds dem: unless the user set dem.cached_only, sets it to 1 without `run_dem`
 // (and refuses, InfeasibleError, naming the count and the time, when runs would be needed) or to 0
 // with it (printing the count and the time on stderr before anything starts). Returns whether DEM
 // runs may start.
 bool gate_dem_runs(const std::vector<std::string>& names, std::map<std::string, ModelOptions>& options_by_model,
-                   const std::vector<Case>& cases, bool run_dem, const std::string& command);
+                   const DataTables& tables, const std::vector<Case>& cases, bool run_dem, const std::string& command);
 
 }  // namespace pumpsim::cli

@@ -13,9 +13,26 @@ ModelRegistry& ModelRegistry::global() {
   return registry;
 }
 
-void ModelRegistry::add(std::string name, std::string summary, Factory factory, bool in_all) {
+void ModelRegistry::add(std::string name, std::string summary, Factory factory, bool in_all,
+                        std::vector<std::string> tables) {
   if (contains(name)) throw std::logic_error("model registered twice: " + name);
-  entries_.push_back({std::move(name), std::move(summary), std::move(factory), in_all});
+  entries_.push_back({std::move(name), std::move(summary), std::move(factory), in_all, std::move(tables)});
+}
+
+std::vector<std::string> ModelRegistry::tables_for(const std::vector<std::string>& names) const {
+  std::vector<std::string> out;
+  const auto take = [&out](const Entry& e) {
+    for (const auto& t : e.tables)
+      if (std::find(out.begin(), out.end(), t) == out.end()) out.push_back(t);
+  };
+  for (const auto& name : names) {
+    bool found = false;
+    for (const auto& e : entries_)
+      if (e.name == name) take(e), found = true;
+    if (!found)
+      for (const auto& e : entries_) take(e);
+  }
+  return out;
 }
 
 void ModelRegistry::add_resolver(Resolver resolver) { resolvers_.push_back(std::move(resolver)); }
@@ -25,12 +42,12 @@ bool ModelRegistry::contains(const std::string& name) const {
                      [&](const Entry& e) { return e.name == name; });
 }
 
-std::unique_ptr<PressureModel> ModelRegistry::make(const std::string& name,
-                                                   const ModelOptions& options) const {
+std::unique_ptr<PressureModel> ModelRegistry::make(const std::string& name, const ModelOptions& options,
+                                                   const DataTables& tables) const {
   for (const auto& e : entries_)
-    if (e.name == name) return e.factory(options);
+    if (e.name == name) return e.factory(options, tables);
   for (const auto& resolve : resolvers_)
-    if (auto model = resolve(name)) return model;
+    if (auto model = resolve(name, tables)) return model;
   throw UsageError(fmt::format("unknown model '{}'; known models: {} (see `pumpsim models`)", name,
                                fmt::join(names(), ", ")));
 }

@@ -31,6 +31,16 @@ std::string data_dir() {
 
 std::string data_path(const std::string& name) { return data_dir() + "/" + name; }
 
+DataTables read_data_tables(const std::vector<std::string>& names, const std::map<std::string, std::string>& files) {
+  DataTables out;
+  for (const auto& name : names) {
+    const auto given = files.find(name);
+    const std::string file = given != files.end() ? given->second : data_path(name);
+    out.set(name, {file, read_input_file(file)});
+  }
+  return out;
+}
+
 static std::vector<MeasuredCase> measurements_from_table(CsvTable table) {
   TableSchema schema;
   schema.what = "measurement table";
@@ -170,7 +180,7 @@ std::vector<Mix> load_mixes_from_text(std::string_view text, const std::string& 
   return mixes_from_table(parse_csv(text, name));
 }
 
-std::map<std::string, Material> load_materials(const std::string& path) {
+static std::map<std::string, Material> materials_from_table(CsvTable table) {
   TableSchema schema;
   schema.what = "material table";
   schema.key_columns = {"material"};
@@ -181,7 +191,7 @@ std::map<std::string, Material> load_materials(const std::string& path) {
       optional_column(number_column("poisson_ratio", "Poisson's ratio", -1, true, 0.5)),
       text_column("source"),
   };
-  const CheckedTable t = load_table(path, schema);
+  const CheckedTable t = check_table(std::move(table), schema);
   std::map<std::string, Material> out;
   for (const auto& row : t.rows()) {
     Material m;
@@ -195,7 +205,16 @@ std::map<std::string, Material> load_materials(const std::string& path) {
   return out;
 }
 
-Grading load_grading(const std::string& path) {
+std::map<std::string, Material> load_materials(const std::string& path) {
+  return materials_from_table(read_csv(path));
+}
+
+std::map<std::string, Material> load_materials_from_text(std::string_view text, const std::string& name) {
+  return materials_from_table(parse_csv(text, name));
+}
+
+static Grading grading_from_table(CsvTable table) {
+  const std::string path = table.file;
   TableSchema schema;
   schema.what = "grading table";
   schema.key_columns = {"size_mm"};
@@ -204,7 +223,7 @@ Grading load_grading(const std::string& path) {
       number_column("volume_percent", "share of the volume, %", 0, false, 100),
       text_column("source"),
   };
-  const CheckedTable t = load_table(path, schema);
+  const CheckedTable t = check_table(std::move(table), schema);
   Grading g;
   double sum = 0;
   for (const auto& row : t.rows()) {
@@ -216,6 +235,12 @@ Grading load_grading(const std::string& path) {
     throw InputError(path, 0, 0,
                      fmt::format("the column 'volume_percent' sums to {} %; expected 100 %", sum));
   return g;
+}
+
+Grading load_grading(const std::string& path) { return grading_from_table(read_csv(path)); }
+
+Grading load_grading_from_text(std::string_view text, const std::string& name) {
+  return grading_from_table(parse_csv(text, name));
 }
 
 static Circuit circuit_from_table(CsvTable table) {

@@ -8,6 +8,7 @@
 
 #include "src/core/case.hpp"
 #include "src/core/circuit.hpp"
+#include "src/core/data_tables.hpp"
 #include "src/core/materials.hpp"
 #include "src/core/mix.hpp"
 
@@ -35,6 +36,10 @@ struct SlumpReference {
 // The folder of the bundled data: $PUMPSIM_DATA_DIR, else the source tree's data/.
 std::string data_dir();
 std::string data_path(const std::string& name);  // data_dir() + "/" + name
+// Reads the tables `names` (names in data/): each from `files[name]` when the user gave one, else
+// from data_path(name). InputError naming the file when one cannot be read.
+DataTables read_data_tables(const std::vector<std::string>& names,
+                            const std::map<std::string, std::string>& files = {});
 
 std::vector<MeasuredCase> load_measurements(const std::string& path);
 std::vector<Mix> load_mixes(const std::string& path);
@@ -47,6 +52,8 @@ std::vector<MeasuredCase> load_measurements_from_text(std::string_view text,
                                                       const std::string& name);
 std::vector<Mix> load_mixes_from_text(std::string_view text, const std::string& name);
 Circuit load_circuit_from_text(std::string_view text, const std::string& name);
+std::map<std::string, Material> load_materials_from_text(std::string_view text, const std::string& name);
+Grading load_grading_from_text(std::string_view text, const std::string& name);
 std::vector<ReferencePrediction> load_reference_predictions(const std::string& path);
 std::vector<SlumpReference> load_slump_references(const std::string& path);
 

@@ -2,11 +2,13 @@
 // band, the guidance, the domain, slump-only concretes, the circuit kinds and the reach, the
 // feasibility checks, the DEM gate, and the small things of the command line.
 #include <catch2/catch.hpp>
+#include <sstream>
 
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "src/io/tables.hpp"
 #include "tests/cli/run_pumpsim.hpp"
 
 namespace fs = std::filesystem;
@@ -194,6 +196,23 @@ TEST_CASE("Estimates: blockage and feasibility checks name their rule", "[cli][f
   CHECK_FALSE(passed.at("slump_range"));     // 180 mm at 35 m: the code asks 140-160 mm
   CHECK(passed.count("pump_share") == 1);
   CHECK_THAT(j["warnings"].dump(), Contains("JGJ/T 10"));
+}
+
+TEST_CASE("Estimates: the dem model is built from the user's --mixes table, not the bundled one", "[cli][dem]") {
+  // A mix table of one mix of its own, Z1 (B1's row renamed): the dem model finds Z1 there and
+  // refuses it for want of contact parameters; from the bundled table it would not know Z1 at all.
+  const fs::path dir = est_scratch("user_mixes"), file = dir / "mixes.csv";
+  fs::create_directories(dir);
+  std::istringstream bundled(pumpsim_test::read_text(pumpsim::data_path("mixes.csv")));
+  std::string line, text;
+  while (std::getline(bundled, line))  // the comments and the header, then B1 as Z1
+    if (line.rfind("mix_id,", 0) == 0 || line.rfind("#", 0) == 0) text += line + "\n";
+    else if (line.rfind("B1,", 0) == 0) text += "Z1," + line.substr(3) + "\n";
+  pumpsim_test::write_text(file, text);
+  const Run r = cli_run("predict --model dem --mixes " + file.string() + " --mix Z1 --flow-m3h 15 --diameter-mm 100");
+  CHECK(r.exit_code == 4);
+  CHECK_THAT(r.out, Contains("mix 'Z1' has no contact parameters"));
+  fs::remove_all(dir);
 }
 
 TEST_CASE("Estimates: no surprise DEM runs; sweep takes --model-option", "[cli][dem]") {

@@ -13,6 +13,7 @@
 #include "tests/dem_pump/run_pumpsim.hpp"
 
 #include "tests/dem/test_checkpoint_compare.hpp"
+#include "tests/bundled_tables.hpp"
 
 using namespace pumpsim;
 using output_compare::scratch_name;
@@ -122,7 +123,7 @@ TEST_CASE("Limits: a slump cone whose top opening is narrower than the largest C
 
 TEST_CASE("Limits: a pipe narrower than the largest CAP with its paste layer is refused by the plug generator",
           "[limits]") {
-  const auto classes = particle_classes(excess_paste_of(load_mix_inputs("B1")), 0.008);
+  const auto classes = particle_classes(excess_paste_of(pumpsim::testing::bundled_dem_tables()->mix_inputs("B1")), 0.008);
   std::size_t k_largest = 0;
   for (std::size_t k = 0; k < classes.size(); ++k)
     if (classes[k].diameter_m > classes[k_largest].diameter_m) k_largest = k;

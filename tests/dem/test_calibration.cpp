@@ -13,6 +13,7 @@
 
 #include "models/dem/cases/calibration.hpp"
 #include "tests/run_program.hpp"
+#include "tests/bundled_tables.hpp"
 
 using namespace pumpsim::dem;
 
@@ -22,6 +23,8 @@ namespace {
 // paper's stiff glass (dt = 4.7e-6 s) that creep stays far below the detection threshold.
 CalibrationInput paper(CalibrationTest test) {
   CalibrationInput in;
+  in.particle = paper_glass(*pumpsim::testing::bundled_dem_tables());
+  in.plate = paper_steel(*pumpsim::testing::bundled_dem_tables());
   in.test = test;
   return in;
 }
@@ -32,6 +35,8 @@ std::string run_command(const std::string& args) { return run_pumpsim_args(words
 TEST_CASE("Calibration eq. 1: free fall and rebound give back e = sqrt(h/H) (paper's glass on steel)", "[dem][calibration]") {
   for (double e : {0.3, 0.6, 0.9}) {
     CalibrationInput in;  // the paper's glass and steel, 12 mm, H = 100 mm
+    in.particle = paper_glass(*pumpsim::testing::bundled_dem_tables());
+    in.plate = paper_steel(*pumpsim::testing::bundled_dem_tables());
     in.restitution = e;
     const auto r = run_calibration(in);
     INFO("e = " << e << ", measured " << r.measured);
@@ -114,7 +119,8 @@ TEST_CASE("CLI: pumpsim dem oblique writes the sweep table and refuses a bad fla
 TEST_CASE("Materials: the paper's glass, fine glass and steel come from data/materials.csv, as sections 2.1.2 and 2.3 give them",
           "[dem][calibration]") {
   // The rows' values to the last bit of the paper's numbers (E = 2 G (1 + nu)).
-  const ElasticMaterial glass = paper_glass(), fine = paper_fine_glass(), steel = paper_steel();
+  const auto& tables = *pumpsim::testing::bundled_dem_tables();
+  const ElasticMaterial glass = paper_glass(tables), fine = paper_fine_glass(tables), steel = paper_steel(tables);
   CHECK(glass.density_kg_m3 == 2530);
   CHECK(glass.youngs_modulus_Pa == 2 * 1.97e9 * (1 + 0.25));
   CHECK(glass.poisson_ratio == 0.25);

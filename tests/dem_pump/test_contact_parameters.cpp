@@ -9,6 +9,7 @@
 #include "models/dem/pump/pump_setup.hpp"
 #include "src/core/errors.hpp"
 #include "src/io/tables.hpp"
+#include "tests/bundled_tables.hpp"
 
 using namespace pumpsim;
 using namespace pumpsim::dem;
@@ -94,6 +95,7 @@ TEST_CASE("Contact parameters: a missing pair and a bad value are reported with 
 
 TEST_CASE("Pump setup: --wall-surface-energy-scale scales only the two wall pairs' surface energy", "[dem_pump]") {
   PumpSetupSpec spec;
+  spec.tables = pumpsim::testing::bundled_dem_tables();
   spec.plug_length_m = 0.1;  // the CI case's plug: the set-up only
   const PumpSetup table = make_pump_setup(spec);
   spec.wall_surface_energy_scale = 0.5;

@@ -7,6 +7,7 @@
 #include "models/dem/mix/particle_classes.hpp"
 #include "src/core/errors.hpp"
 #include "tests/dem_pump/run_pumpsim.hpp"
+#include "tests/bundled_tables.hpp"
 
 using namespace pumpsim;
 using namespace pumpsim::dem;
@@ -23,7 +24,7 @@ Grading single_size(double d) { return {{d, 1.0}}; }
 }  // namespace
 
 TEST_CASE("EPT: B1 volumes are Table 4 over the densities, scaled to the absolute total", "[dem_pump]") {
-  const MixInputs in = load_mix_inputs("B1");
+  const MixInputs in = pumpsim::testing::bundled_dem_tables()->mix_inputs("B1");
   CHECK(in.volumes.absolute_total_m3 == Approx(kB1Total).epsilon(1e-12));
   CHECK(in.volumes.absolute_total_m3 == Approx(1.1631).margin(1e-4));  // the > 1 m^3 of the brief
   CHECK(in.volumes.coarse_aggregate == Approx(kB1Coarse / kB1Total).epsilon(1e-12));
@@ -36,7 +37,7 @@ TEST_CASE("EPT: B1 volumes are Table 4 over the densities, scaled to the absolut
 }
 
 TEST_CASE("EPT eqs. 5, 6, 11, 12: void paste, excess paste, CAP and mortar volumes of B1", "[dem_pump]") {
-  const MixInputs in = load_mix_inputs("B1");
+  const MixInputs in = pumpsim::testing::bundled_dem_tables()->mix_inputs("B1");
   const double zeta = 0.64;
   const auto r = excess_paste_of(in, zeta);
   const double va = kB1Coarse / kB1Total, vp = kB1Paste / kB1Total;
@@ -54,7 +55,7 @@ TEST_CASE("EPT eqs. 5, 6, 11, 12: void paste, excess paste, CAP and mortar volum
 }
 
 TEST_CASE("EPT eq. 8: the proportional layer found by root finding equals the closed form", "[dem_pump]") {
-  const MixInputs in = load_mix_inputs("B1");
+  const MixInputs in = pumpsim::testing::bundled_dem_tables()->mix_inputs("B1");
   const auto r = excess_paste_of(in, 0.64);
   // (1 + phi)^3 = 1 + V_pex / V_a, by hand for B1 at zeta = 0.64.
   const double closed = std::cbrt(1 + r.V_pex / r.V_a) - 1;
@@ -69,7 +70,7 @@ TEST_CASE("EPT eq. 8: the uniform layer of one size is R phi, and eq. 8 holds fo
   // One size: 4/3 pi N ((R + d)^3 - R^3) = V_pex with N R^3 4/3 pi = V_a gives d = R (cbrt(1 + V_pex/V_a) - 1).
   const double d = solve_layer_eq8(single_size(0.010), 0.4, 0.1, LayerModel::Uniform);
   CHECK(d == Approx(0.005 * (std::cbrt(1.25) - 1)).epsilon(1e-10));
-  const MixInputs in = load_mix_inputs("B1");
+  const MixInputs in = pumpsim::testing::bundled_dem_tables()->mix_inputs("B1");
   const auto r = excess_paste_of(in, 0.64, PasteDefinition::CementPaste, LayerModel::Uniform);
   CHECK(std::abs(r.eq8_residual_solution) < 1e-10);
   // a uniform layer is thicker than the proportional one on the small sizes, thinner on the large
@@ -79,7 +80,7 @@ TEST_CASE("EPT eq. 8: the uniform layer of one size is R phi, and eq. 8 holds fo
 }
 
 TEST_CASE("EPT eq. 10 as printed does not satisfy eq. 8", "[dem_pump]") {
-  const MixInputs in = load_mix_inputs("B1");
+  const MixInputs in = pumpsim::testing::bundled_dem_tables()->mix_inputs("B1");
   const auto r = excess_paste_of(in, 0.64);
   // 1 - cbrt(1 - V_p / V_a), by hand: V_p / V_a = 0.3490 / 0.3813 = 0.9153
   const double printed = 1 - std::cbrt(1 - r.V_p / r.V_a);
@@ -92,14 +93,14 @@ TEST_CASE("EPT eq. 10 as printed does not satisfy eq. 8", "[dem_pump]") {
   // Even with V_pex in place of V_p the printed form differs from the eq. (8) root.
   CHECK(std::abs(r.phi_pex_eq10_with_excess - r.phi_pex) > 0.02);
   // Mixes with more paste than aggregate (B2: V_p > V_a) make the printed cube root negative.
-  const auto b2 = excess_paste_of(load_mix_inputs("B2"), 0.64);
+  const auto b2 = excess_paste_of(pumpsim::testing::bundled_dem_tables()->mix_inputs("B2"), 0.64);
   CHECK(b2.V_p > b2.V_a);
   CHECK(b2.phi_pex_eq10_printed > 1.0);
 }
 
 TEST_CASE("EPT zeta: Desmond-Weeks gives 0.634 for one size and 0.6605 for Table 2", "[dem_pump]") {
   CHECK(random_close_packing_desmond_weeks(single_size(0.01)).zeta == Approx(0.634).epsilon(1e-12));
-  const MixInputs in = load_mix_inputs("B1");
+  const MixInputs in = pumpsim::testing::bundled_dem_tables()->mix_inputs("B1");
   // Table 2 by number (n_i ~ f_i / d_i^3): mean 8.310 mm, std 2.348 mm, skewness 1.157 (by hand).
   CHECK(in.default_packing.polydispersity == Approx(0.28256).margin(1e-4));
   CHECK(in.default_packing.skewness == Approx(1.1570).margin(1e-3));
@@ -107,7 +108,7 @@ TEST_CASE("EPT zeta: Desmond-Weeks gives 0.634 for one size and 0.6605 for Table
 }
 
 TEST_CASE("EPT zeta: a packing too loose for the paste is refused, naming zeta", "[dem_pump]") {
-  const MixInputs a1 = load_mix_inputs("A1");
+  const MixInputs a1 = pumpsim::testing::bundled_dem_tables()->mix_inputs("A1");
   // A1: V_pv = (1/0.6 - 1) 0.4261 = 0.284 > V_p = 0.2726
   CHECK_THROWS_AS(excess_paste_of(a1, 0.60), InfeasibleError);
   CHECK_NOTHROW(excess_paste_of(a1, 0.66));
@@ -115,7 +116,7 @@ TEST_CASE("EPT zeta: a packing too loose for the paste is refused, naming zeta",
 }
 
 TEST_CASE("EPT particles: counts fill the solid volume, CAP:MP as V_c:V_m", "[dem_pump]") {
-  const auto r = excess_paste_of(load_mix_inputs("B1"));
+  const auto r = excess_paste_of(pumpsim::testing::bundled_dem_tables()->mix_inputs("B1"));
   const auto classes = particle_classes(r, 0.004);
   REQUIRE(classes.size() == 11);
   const double solid = 0.58 * 7.343e-3;

@@ -7,13 +7,14 @@
 #include "models/dem/mix/particle_classes.hpp"
 #include "models/dem/pump/plug.hpp"
 #include "src/core/errors.hpp"
+#include "tests/bundled_tables.hpp"
 
 using namespace pumpsim;
 using namespace pumpsim::dem;
 
 namespace {
 PlugSpec b1_spec(double mp_diameter_m, double length_m, double solid_fraction, std::uint64_t seed) {
-  const auto ept = excess_paste_of(load_mix_inputs("B1"));
+  const auto ept = excess_paste_of(pumpsim::testing::bundled_dem_tables()->mix_inputs("B1"));
   PlugSpec s;
   s.length_m = length_m;
   s.classes = particle_classes(ept, mp_diameter_m);

@@ -11,6 +11,7 @@
 
 #include "models/dem/pump/pump_case.hpp"
 #include "tests/dem_pump/run_pumpsim.hpp"
+#include "tests/bundled_tables.hpp"
 
 using namespace pumpsim::dem;
 
@@ -19,6 +20,7 @@ constexpr double kShortRampS = 0.02;
 const PumpResult& short_run() {
   static const PumpResult result = [] {
     PumpCaseSpec spec = default_pump_case();
+    spec.setup.tables = pumpsim::testing::bundled_dem_tables();
     // The Coulomb wall (the paper's): the control beside the layer's case (test_pump_layer.cpp).
     spec.setup.layer.enabled = false;
     spec.setup.reduction.shear_modulus_scale = kCoulombHorizontalShearModulusScale;  // a short plug: G x 0.03 carries it
@@ -103,6 +105,7 @@ TEST_CASE("Pump case: one short horizontal run, checked end to end", "[dem_pump]
   }
   SECTION("summary.json has the fields the issue asks for") {
     PumpCaseSpec spec = default_pump_case();
+    spec.setup.tables = pumpsim::testing::bundled_dem_tables();
     spec.setup.layer.enabled = false;
     spec.setup.reduction.shear_modulus_scale = kCoulombHorizontalShearModulusScale;  // as short_run()
     spec.setup.plug_length_m = 0.1;
@@ -150,6 +153,7 @@ TEST_CASE("Pump case: the ramped piston travel is the integral of the ramped spe
 
 TEST_CASE("Pump case: a start-up ramp longer than the start-up is refused", "[dem_pump]") {
   PumpCaseSpec spec = default_pump_case();
+  spec.setup.tables = pumpsim::testing::bundled_dem_tables();
   spec.startup_s = 0.05;
   spec.piston_ramp_s = 0.1;
   // The library names its parameters (`piston_ramp_s`); the CLI shows its flag (src/cli/flag_names.hpp).

@@ -10,6 +10,7 @@
 
 #include "models/dem/pump/pump_case.hpp"
 #include "src/core/units.hpp"
+#include "tests/bundled_tables.hpp"
 
 using namespace pumpsim::dem;
 
@@ -17,6 +18,7 @@ namespace {
 const PumpResult& layer_run() {
   static const PumpResult result = [] {
     PumpCaseSpec spec = default_pump_case();
+    spec.setup.tables = pumpsim::testing::bundled_dem_tables();
     spec.setup.reduction.shear_modulus_scale = 0.01;
     spec.setup.reduction.threads = 1;
     spec.setup.layer.enabled = true;

@@ -23,6 +23,7 @@
 #include "src/io/tables.hpp"
 #include "tests/dem_pump/run_pumpsim.hpp"
 #include "validation/diagnose/dem_evidence.hpp"
+#include "tests/bundled_tables.hpp"
 
 using namespace pumpsim;
 using namespace pumpsim::dem;
@@ -52,22 +53,6 @@ MeasuredCase row(const std::string& test_id) {
   return {};
 }
 
-// Sets an environment variable for a scope.
-struct ScopedEnv {
-  ScopedEnv(const char* name, const std::string& value) : name_(name) {
-    if (const char* old = std::getenv(name)) old_ = old;
-    ::setenv(name, value.c_str(), 1);
-  }
-  ~ScopedEnv() {
-    if (old_) ::setenv(name_, old_->c_str(), 1);
-    else ::unsetenv(name_);
-  }
-  ScopedEnv(const ScopedEnv&) = delete;
-  ScopedEnv& operator=(const ScopedEnv&) = delete;
-  const char* name_;
-  std::optional<std::string> old_;
-};
-
 // A summary JSON as the pump case writes it, with a given horizontal loss (no simulation).
 std::string fake_summary(const PumpCaseSpec& spec, double loss_Pa_per_m) {
   PumpResult r;
@@ -96,12 +81,13 @@ TEST_CASE("DEM model: the piston speed of a flow is Q / (pi D^2 / 4)", "[dem_pum
   CHECK(piston_speed_for_flow(units::m3h_to_m3s(20), 0.1) == Approx(0.70736).epsilon(1e-4));
   // The model runs the pump case at that speed: the spec it builds for row B1-15.
   const auto model =
-      DemPressureModel::make_with_cache({}, std::make_shared<DemResultCache>(scratch("speed").string(), ""));
+      DemPressureModel::make_with_cache({}, pumpsim::testing::bundled_dem_tables(), std::make_shared<DemResultCache>(scratch("speed").string(), ""));
   const PumpCaseSpec spec = model->case_spec("B1", piston_speed_for_flow(row("B1-15").flow_m3_s, 0.1));
   CHECK(spec.setup.piston_speed_m_s == Approx(0.53052).epsilon(1e-4));
   CHECK(spec.setup.mix_id == "B1");
   // The full plug, front before the bend, and the pump case's own defaults (not copied here).
-  const PumpCaseSpec defaults = default_pump_case();
+  PumpCaseSpec defaults = default_pump_case();
+  defaults.setup.tables = pumpsim::testing::bundled_dem_tables();
   CHECK(spec.setup.plug_length_m == defaults.setup.plug_length_m);
   CHECK(spec.setup.piston_start_m == defaults.setup.piston_start_m);
   CHECK(spec.setup.reduction.shear_modulus_scale == kHorizontalStageShearModulusScale);  // not the whole case's
@@ -109,7 +95,7 @@ TEST_CASE("DEM model: the piston speed of a flow is Q / (pi D^2 / 4)", "[dem_pum
   // It ends after the start-up plus the horizontal window, before the front reaches the bend.
   REQUIRE(spec.end_time_s);
   CHECK(*spec.end_time_s <= spec.startup_s + kHorizontalWindow_s + 1e-12);
-  const double gap = paper_pipe_path().horizontal_length_m - spec.setup.piston_start_m - spec.setup.plug_length_m;
+  const double gap = pumpsim::testing::bundled_dem_tables()->pipe.horizontal_length_m - spec.setup.piston_start_m - spec.setup.plug_length_m;
   CHECK(*spec.end_time_s <= time_to_travel_s(gap, spec.setup.piston_speed_m_s, spec.piston_ramp_s) + 1e-12);
 }
 
@@ -117,7 +103,7 @@ TEST_CASE("DEM model: a circuit's bends and rise come from the whole case's stag
   // Cached results made by hand (the model reads its numbers from them, nothing is run): the
   // horizontal run's loss per metre, and the whole case's three stage means.
   const auto cache = std::make_shared<DemResultCache>(scratch("whole").string(), "");
-  const auto model = DemPressureModel::make_with_cache({{"cached_only", 1}}, cache);
+  const auto model = DemPressureModel::make_with_cache({{"cached_only", 1}}, pumpsim::testing::bundled_dem_tables(), cache);
   Case c = row("B1-15").to_case();
   PipeSection bend;
   bend.kind = SectionKind::Bend;
@@ -157,7 +143,7 @@ TEST_CASE("DEM model: a circuit's bends and rise come from the whole case's stag
 
 TEST_CASE("DEM model: a 125 mm pipe and a case without a mix are refused", "[dem_pump][dem_model]") {
   const auto model =
-      DemPressureModel::make_with_cache({}, std::make_shared<DemResultCache>(scratch("refuse").string(), ""));
+      DemPressureModel::make_with_cache({}, pumpsim::testing::bundled_dem_tables(), std::make_shared<DemResultCache>(scratch("refuse").string(), ""));
   MeasuredCase wide = row("B1-15");
   wide.diameter_m = 0.125;
   CHECK_THROWS_WITH(model->predict(wide.to_case()), Contains("125 mm") && Contains("the DEM pipe is 100 mm"));
@@ -170,18 +156,19 @@ TEST_CASE("DEM model: a 125 mm pipe and a case without a mix are refused", "[dem
 }
 
 TEST_CASE("DEM model: a mix without contact parameters is refused, saying so", "[dem_pump][dem_model]") {
-  // A copy of the data folder whose contact table lacks mix C3.
+  // A contact table without mix C3, given in place of the bundled one.
   const fs::path data = scratch("data");
-  fs::copy(data_path(""), data, fs::copy_options::recursive);
-  std::ifstream in(data / "contact_parameters.csv");
+  fs::create_directories(data);
+  std::ifstream in(data_path("contact_parameters.csv"));
   std::string line, kept;
   while (std::getline(in, line))
     if (line.rfind("C3,", 0) != 0) kept += line + "\n";
   in.close();
   std::ofstream(data / "contact_parameters.csv") << kept;
-  const ScopedEnv env("PUMPSIM_DATA_DIR", data.string());
+  const auto tables = parse_dem_tables(
+      read_data_tables(dem_table_names(), {{kContactParametersTable, (data / "contact_parameters.csv").string()}}));
   const auto model =
-      DemPressureModel::make_with_cache({}, std::make_shared<DemResultCache>(scratch("nocontact").string(), ""));
+      DemPressureModel::make_with_cache({}, tables, std::make_shared<DemResultCache>(scratch("nocontact").string(), ""));
   Case c = row("B1-15").to_case();
   c.concrete.mix_id = "C3";
   CHECK_THROWS_AS(model->predict(c), InfeasibleError);
@@ -190,18 +177,19 @@ TEST_CASE("DEM model: a mix without contact parameters is refused, saying so", "
 }
 
 TEST_CASE("DEM model: unknown options and options out of range are refused", "[dem_pump][dem_model]") {
-  CHECK_THROWS_WITH(DemPressureModel::make({{"colour", 1}}), Contains("has no option 'colour'"));
-  CHECK_THROWS_WITH(DemPressureModel::make({{"seed", 1.5}}), Contains("whole number"));
-  CHECK_THROWS_WITH(DemPressureModel::make({{"shear_modulus_scale", 2}}), Contains("shear_modulus_scale"));
+  CHECK_THROWS_WITH(DemPressureModel::make({{"colour", 1}}, pumpsim::testing::bundled_dem_data()), Contains("has no option 'colour'"));
+  CHECK_THROWS_WITH(DemPressureModel::make({{"seed", 1.5}}, pumpsim::testing::bundled_dem_data()), Contains("whole number"));
+  CHECK_THROWS_WITH(DemPressureModel::make({{"shear_modulus_scale", 2}}, pumpsim::testing::bundled_dem_data()), Contains("shear_modulus_scale"));
   // An end before the start-up is over leaves no horizontal sample: refused before running.
   const auto model =
-      DemPressureModel::make_with_cache({{"end_time_s", 0.1}},
+      DemPressureModel::make_with_cache({{"end_time_s", 0.1}}, pumpsim::testing::bundled_dem_tables(),
                                         std::make_shared<DemResultCache>(scratch("opt").string(), ""));
   CHECK_THROWS_AS(model->predict(row("B1-15").to_case()), InfeasibleError);
 }
 
 TEST_CASE("DEM cache: the key changes with the seed, the speed, the plug and the mix's data row", "[dem_pump][dem_model]") {
   PumpCaseSpec spec = default_pump_case();
+  spec.setup.tables = pumpsim::testing::bundled_dem_tables();
   spec.end_time_s = 0.6;
   const DemCacheKey base = dem_cache_key(spec);
   CHECK(base.hash.size() == 16);
@@ -226,18 +214,20 @@ TEST_CASE("DEM cache: the key changes with the seed, the speed, the plug and the
   CHECK(base.fields["contact_parameter_rows"].size() == 5);
   CHECK(base.fields["cache_schema"] == kDemCacheSchemaVersion);
 
-  // The same mix id with a changed data row (B1's coarse aggregate 1122 -> 1123 kg/m3) misses.
+  // The same mix id with a changed data row (B1's coarse aggregate 1122 -> 1123 kg/m3), given as
+  // the user's mix table, misses.
   const fs::path data = scratch("data_row");
-  fs::copy(data_path(""), data, fs::copy_options::recursive);
-  std::string mixes = read_all(data / "mixes.csv");
+  fs::create_directories(data);
+  std::string mixes = read_all(fs::path(data_path("mixes.csv")));
   const auto at = mixes.find(",1122,");
   REQUIRE(at != std::string::npos);
   mixes.replace(at, 6, ",1123,");
   std::ofstream(data / "mixes.csv") << mixes;
-  {
-    const ScopedEnv env("PUMPSIM_DATA_DIR", data.string());
-    CHECK(dem_cache_key(spec).hash != base.hash);
-  }
+  PumpCaseSpec changed = spec;
+  changed.setup.tables =
+      parse_dem_tables(read_data_tables(dem_table_names(), {{kMixesTable, (data / "mixes.csv").string()}}));
+  CHECK(dem_cache_key(changed).hash != base.hash);
+  CHECK(changed.setup.tables->mixes_table.file == (data / "mixes.csv").string());
   fs::remove_all(data);
   // FNV-1a 64 of "a" (the published test vector): af63dc4c8601ec8c.
   CHECK(fnv1a64_hex("a") == "af63dc4c8601ec8c");
@@ -247,6 +237,7 @@ TEST_CASE("DEM cache: the same key hits, a changed key misses, a corrupt file is
   const fs::path dir = scratch("cache");
   const DemResultCache cache(dir.string(), "");  // no bundled results
   PumpCaseSpec spec = default_pump_case();
+  spec.setup.tables = pumpsim::testing::bundled_dem_tables();
   spec.end_time_s = 0.6;
   const DemCacheKey key = dem_cache_key(spec);
   int computed = 0;
@@ -305,6 +296,7 @@ TEST_CASE("DEM cache: two threads computing the same key run it once and leave o
   const fs::path dir = scratch("threads");
   const DemResultCache cache(dir.string(), "");  // no bundled results
   PumpCaseSpec spec = default_pump_case();
+  spec.setup.tables = pumpsim::testing::bundled_dem_tables();
   spec.end_time_s = 0.3;
   const DemCacheKey key = dem_cache_key(spec);
   std::atomic<int> computed{0};
@@ -346,7 +338,7 @@ TEST_CASE("DEM cache: a bundled result is read when the cache folder has none, n
   ModelOptions options = tiny_options();
   options["cached_only"] = 1;
   const auto cache = std::make_shared<DemResultCache>(dir.string(), bundled.string());
-  const auto model = DemPressureModel::make_with_cache(options, cache);
+  const auto model = DemPressureModel::make_with_cache(options, pumpsim::testing::bundled_dem_tables(), cache);
   const Case c = row("B1-15").to_case();
   // Neither folder holds it: refused at once, nothing run, nothing written.
   const auto started = std::chrono::steady_clock::now();
@@ -407,7 +399,7 @@ TEST_CASE("DEM model: a run the overlap guard stops is retried once at G x 0.03,
   const fs::path dir = scratch("retry");
   ModelOptions options = tiny_options();
   options["shear_modulus_scale"] = 1e-5;  // far too soft: the piston pushes through the plug
-  const auto model = DemPressureModel::make_with_cache(options, std::make_shared<DemResultCache>(dir.string(), ""));
+  const auto model = DemPressureModel::make_with_cache(options, pumpsim::testing::bundled_dem_tables(), std::make_shared<DemResultCache>(dir.string(), ""));
   const Case c = row("B1-15").to_case();
   const PressureBreakdown b = model->predict(c);
   CHECK(std::isfinite(b.sections[0].pressure_loss_Pa_per_m));
@@ -430,7 +422,7 @@ TEST_CASE("DEM model: a run the overlap guard stops is retried once at G x 0.03,
 TEST_CASE("DEM model: a tiny run end to end, then the same row hits the cache", "[dem_pump][dem_model]") {
   const fs::path dir = scratch("tiny");
   const auto started = std::chrono::steady_clock::now();
-  const auto model = DemPressureModel::make_with_cache(tiny_options(), std::make_shared<DemResultCache>(dir.string()));
+  const auto model = DemPressureModel::make_with_cache(tiny_options(), pumpsim::testing::bundled_dem_tables(), std::make_shared<DemResultCache>(dir.string()));
   const Case c = row("B1-15").to_case();
   const PressureBreakdown first = model->predict(c);
   REQUIRE(first.sections.size() == 1);
@@ -446,7 +438,7 @@ TEST_CASE("DEM model: a tiny run end to end, then the same row hits the cache", 
   CHECK(entries[0].particles > 100);
   CHECK(entries[0].particles < 1000);
   // A new model (a new process would do the same) reads the file: same loss, no run.
-  const auto again = DemPressureModel::make_with_cache(tiny_options(), std::make_shared<DemResultCache>(dir.string()));
+  const auto again = DemPressureModel::make_with_cache(tiny_options(), pumpsim::testing::bundled_dem_tables(), std::make_shared<DemResultCache>(dir.string()));
   const auto hit_start = std::chrono::steady_clock::now();
   const PressureBreakdown second = again->predict(c);
   CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - hit_start).count() < 1.0);
@@ -542,6 +534,7 @@ TEST_CASE("DEM evidence: a plug profile supports yield_wall_stress, a sheared bu
 
 TEST_CASE("DEM evidence: pumpsim diagnose --dem-summary adds What the DEM sees, a bad file writes nothing", "[dem_pump][dem_model]") {
   PumpCaseSpec spec = default_pump_case();
+  spec.setup.tables = pumpsim::testing::bundled_dem_tables();
   spec.setup.piston_speed_m_s = 0.5305;
   const fs::path summary = scratch("summary.json");
   std::ofstream(summary) << fake_summary(spec, 30000.0);  // a plug-flow profile (1.00 ... 0.97)
@@ -568,6 +561,7 @@ TEST_CASE("DEM evidence: a stage with the whole plug in the bend has no velocity
   // A short plug can sit wholly in the bend: no particle in a straight part, so the stage's
   // profile is null in summary.json (not zeros that would read as a stopped plug).
   PumpCaseSpec spec = default_pump_case();
+  spec.setup.tables = pumpsim::testing::bundled_dem_tables();
   PumpResult r;
   r.stages.samples = {10, 5, 0};
   r.stages.pressure_Pa = {1000, 5000, 0};
@@ -591,6 +585,7 @@ TEST_CASE("DEM evidence: a stage with the whole plug in the bend has no velocity
 TEST_CASE("DEM evidence: the pair names are the inputs' (CAP-wall, MP-wall, MP-CAP), a summary with the earlier -pipe names still reads",
           "[dem_pump][dem_model]") {
   PumpCaseSpec spec = default_pump_case();
+  spec.setup.tables = pumpsim::testing::bundled_dem_tables();
   PumpResult r;
   r.stages.samples = {10, 0, 0};
   r.stages.pressure_Pa = {1000, 0, 0};

@@ -25,7 +25,7 @@ std::vector<SlumpComparisonRow> b1_rows() {
   run.shear_modulus_scale = 0.01;
   run.seed = 1;
   run.flow_stopped = true;
-  return comparison_rows(run, find_mix(mixes, "B1"), paper);
+  return comparison_rows(run, find_mix(mixes, "B1"), "mixes.csv", paper);
 }
 void write(const std::string& path, const std::string& text) {
   std::ofstream(path) << text;

@@ -7,6 +7,7 @@
 #include "models/dem/slump/cone.hpp"
 #include "models/dem/mix/packing.hpp"
 #include "src/core/errors.hpp"
+#include "tests/bundled_tables.hpp"
 
 using namespace pumpsim;
 using namespace pumpsim::dem;
@@ -52,7 +53,7 @@ TEST_CASE("Packing region: frustum contains and confine follow the slanted wall"
 
 namespace {
 PackingSpec b1_cone_spec(double scale, double solid_fraction, std::uint64_t seed) {
-  const auto ept = excess_paste_of(load_mix_inputs("B1"));
+  const auto ept = excess_paste_of(pumpsim::testing::bundled_dem_tables()->mix_inputs("B1"));
   const SlumpCone cone = SlumpCone{}.scaled(scale);
   PackingSpec s;
   s.region = frustum_region(cone.bottom_radius_m, cone.top_radius_m, cone.height_m);

@@ -12,6 +12,7 @@
 
 #include "models/dem/slump/slump_case.hpp"
 #include "tests/dem_pump/run_pumpsim.hpp"
+#include "tests/bundled_tables.hpp"
 
 using namespace pumpsim::dem;
 
@@ -132,6 +133,7 @@ TEST_CASE("LIGGGHTS slump export: fill.data holds pumpsim's own filling, particl
   const std::string dir = temp_dir("fill");
   REQUIRE(run_pumpsim("export liggghts-slump " + kSmall + " --seed 7 --out " + dir).exit_code == 0);
   SlumpSpec spec;
+  spec.tables = pumpsim::testing::bundled_dem_tables();
   spec.mix_id = "B1";
   spec.reduction.mp_diameter_m = 0.008;
   spec.reduction.shear_modulus_scale = 0.01;

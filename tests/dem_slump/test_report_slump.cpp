@@ -40,7 +40,7 @@ std::vector<SlumpComparisonRow> nine_mix_rows(double slump_factor, FlowFactor fl
     run.seed = 1;
     run.flow_stopped = true;
     run.provenance = "test rows";
-    const auto two = comparison_rows(run, m, paper);
+    const auto two = comparison_rows(run, m, "mixes.csv", paper);
     rows.insert(rows.end(), two.begin(), two.end());
   }
   return rows;

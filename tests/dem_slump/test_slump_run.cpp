@@ -14,6 +14,7 @@
 #include "models/dem/slump/comparison.hpp"
 #include "models/dem/slump/slump_case.hpp"
 #include "src/core/errors.hpp"
+#include "tests/bundled_tables.hpp"
 
 using namespace pumpsim;
 using namespace pumpsim::dem;
@@ -22,6 +23,7 @@ namespace {
 const SlumpResult& small_run() {
   static const SlumpResult r = [] {
     SlumpSpec s;
+    s.tables = pumpsim::testing::bundled_dem_tables();
     s.mix_id = "B1";
     s.cone = SlumpCone{}.scaled(0.35);  // 35 / 70 / 105 mm
     s.reduction.mp_diameter_m = 0.008;

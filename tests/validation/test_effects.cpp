@@ -126,7 +126,7 @@ TEST_CASE("Effects: the factory refuses unknown kinds and wrong columns or targe
 
 TEST_CASE("Effects: a saved corrected model loads by file name and predicts the same", "[effects]") {
   ModelRegistry registry;
-  registry.add("test_plug_layer", "tests", [](const ModelOptions&) { return std::make_unique<testing::PlugLayerModel>(); });
+  registry.add("test_plug_layer", "tests", [](const ModelOptions&, const DataTables&) { return std::make_unique<testing::PlugLayerModel>(); });
   register_corrected_model_resolver(registry);
   const auto effect = make_effect("covariate_linear", "fines_pct", "", 5.0);
   const std::string path = "/tmp/pumpsim_test_corrected_model-" + std::to_string(::getpid()) + ".json";

@@ -40,8 +40,11 @@ class SavedCorrectedModel : public PressureModel {
   }
   const CorrectedModelInfo& info() const { return info_; }
   const nlohmann::json& json() const { return json_; }
+  const DataTables& tables() const { return tables_; }
+  void set_tables(DataTables tables) { tables_ = std::move(tables); }
 
  private:
+  DataTables tables_;  // what the base model was built from: a band's draw rebuilds it from them
   CorrectedModelInfo info_;
   nlohmann::json json_;
   std::shared_ptr<const PressureModel> model_;
@@ -53,7 +56,7 @@ class SavedCorrectedModel : public PressureModel {
 enum class OutOfRange { refuse_file, refuse_draw };
 
 std::unique_ptr<PressureModel> build(const std::string& path, const nlohmann::json& j, const ModelRegistry& registry,
-                                     OutOfRange out_of_range);
+                                     const DataTables& tables, OutOfRange out_of_range);
 
 }  // namespace
 
@@ -97,7 +100,7 @@ std::unique_ptr<PressureModel> with_parameter_values(const PressureModel& model,
   const CorrectedModelInfo& info = saved->info();
   for (std::size_t k = 0; k < values.size(); ++k)
     j["effects"][info.parameter_effect[k]]["parameters"][info.parameters[k].name] = values[k];
-  return build(saved->info().path, j, registry, OutOfRange::refuse_draw);
+  return build(saved->info().path, j, registry, saved->tables(), OutOfRange::refuse_draw);
 }
 
 std::string corrected_model_json(const std::string& base_model, const std::vector<SavedEffect>& effects,
@@ -142,7 +145,8 @@ struct LoadingGuard {
 };
 }  // namespace
 
-std::unique_ptr<PressureModel> load_corrected_model(const std::string& path, const ModelRegistry& registry) {
+std::unique_ptr<PressureModel> load_corrected_model(const std::string& path, const ModelRegistry& registry,
+                                                    const DataTables& tables) {
   std::error_code ec;
   std::string canonical = std::filesystem::weakly_canonical(path, ec).string();
   if (ec || canonical.empty()) canonical = path;
@@ -165,13 +169,13 @@ std::unique_ptr<PressureModel> load_corrected_model(const std::string& path, con
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path, 0, 0, fmt::format("not valid JSON: {}", e.what()));
   }
-  return build(path, j, registry, OutOfRange::refuse_file);
+  return build(path, j, registry, tables, OutOfRange::refuse_file);
 }
 
 namespace {
 
 std::unique_ptr<PressureModel> build(const std::string& path, const nlohmann::json& j, const ModelRegistry& registry,
-                                     OutOfRange out_of_range) {
+                                     const DataTables& tables, OutOfRange out_of_range) {
   const auto fail = [&](const std::string& what) {
     throw InputError(path, 0, 0, fmt::format("not a pumpsim corrected model: {}", what));
   };
@@ -191,7 +195,7 @@ std::unique_ptr<PressureModel> build(const std::string& path, const nlohmann::js
   }
   std::shared_ptr<const PressureModel> model;
   try {
-    model = registry.make(j["base_model"].get<std::string>(), options);
+    model = registry.make(j["base_model"].get<std::string>(), options, tables);
   } catch (const UsageError& e) {
     fail(e.what());
   }
@@ -287,7 +291,9 @@ std::unique_ptr<PressureModel> build(const std::string& path, const nlohmann::js
   info.mape_percent = number("mape_percent_after");
   info.cv_mape_percent = number("cv_mape_percent_after");
   if (j.contains("fitted_on") && j["fitted_on"].is_string()) info.fitted_on = j["fitted_on"].get<std::string>();
-  return std::make_unique<SavedCorrectedModel>(std::move(info), j, model);
+  auto saved = std::make_unique<SavedCorrectedModel>(std::move(info), j, model);
+  saved->set_tables(tables);
+  return saved;
 }
 
 }  // namespace
@@ -295,13 +301,13 @@ std::unique_ptr<PressureModel> build(const std::string& path, const nlohmann::js
 
 
 void register_corrected_model_resolver(ModelRegistry& registry) {
-  registry.add_resolver([&registry](const std::string& name) -> std::unique_ptr<PressureModel> {
+  registry.add_resolver([&registry](const std::string& name, const DataTables& tables) -> std::unique_ptr<PressureModel> {
     const std::string suffix = ".json";
     if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
       return nullptr;
     if (!std::filesystem::exists(name))
       throw UsageError(fmt::format("no corrected-model file '{}' (write one with `pumpsim diagnose --out DIR`)", name));
-    return load_corrected_model(name, registry);
+    return load_corrected_model(name, registry, tables);
   });
 }
 

@@ -40,8 +40,10 @@ std::string corrected_model_json(const std::string& base_model, const std::vecto
 
 // Builds the model a saved file describes; base models come from `registry`. Throws InputError
 // naming the file and what is wrong: its format, a base_model cycle, a parameter outside the physical
-// range its effect declares (named, with the range and its reason).
-std::unique_ptr<PressureModel> load_corrected_model(const std::string& path, const ModelRegistry& registry);
+// range its effect declares (named, with the range and its reason). The base model is built from
+// `tables` (the data tables the registry says it takes).
+std::unique_ptr<PressureModel> load_corrected_model(const std::string& path, const ModelRegistry& registry,
+                                                    const DataTables& tables = {});
 
 // The "domain" and "parameter_covariance" objects of the file format.
 nlohmann::ordered_json domain_json(const Domain& domain);

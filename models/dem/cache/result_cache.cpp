@@ -12,6 +12,7 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <stdexcept>
 
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
@@ -44,8 +45,9 @@ std::string read_text(const std::string& path) {
 }
 
 // The rows of a table whose mix_id is `mix_id`, each as {column: cell text}.
-std::vector<json> rows_of_mix(const std::string& path, const std::string& mix_id) {
-  const CsvTable t = read_csv(path);
+std::vector<json> rows_of_mix(const DataTable& table, const std::string& mix_id) {
+  const std::string& path = table.file;
+  const CsvTable t = parse_csv(table.text, table.file);
   const int id = t.index("mix_id");
   if (id < 0) throw InputError(path, t.header_line, 0, "expected a column 'mix_id'");
   std::vector<json> out;
@@ -120,14 +122,19 @@ bool is_cache_file_name(const std::string& name) {
 
 DemCacheKey dem_cache_key(const PumpCaseSpec& spec) {
   const PumpSetupSpec& s = spec.setup;
-  const std::string mixes = data_path("mixes.csv");
-  const auto mix_rows = rows_of_mix(mixes, s.mix_id);
-  if (mix_rows.empty()) throw UsageError(fmt::format("unknown mix '{}' (not in {})", s.mix_id, mixes));
+  if (!s.tables) throw std::invalid_argument("dem_cache_key: the spec carries no data tables");
+  const DemTables& tables = *s.tables;
+  const auto mix_rows = rows_of_mix(tables.mixes_table, s.mix_id);
+  if (mix_rows.empty())
+    throw UsageError(fmt::format("unknown mix '{}' (not in {})", s.mix_id, tables.mixes_table.file));
   json contact_rows = json::array();
-  for (auto& row : rows_of_mix(data_path("contact_parameters.csv"), s.mix_id)) contact_rows.push_back(row);
+  for (auto& row : rows_of_mix(tables.contacts_table, s.mix_id)) contact_rows.push_back(row);
+  // The other tables by their names in data/ (the key's names whichever file the user gave).
   json digests = json::object();
-  for (const char* file : {"materials.csv", "grading_coarse.csv", "circuits/dem_pipe.csv"})
-    digests[file] = fnv1a64_hex(read_text(data_path(file)));
+  for (const auto& [name, table] : {std::pair<const char*, const DataTable*>{kMaterialsTable, &tables.materials_table},
+                                    {kCoarseGradingTable, &tables.grading_table},
+                                    {kDemPipeTable, &tables.pipe_table}})
+    digests[name] = fnv1a64_hex(table->text);
   DemCacheKey key;
   key.fields = {
       {"cache_schema", kDemCacheSchemaVersion},

@@ -44,8 +44,9 @@ struct DemCacheKey {  // NOLINT(bugprone-exception-escape): json member, note ab
   std::string hash;       // fnv1a64_hex(fields.dump())
 };
 
-// The key of a pump case: reads the mix's rows from the bundled data (data_path). Throws
-// UsageError for an unknown mix, InputError for a bad data file.
+// The key of a pump case: the mix's rows of the spec's mix and contact tables, the digests of its
+// other tables (spec.setup.tables), the reduction and the run's settings. Throws UsageError for an
+// unknown mix, InputError for a bad table.
 DemCacheKey dem_cache_key(const PumpCaseSpec& spec);
 
 // $PUMPSIM_CACHE_DIR when set and not empty, else "out/cache/dem".

@@ -32,24 +32,16 @@ std::string calibration_test_name(CalibrationTest t) {
 }
 
 namespace {
-// The equipment's rows of data/materials.csv (the one source of the materials), read once.
-ElasticMaterial bundled_material(const std::string& row, const char* name) {
-  static const std::map<std::string, Material> table = load_materials(data_path("materials.csv"));
-  const auto it = table.find(row);
-  const std::string path = data_path("materials.csv");
-  if (it == table.end())
-    throw InputError(path, 0, 0, fmt::format("expected a row '{}' (the DEM's {})", row, name));
-  const Material& m = it->second;
-  if (!m.shear_modulus_Pa || !m.poisson_ratio)
-    throw InputError(path, 0, 0,
-                     fmt::format("expected the shear modulus and Poisson's ratio of '{}' (the DEM's {})", row, name));
+// The equipment's rows of the material table (the one source of the materials).
+ElasticMaterial table_material(const DemTables& tables, const std::string& row, const char* name) {
+  const Material& m = tables.elastic_material_row(row, fmt::format("the DEM's {}", name));
   return {name, m.density_kg_m3, 2 * *m.shear_modulus_Pa * (1 + *m.poisson_ratio), *m.poisson_ratio};
 }
 }  // namespace
 
-ElasticMaterial paper_glass() { return bundled_material("coarse_glass", "glass"); }
-ElasticMaterial paper_fine_glass() { return bundled_material("fine_glass", "fine glass"); }
-ElasticMaterial paper_steel() { return bundled_material("stainless_steel", "steel"); }
+ElasticMaterial paper_glass(const DemTables& tables) { return table_material(tables, "coarse_glass", "glass"); }
+ElasticMaterial paper_fine_glass(const DemTables& tables) { return table_material(tables, "fine_glass", "fine glass"); }
+ElasticMaterial paper_steel(const DemTables& tables) { return table_material(tables, "stainless_steel", "steel"); }
 
 ElasticMaterial scaled_material(ElasticMaterial m, double modulus_scale, double density_kg_m3) {
   m.youngs_modulus_Pa *= modulus_scale;

@@ -11,6 +11,7 @@
 #pragma once
 #include <string>
 
+#include "models/dem/cases/dem_tables.hpp"
 #include "models/dem/contact/mixing.hpp"
 
 namespace pumpsim::dem {
@@ -24,9 +25,9 @@ std::string calibration_test_name(CalibrationTest test);
 // (section 2.3: 7750 kg/m3, G = 72.797 GPa, nu = 0.305), from their rows of data/materials.csv
 // (coarse_glass, fine_glass, stainless_steel; InputError naming the file if one is missing);
 // E = 2 G (1 + nu).
-ElasticMaterial paper_glass();
-ElasticMaterial paper_fine_glass();
-ElasticMaterial paper_steel();
+ElasticMaterial paper_glass(const DemTables& tables);
+ElasticMaterial paper_fine_glass(const DemTables& tables);
+ElasticMaterial paper_steel(const DemTables& tables);
 // A case's reduced material: Young's modulus times modulus_scale (the reduction's shear-modulus
 // factor, the same on G at a fixed nu), the given density.
 ElasticMaterial scaled_material(ElasticMaterial m, double modulus_scale, double density_kg_m3);
@@ -34,8 +35,8 @@ ElasticMaterial scaled_material(ElasticMaterial m, double modulus_scale, double 
 struct CalibrationInput {
   CalibrationTest test = CalibrationTest::Drop;
   double diameter_m = 0.012;          // the paper's CAP tests used 10-16 mm, 12 mm for e
-  ElasticMaterial particle = paper_glass();
-  ElasticMaterial plate = paper_steel();
+  ElasticMaterial particle;  // the caller's: paper_glass(tables) for the paper's tests
+  ElasticMaterial plate;     // paper_steel(tables)
   double restitution = 0.5;           // assumed: the paper gives e only in Figure 12
   double static_friction = 0.178;     // CAP-geometry, B1 (section 3.3.3)
   double rolling_friction = 0.083;    // CAP-geometry, B1 (section 3.3.2)

@@ -29,10 +29,11 @@ std::string stl(const std::string& name, const std::vector<Triangle>& tris) {
   return out + "endsolid " + name + "\n";
 }
 
-DeckMaterials deck_materials(const ExcessPasteResult& ept, double modulus_scale) {
-  return {scaled_material(paper_glass(), modulus_scale, ept.cap_density_kg_m3),
-          scaled_material(paper_fine_glass(), modulus_scale, ept.mp_density_kg_m3),
-          scaled_material(paper_steel(), modulus_scale, paper_steel().density_kg_m3)};
+DeckMaterials deck_materials(const DemTables& tables, const ExcessPasteResult& ept, double modulus_scale) {
+  const ElasticMaterial steel = paper_steel(tables);
+  return {scaled_material(paper_glass(tables), modulus_scale, ept.cap_density_kg_m3),
+          scaled_material(paper_fine_glass(tables), modulus_scale, ept.mp_density_kg_m3),
+          scaled_material(steel, modulus_scale, steel.density_kg_m3)};
 }
 
 std::string pair_coefficient_fixes(int types, const MixContactParameters& c, const DeckMaterials& m, double r_cap_m,

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "models/dem/cases/dem_tables.hpp"
 #include "models/dem/contact/mixing.hpp"
 #include "models/dem/engine/vec3.hpp"
 #include "models/dem/mix/contact_parameters.hpp"
@@ -31,7 +32,7 @@ std::string stl(const std::string& name, const std::vector<Triangle>& tris);
 struct DeckMaterials {
   ElasticMaterial cap, mp, steel;
 };
-DeckMaterials deck_materials(const ExcessPasteResult& ept, double modulus_scale);
+DeckMaterials deck_materials(const DemTables& tables, const ExcessPasteResult& ept, double modulus_scale);
 
 // `fix m1 ... m6` (Young's moduli, Poisson ratios, restitution, friction, rolling friction, sjkr
 // energy density matched to JKR) for `types` atom types: 1 CAP, 2 MP, 3..types steel; the pair

@@ -82,7 +82,7 @@ LiggghtsExportResult export_liggghts(const LiggghtsExportSpec& spec) {
   const PipePath& path = setup.path;
   const double g_scale = spec.setup.reduction.shear_modulus_scale;
   // Materials: the fine glass for MP, the coarse glass for CAP (section 2.1.2), the steel.
-  const DeckMaterials materials = deck_materials(setup.ept, g_scale);
+  const DeckMaterials materials = deck_materials(*spec.setup.tables, setup.ept, g_scale);
   const ElasticMaterial& cap = materials.cap;
   const ElasticMaterial& mp = materials.mp;
 

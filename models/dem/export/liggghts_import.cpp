@@ -36,7 +36,7 @@ LiggghtsImportResult import_liggghts(const std::string& run_dir, const std::stri
   spec.setup.layer.bulk_yield_factor = field<double>(cj, case_path, "wall_law.bulk_yield_factor");
   spec.setup.layer.at_centre = true;  // fix addforce: the deck's layer acts at the centres (docs/liggghts.md)
   spec.out_dir = out_dir;
-  PipePath path = paper_pipe_path();
+  PipePath path;  // the deck's own pipe, every field from case.json
   path.diameter_m = field<double>(cj, case_path, "pipe.diameter_m");
   path.horizontal_length_m = field<double>(cj, case_path, "pipe.horizontal_length_m");
   path.bend_radius_m = field<double>(cj, case_path, "pipe.bend_radius_m");

@@ -91,7 +91,7 @@ LiggghtsSlumpExportResult export_liggghts_slump(const LiggghtsSlumpExportSpec& s
   const SlumpCone& cone = ss.cone;
   const auto& spheres = filling.packing.spheres;
   const double g_scale = ss.reduction.shear_modulus_scale;
-  const DeckMaterials materials = deck_materials(filling.ept, g_scale);
+  const DeckMaterials materials = deck_materials(*ss.tables, filling.ept, g_scale);
 
   std::vector<double> radii;
   double r_cap_mean = 0, r_min = 1e300;

@@ -66,6 +66,7 @@ struct LiggghtsSlumpImportResult {
   bool finished = false;  // the last dump is final.txt
   std::string dump_path, summary_path;
 };
-LiggghtsSlumpImportResult import_liggghts_slump(const std::string& run_dir, const std::string& out_dir);
+LiggghtsSlumpImportResult import_liggghts_slump(const std::string& run_dir, const std::string& out_dir,
+                                                const DemTables& tables);
 
 }  // namespace pumpsim::dem

@@ -122,7 +122,8 @@ std::string last_dump(const std::string& run_dir, const std::string& final_rel, 
 
 }  // namespace
 
-LiggghtsSlumpImportResult import_liggghts_slump(const std::string& run_dir, const std::string& out_dir) {
+LiggghtsSlumpImportResult import_liggghts_slump(const std::string& run_dir, const std::string& out_dir,
+                                                const DemTables& tables) {
   const std::string case_path = join_path(run_dir, "pumpsim_case.json");
   const nlohmann::json cj =
       read_case_file(case_path, "pumpsim liggghts slump export 1", "pumpsim export liggghts-slump");
@@ -150,10 +151,9 @@ LiggghtsSlumpImportResult import_liggghts_slump(const std::string& run_dir, cons
   const double top = top_height_m(end.positions, end.radii, gauge);
   const SlumpFlow flow = slump_flow(end.positions, end.radii, gauge);
 
-  // The mix's measured slump and slump-flow (Table 5), when data/mixes.csv gives them.
-  nlohmann::json measured = {{"slump_mm", nullptr}, {"slump_flow_mm", nullptr}, {"source", "data/mixes.csv (Table 5)"}};
-  const std::vector<Mix> mixes = load_mixes(data_path("mixes.csv"));
-  for (const auto& m : mixes)
+  // The mix's measured slump and slump-flow (Table 5), when the mix table gives them.
+  nlohmann::json measured = {{"slump_mm", nullptr}, {"slump_flow_mm", nullptr}, {"source", tables.mixes_table.file}};
+  for (const auto& m : tables.mixes)
     if (m.id == mix_id) {
       if (m.slump_m) measured["slump_mm"] = units::m_to_mm(*m.slump_m);
       if (m.slump_flow_m) measured["slump_flow_mm"] = units::m_to_mm(*m.slump_flow_m);

@@ -18,7 +18,10 @@ const char* to_string(PairType p) {
   return "?";
 }
 
-MixContactParameters load_contact_parameters(const std::string& path, const std::string& mix_id) {
+namespace {
+
+MixContactParameters contact_parameters_from_table(CsvTable table, const std::string& mix_id) {
+  const std::string path = table.file;
   TableSchema schema;
   schema.what = "contact parameter table";
   schema.key_columns = {"mix_id", "pair"};
@@ -32,7 +35,7 @@ MixContactParameters load_contact_parameters(const std::string& path, const std:
       number_column("surface_energy_J_m2", "JKR surface energy, J/m2, >= 0", 0, false, 1e3),
       text_column("source"),
   };
-  const CheckedTable t = load_table(path, schema);
+  const CheckedTable t = check_table(std::move(table), schema);
   MixContactParameters out;
   out.mix_id = mix_id;
   std::array<bool, 5> seen{};
@@ -59,6 +62,17 @@ MixContactParameters load_contact_parameters(const std::string& path, const std:
                                    "(MP-MP, MP-CAP, CAP-CAP, MP-wall, CAP-wall)",
                                    mix_id, to_string(p)));
   return out;
+}
+
+}  // namespace
+
+MixContactParameters load_contact_parameters(const std::string& path, const std::string& mix_id) {
+  return contact_parameters_from_table(read_csv(path), mix_id);
+}
+
+MixContactParameters load_contact_parameters_from_text(std::string_view text, const std::string& name,
+                                                       const std::string& mix_id) {
+  return contact_parameters_from_table(parse_csv(text, name), mix_id);
 }
 
 }  // namespace pumpsim::dem

@@ -2,6 +2,7 @@
 #pragma once
 #include <array>
 #include <string>
+#include <string_view>
 
 #include "models/dem/contact/mixing.hpp"
 
@@ -24,5 +25,8 @@ struct MixContactParameters {
 // Loads the five rows of one mix; InputError (file, line, column) for a bad table, or naming the
 // file when a pair of the mix is missing; UsageError when the mix has no rows.
 MixContactParameters load_contact_parameters(const std::string& path, const std::string& mix_id);
+// The same for a table already in memory; `name` stands for its file in messages.
+MixContactParameters load_contact_parameters_from_text(std::string_view text, const std::string& name,
+                                                       const std::string& mix_id);
 
 }  // namespace pumpsim::dem

@@ -1,6 +1,6 @@
-// The bundled data a DEM case of one mix needs (data/mixes.csv, materials.csv,
-// grading_coarse.csv), loaded and turned into Excess Paste Theory volumes in one step, so the
-// mix command, the pump case and the LIGGGHTS export all read them the same way.
+// What a DEM case of one mix needs from the data tables (its row of mixes.csv, materials.csv,
+// grading_coarse.csv), turned into Excess Paste Theory volumes in one step, so the mix command,
+// the pump case and the LIGGGHTS export all build them the same way (DemTables::mix_inputs).
 #pragma once
 #include <map>
 #include <optional>
@@ -15,13 +15,15 @@ namespace pumpsim::dem {
 struct MixInputs {
   Mix mix;
   std::map<std::string, Material> materials;
+  std::string materials_file;  // for messages
   Grading coarse_grading;
   MixVolumes volumes;
   PackingEstimate default_packing;  // zeta when none is given
 };
 
-// Throws UsageError for an unknown mix id, InputError for a bad data file.
-MixInputs load_mix_inputs(const std::string& mix_id);
+// InputError naming `materials_file` when a material the mix uses is missing.
+MixInputs make_mix_inputs(const Mix& mix, const std::map<std::string, Material>& materials,
+                          const std::string& materials_file, const Grading& coarse_grading);
 
 // EPT of a loaded mix; zeta defaults to the packing estimate of the grading.
 ExcessPasteResult excess_paste_of(const MixInputs& inputs, std::optional<double> zeta = std::nullopt,

@@ -6,7 +6,6 @@
 
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
-#include "src/io/tables.hpp"
 
 namespace pumpsim::dem {
 
@@ -80,11 +79,6 @@ PipePath pipe_path_from_circuit(const Circuit& c, const std::string& file) {
   p.vertical_length_m = v.length_m;
   p.diameter_m = h.diameter_m;
   return p;
-}
-
-PipePath paper_pipe_path() {
-  const std::string file = data_path("circuits/dem_pipe.csv");
-  return pipe_path_from_circuit(load_circuit(file), file);
 }
 
 }  // namespace pumpsim::dem

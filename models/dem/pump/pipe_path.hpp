@@ -31,8 +31,7 @@ struct PipePath {
 
 // From a circuit of three sections: straight (horizontal), 90 deg bend rising, straight
 // (vertical), one diameter; throws InputError naming the file otherwise.
+// The paper's pipe is data/circuits/dem_pipe.csv (DemTables::pipe).
 PipePath pipe_path_from_circuit(const Circuit& circuit, const std::string& file);
-// data/circuits/dem_pipe.csv.
-PipePath paper_pipe_path();
 
 }  // namespace pumpsim::dem

@@ -369,9 +369,11 @@ PumpResult run_pump_case(const PumpCaseSpec& spec, RunControl& control) {
   const PipePath path = setup.path;
   const double g_scale = spec.setup.reduction.shear_modulus_scale;
   MaterialSet materials;
-  materials.phases = {scaled_material(paper_glass(), g_scale, setup.ept.cap_density_kg_m3),
-                      scaled_material(paper_fine_glass(), g_scale, setup.ept.mp_density_kg_m3)};
-  materials.walls = {scaled_material(paper_steel(), g_scale, paper_steel().density_kg_m3)};
+  const DemTables& tables = *spec.setup.tables;
+  const ElasticMaterial steel = paper_steel(tables);
+  materials.phases = {scaled_material(paper_glass(tables), g_scale, setup.ept.cap_density_kg_m3),
+                      scaled_material(paper_fine_glass(tables), g_scale, setup.ept.mp_density_kg_m3)};
+  materials.walls = {scaled_material(steel, g_scale, steel.density_kg_m3)};
   // With the layer the pipe walls are a material of their own (1), so the piston (0) keeps its
   // Coulomb friction; without it every wall is material 0, as the paper has it.
   const PipeLayerSpec& layer = spec.setup.layer;

@@ -11,7 +11,7 @@
 #include "models/dem/pump/pipe_path.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
-#include "src/io/tables.hpp"
+#include "src/io/tables.hpp"  // find_mix
 
 namespace pumpsim::dem {
 
@@ -35,17 +35,19 @@ double checked(const ModelOptions& o, const std::string& key, double fallback, d
 
 }  // namespace
 
-std::unique_ptr<PressureModel> DemPressureModel::make(const ModelOptions& options) {
-  return make_with_cache(options, std::make_shared<DemResultCache>());
+std::unique_ptr<PressureModel> DemPressureModel::make(const ModelOptions& options, const DataTables& tables) {
+  return make_with_cache(options, parse_dem_tables(tables), std::make_shared<DemResultCache>());
 }
 
 std::unique_ptr<DemPressureModel> DemPressureModel::make_with_cache(const ModelOptions& options,
-                                                         std::shared_ptr<const DemResultCache> cache) {
+                                                                    std::shared_ptr<const DemTables> tables,
+                                                                    std::shared_ptr<const DemResultCache> cache) {
   require_known_options(kModel, options,
                         {"mp_diameter_m", "shear_modulus_scale", "seed", "threads", "end_time_s", "startup_s",
                          "plug_length_m", "cached_only", "wall_layer", "layer_thickness_m", "layer_patch_m",
                          "cap_reach_through", "bulk_yield_factor", "rayleigh_safety"});
   PumpCaseSpec base = default_pump_case();
+  base.setup.tables = std::move(tables);
   DemReduction& r = base.setup.reduction;
   r.shear_modulus_scale = kHorizontalStageShearModulusScale;  // the model runs the horizontal stage only
   r.mp_diameter_m = checked(options, "mp_diameter_m", r.mp_diameter_m, 1e-3, 0.05);
@@ -53,7 +55,7 @@ std::unique_ptr<DemPressureModel> DemPressureModel::make_with_cache(const ModelO
   r.seed = static_cast<std::uint64_t>(checked(options, "seed", static_cast<double>(r.seed), 0, 1e15, true));
   r.threads = static_cast<int>(checked(options, "threads", r.threads, 1, 256, true));
   base.startup_s = checked(options, "startup_s", base.startup_s, 0, 100);
-  const PipePath path = paper_pipe_path();
+  const PipePath& path = base.setup.tables->pipe;
   const double plug = checked(options, "plug_length_m", base.setup.plug_length_m, 0.02, path.horizontal_length_m);
   // A shorter plug keeps its front where the default plug's front is (before the bend).
   base.setup.piston_start_m = std::max(0.0, base.setup.piston_start_m + base.setup.plug_length_m - plug);
@@ -88,7 +90,7 @@ PumpCaseSpec DemPressureModel::case_spec(const std::string& mix_id, double pisto
   PumpCaseSpec spec = base_;
   spec.setup.mix_id = mix_id;
   spec.setup.piston_speed_m_s = piston_speed_m_s;
-  const PipePath path = paper_pipe_path();
+  const PipePath& path = base_.setup.tables->pipe;
   // The front reaches the bend after travelling the gap between them (from the geometry).
   const double gap = path.horizontal_length_m - spec.setup.piston_start_m - spec.setup.plug_length_m;
   const double front_at_bend_s = time_to_travel_s(gap, piston_speed_m_s, spec.piston_ramp_s);
@@ -106,22 +108,22 @@ PumpCaseSpec DemPressureModel::spec_for_case(const Case& c) const {
   if (!(c.operating.flow_m3_s > 0))
     throw UsageError(fmt::format("{}: the flow must be positive, got {} m3/s", where, c.operating.flow_m3_s));
   if (c.circuit.sections.empty()) throw UsageError(fmt::format("{}: the circuit has no sections", where));
-  const PipePath path = paper_pipe_path();
+  const DemTables& tables = *base_.setup.tables;
+  const PipePath& path = tables.pipe;
   for (const auto& s : c.circuit.sections) {
     if (std::fabs(s.diameter_m - path.diameter_m) > 1e-6)
       throw InfeasibleError(fmt::format(
-          "{}: section '{}' is {:g} mm; the DEM pipe is {:g} mm (data/circuits/dem_pipe.csv), the only diameter "
-          "the dem model predicts", where, s.label, units::m_to_mm(s.diameter_m), units::m_to_mm(path.diameter_m)));
+          "{}: section '{}' is {:g} mm; the DEM pipe is {:g} mm ({}), the only diameter the dem model predicts",
+          where, s.label, units::m_to_mm(s.diameter_m), units::m_to_mm(path.diameter_m), tables.pipe_table.file));
   }
   const std::string& mix = c.concrete.mix_id;
   if (mix.empty())
     throw InfeasibleError(fmt::format(
-        "{}: the dem model needs a mix of data/mixes.csv (its proportions make the particles); this case gives "
-        "only a rheology", where));
-  const std::vector<Mix> mixes = load_mixes(data_path("mixes.csv"));
-  (void)find_mix(mixes, mix);  // UsageError naming the known mixes
+        "{}: the dem model needs a mix of the mix table {} (its proportions make the particles); this case gives "
+        "only a rheology", where, tables.mixes_table.file));
+  (void)find_mix(tables.mixes, mix);  // UsageError naming the known mixes
   try {
-    (void)load_contact_parameters(data_path("contact_parameters.csv"), mix);
+    (void)tables.contacts(mix);
   } catch (const UsageError& e) {
     throw InfeasibleError(fmt::format("{}: mix '{}' has no contact parameters: {}", where, mix, e.what()));
   }

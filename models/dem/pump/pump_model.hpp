@@ -15,9 +15,10 @@
 // on top of the straight loss per metre along the section's length. One DEM bend (radius 0.35 m)
 // stands for every bend radius: the radius is not resolved (stated in each bend's note).
 //
-// Refused (InfeasibleError, saying why): pipe diameters other than the DEM pipe's
-// (data/circuits/dem_pipe.csv), a case without a mix id, and mixes without rows in
-// data/contact_parameters.csv; with cached_only, a case whose runs are not cached.
+// Built from the data tables it is given (the user's mix table where the command has --mixes; the
+// bundled data/ otherwise: cases/dem_tables.hpp). Refused (InfeasibleError, saying why): pipe
+// diameters other than the DEM pipe's (circuits/dem_pipe.csv), a case without a mix id, and mixes
+// without rows in contact_parameters.csv; with cached_only, a case whose runs are not cached.
 //
 // ModelOptions (numbers, SI): mp_diameter_m, shear_modulus_scale, seed, threads (the reduction;
 // defaults those of default_pump_case(), i.e. DemReduction unless the pump case sets its own),
@@ -56,9 +57,11 @@ double piston_speed_for_flow(double flow_m3_s, double diameter_m);
 class DemPressureModel : public PressureModel {
  public:
   // Options as above; UsageError for an unknown option or a value out of range.
-  static std::unique_ptr<PressureModel> make(const ModelOptions& options);
+  // Built from the tables of dem_table_names() (cases/dem_tables.hpp).
+  static std::unique_ptr<PressureModel> make(const ModelOptions& options, const DataTables& tables);
   // The same with its own cache (tests; another folder).
   static std::unique_ptr<DemPressureModel> make_with_cache(const ModelOptions& options,
+                                                           std::shared_ptr<const DemTables> tables,
                                                            std::shared_ptr<const DemResultCache> cache);
   DemPressureModel(PumpCaseSpec base, std::optional<double> end_time_s, std::shared_ptr<const DemResultCache> cache);
 

@@ -1,6 +1,7 @@
 #include "models/dem/pump/pump_setup.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -8,7 +9,6 @@
 #include "models/dem/mix/mix_inputs.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
-#include "src/io/tables.hpp"
 
 namespace pumpsim::dem {
 
@@ -33,15 +33,16 @@ LubricatingLayerLaw pipe_layer_law(const PipeLayerSpec& spec, const Rheology& rh
 }
 
 PumpSetup make_pump_setup(const PumpSetupSpec& spec) {
+  if (!spec.tables) throw std::invalid_argument("make_pump_setup: the spec carries no data tables");
   PumpSetup s;
   s.spec = spec;
-  s.path = paper_pipe_path();
+  s.path = spec.tables->pipe;
   if (!(spec.piston_speed_m_s > 0)) throw UsageError("the piston speed must be positive");
   if (spec.piston_start_m < 0 || spec.piston_start_m + spec.plug_length_m > s.path.horizontal_length_m + 1e-12)
     throw InfeasibleError(fmt::format(
         "the plug ({:.3f} m from a piston at {:.3f} m) must lie in the {:.2f} m horizontal pipe",
         spec.plug_length_m, spec.piston_start_m, s.path.horizontal_length_m));
-  const MixInputs in = load_mix_inputs(spec.mix_id);
+  const MixInputs in = spec.tables->mix_inputs(spec.mix_id);
   s.rheology = in.mix.rheology;
   if (spec.layer.enabled) (void)pipe_layer_law(spec.layer, s.rheology, false);  // refuses bad values up front
   s.ept = excess_paste_of(in, spec.zeta);
@@ -70,7 +71,7 @@ PumpSetup make_pump_setup(const PumpSetupSpec& spec) {
   plug.seed = spec.reduction.seed;
   s.plug = generate_plug(plug);
   for (auto& p : s.plug.particles) p.position.x += spec.piston_start_m;
-  s.contacts = load_contact_parameters(data_path("contact_parameters.csv"), spec.mix_id);
+  s.contacts = spec.tables->contacts(spec.mix_id);
   for (PairType wall_pair : {PairType::MpWall, PairType::CapWall})
     s.contacts[wall_pair].surface_energy_J_m2 *= spec.wall_surface_energy_scale;
   const double front = spec.piston_start_m + spec.plug_length_m;

@@ -2,10 +2,12 @@
 // generated in the horizontal pipe in front of the piston, the contact coefficients by pair.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "models/dem/cases/dem_tables.hpp"
 #include "models/dem/cases/reduction.hpp"
 #include "models/dem/contact/lubricating_layer.hpp"
 #include "src/core/mix.hpp"
@@ -51,6 +53,9 @@ struct PipeLayerSpec {
 LubricatingLayerLaw pipe_layer_law(const PipeLayerSpec& spec, const Rheology& rheology, bool coarse_aggregate);
 
 struct PumpSetupSpec {
+  // The data tables the case is built from (the mix's row, materials, grading, contact parameters,
+  // the pipe), read by the caller; make_pump_setup refuses a spec without them.
+  std::shared_ptr<const DemTables> tables;
   std::string mix_id = "B1";
   double piston_speed_m_s = 0.53;
   DemReduction reduction;                 // MP diameter, modulus scale, seed, threads

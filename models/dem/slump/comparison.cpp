@@ -22,10 +22,10 @@ std::optional<double> SlumpComparisonRow::paper_dem_error_percent() const {
   return 100 * (*paper_dem_m - measured_m) / measured_m;
 }
 
-std::vector<SlumpComparisonRow> comparison_rows(const SlumpRunFigures& run, const Mix& mix,
+std::vector<SlumpComparisonRow> comparison_rows(const SlumpRunFigures& run, const Mix& mix, const std::string& mixes_file,
                                                 const std::vector<SlumpReference>& paper) {
   if (!mix.slump_m || !mix.slump_flow_m)
-    throw InputError(data_path("mixes.csv"), 0, 0,
+    throw InputError(mixes_file, 0, 0,
                      fmt::format("mix '{}' has no measured slump_mm and slump_flow_mm (Table 5)", mix.id));
   if (run.provenance.find('"') != std::string::npos)
     throw UsageError("the " + param("provenance") + " of a slump run must not hold a double quote");

@@ -61,9 +61,9 @@ struct SlumpRunFigures {
 };
 
 // Two rows (slump, slump-flow) for a run, with the measured values of the mix and the paper's
-// DEM result if it has one. Throws InputError naming data/mixes.csv when the mix has no measured
-// slump or slump-flow.
-std::vector<SlumpComparisonRow> comparison_rows(const SlumpRunFigures& run, const Mix& mix,
+// DEM result if it has one. Throws InputError naming the mix table (`mixes_file`) when the mix has
+// no measured slump or slump-flow.
+std::vector<SlumpComparisonRow> comparison_rows(const SlumpRunFigures& run, const Mix& mix, const std::string& mixes_file,
                                                 const std::vector<SlumpReference>& paper);
 
 std::string comparison_csv(const std::vector<SlumpComparisonRow>& rows);

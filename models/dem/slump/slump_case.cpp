@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 
 #include "models/dem/engine/limits.hpp"
 #include "models/dem/output/checkpoint.hpp"
@@ -16,18 +17,18 @@
 #include "models/dem/mix/particle_classes.hpp"
 #include "models/dem/mix/packing.hpp"
 #include "src/core/errors.hpp"
+#include "src/io/tables.hpp"
 #include "src/core/units.hpp"
 #include "src/io/output.hpp"
-#include "src/io/tables.hpp"
 
 namespace pumpsim::dem {
 
 namespace {
 
 ElasticMaterial elastic_material(const std::string& name, const Material& m, double density_kg_m3,
-                                 double shear_modulus_scale) {
+                                 double shear_modulus_scale, const std::string& materials_file) {
   if (!m.shear_modulus_Pa || !m.poisson_ratio)
-    throw InputError(data_path("materials.csv"), 0, 0,
+    throw InputError(materials_file, 0, 0,
                      fmt::format("material '{}' needs shear_modulus_GPa and poisson_ratio for the DEM", m.name));
   ElasticMaterial e;
   e.name = name;
@@ -115,9 +116,10 @@ MaterialSet mix_material_set(const MixInputs& inputs, const ExcessPasteResult& e
   const Material& steel = find_material(inputs.materials, "stainless_steel");
   MaterialSet m;
   m.phases.resize(2);
-  m.phases[kPhaseCap] = elastic_material("CAP", coarse, ept.cap_density_kg_m3, shear_modulus_scale);
-  m.phases[kPhaseMp] = elastic_material("MP", fine, ept.mp_density_kg_m3, shear_modulus_scale);
-  m.walls = {elastic_material("stainless steel", steel, steel.density_kg_m3, shear_modulus_scale)};
+  const std::string& file = inputs.materials_file;
+  m.phases[kPhaseCap] = elastic_material("CAP", coarse, ept.cap_density_kg_m3, shear_modulus_scale, file);
+  m.phases[kPhaseMp] = elastic_material("MP", fine, ept.mp_density_kg_m3, shear_modulus_scale, file);
+  m.walls = {elastic_material("stainless steel", steel, steel.density_kg_m3, shear_modulus_scale, file)};
   m.set_pair(kPhaseCap, kPhaseCap, contact[PairType::CapCap]);
   m.set_pair(kPhaseCap, kPhaseMp, contact[PairType::MpCap]);
   m.set_pair(kPhaseMp, kPhaseMp, contact[PairType::MpMp]);
@@ -132,9 +134,10 @@ SlumpFilling make_slump_filling(const SlumpSpec& spec, const std::function<void(
   if (!(spec.fill_height_factor >= 1)) throw UsageError("the fill height factor must be >= 1");
   SlumpFilling f;
   // The mix's particles (EPT) and coefficients.
-  f.inputs = load_mix_inputs(spec.mix_id);
+  if (!spec.tables) throw std::invalid_argument("make_slump_filling: the spec carries no data tables");
+  f.inputs = spec.tables->mix_inputs(spec.mix_id);
   f.ept = excess_paste_of(f.inputs);
-  f.contact = load_contact_parameters(data_path("contact_parameters.csv"), spec.mix_id);
+  f.contact = spec.tables->contacts(spec.mix_id);
   f.classes = particle_classes(f.ept, spec.reduction.mp_diameter_m);
   const std::vector<ParticleClass>& classes = f.classes;
   // Refused before the run (models/dem/engine/limits.hpp): the largest particle must pass the

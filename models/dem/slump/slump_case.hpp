@@ -6,9 +6,11 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "models/dem/cases/dem_tables.hpp"
 #include "models/dem/cases/reduction.hpp"
 #include "models/dem/contact/registry.hpp"
 #include "models/dem/engine/simulation.hpp"
@@ -34,6 +36,9 @@ MaterialSet mix_material_set(const MixInputs& inputs, const ExcessPasteResult& e
 ContactModel slump_contact_model();
 
 struct SlumpSpec {
+  // The data tables the case is built from (the mix's row, materials, grading, contact
+  // parameters), read by the caller; make_slump_filling refuses a spec without them.
+  std::shared_ptr<const DemTables> tables;
   std::string mix_id = "B1";
   DemReduction reduction;
   SlumpCone cone;                // GB/T 50080: 100 / 200 / 300 mm
