@@ -49,9 +49,11 @@ EffectModel::EffectModel(std::shared_ptr<const PressureModel> base,
     throw std::invalid_argument(fmt::format("effect '{}' takes {} parameters, got {}",
                                             effect_->name(), effect_->parameters().size(),
                                             values_.size()));
+  name_ = base_->name() + "+" + effect_->name();
 }
 
-std::string EffectModel::name() const { return base_->name() + "+" + effect_->name(); }
+// Built once: a fit evaluates predict() thousands of times, and each names its breakdown.
+std::string EffectModel::name() const { return name_; }
 
 std::string EffectModel::summary() const {
   std::string params;

@@ -85,6 +85,7 @@ class EffectModel : public PressureModel {
   std::shared_ptr<const PressureModel> base_;
   std::shared_ptr<const Effect> effect_;
   std::vector<double> values_;
+  std::string name_;  // base + "+" + effect, fixed at construction (both are immutable)
 };
 
 // The numeric columns of a measurement row as a Case carries them, in the units of their CSV
