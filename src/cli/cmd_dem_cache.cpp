@@ -6,8 +6,8 @@
 
 #include "models/dem/cache/result_cache.hpp"
 #include "models/dem/pump/pump_model.hpp"
-#include "src/cli/data_flags.hpp"
 #include "src/cli/cli.hpp"
+#include "src/cli/data_flags.hpp"
 #include "src/core/errors.hpp"
 #include "src/io/output.hpp"
 #include "src/io/tables.hpp"

@@ -7,8 +7,8 @@
 
 #include "models/dem/engine/limits.hpp"
 #include "models/dem/pump/pump_case.hpp"
-#include "src/cli/data_flags.hpp"
 #include "src/cli/cli.hpp"
+#include "src/cli/data_flags.hpp"
 #include "src/cli/dem_flags.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"

@@ -2,8 +2,8 @@
 #include <fmt/format.h>
 
 #include "models/dem/export/liggghts.hpp"
-#include "src/cli/data_flags.hpp"
 #include "src/cli/cli.hpp"
+#include "src/cli/data_flags.hpp"
 #include "src/cli/dem_flags.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"

@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include "models/dem/export/liggghts_slump.hpp"
-#include "src/cli/data_flags.hpp"
 #include "src/cli/cli.hpp"
+#include "src/cli/data_flags.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
 

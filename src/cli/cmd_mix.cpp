@@ -8,8 +8,8 @@
 
 #include "models/dem/mix/mix_inputs.hpp"
 #include "models/dem/mix/particle_classes.hpp"
-#include "src/cli/data_flags.hpp"
 #include "src/cli/cli.hpp"
+#include "src/cli/data_flags.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
 #include "src/io/tables.hpp"

@@ -3,9 +3,9 @@
 #include <cstdio>
 #include <fmt/format.h>
 
-#include "src/cli/data_flags.hpp"
 #include "src/cli/case_flags.hpp"
 #include "src/cli/cli.hpp"
+#include "src/cli/data_flags.hpp"
 #include "src/cli/dem_gate.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"

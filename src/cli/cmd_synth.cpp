@@ -5,7 +5,6 @@
 #include <memory>
 #include <sstream>
 
-#include "src/cli/data_flags.hpp"
 #include "src/cli/cli.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"

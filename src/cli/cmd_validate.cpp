@@ -6,9 +6,9 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include "src/cli/data_flags.hpp"
 #include "src/cli/case_flags.hpp"
 #include "src/cli/cli.hpp"
+#include "src/cli/data_flags.hpp"
 #include "src/cli/dem_gate.hpp"
 #include "src/io/output.hpp"
 #include "src/core/errors.hpp"

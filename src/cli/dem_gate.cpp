@@ -1,4 +1,3 @@
-#include "src/cli/data_flags.hpp"
 #include "src/cli/dem_gate.hpp"
 
 #include <algorithm>
