@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "src/cli/data_flags.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/mix_density.hpp"
 #include "src/core/units.hpp"
@@ -65,6 +66,7 @@ void add_case_flags(po::options_description& options, CaseFlagSet set) {
                                  : "mix id from the mix table (A1 ... C3): its rheology and slump")(
       "mixes", po::value<std::string>()->value_name("FILE"),
       "mix table (default: the bundled data/mixes.csv)");
+  add_contact_table_option(options);  // for the dem model's mixes
   if (pipeline)
     options.add_options()("materials", po::value<std::string>()->value_name("FILE"),
                           "material table for the mix's density (default: the bundled data/materials.csv)");

@@ -263,7 +263,9 @@ int cmd_dem_calibrate(const Args& args) {
       ("diameter-mm", po::value<std::string>(), "sphere diameter (mm; default 12)")
       ("drop-height-mm", po::value<std::string>(), "release height H (mm; default 100)")
       ("tilt-rate-deg-s", po::value<std::string>(), "plate tilt rate (deg/s; default 5.73 = 0.1 rad/s)")
-      ("json", po::bool_switch(), "print {\"test\", \"input\", \"measured\"} as JSON");
+      ("json", po::bool_switch(), "print {\"test\", \"input\", \"measured\"} as JSON")
+      ("materials", po::value<std::string>()->value_name("FILE"),
+       "material table with the glass and steel rows (default: the bundled data/materials.csv)");
   po::variables_map vm;
   if (!parse_args(args, options, vm, "pumpsim dem calibrate --test drop|roll|slide|cohesion [options]",
                   "Runs one of the paper's mesocalibration tests (section 2.3) in the DEM with the paper's glass\n"

@@ -55,6 +55,7 @@ int cmd_dem_pump(const Args& args) {
        "the layer's force at each particle's centre with the centre's velocity, no torque (the exported "
        "LIGGGHTS deck's approximation, for comparing the two codes; default: at the point nearest the wall)");
   add_reduction_options(options, defaults.setup.reduction);  // the whole case's G x 0.1
+  add_dem_table_options(options);
   po::variables_map vm;
   if (!parse_args(args, options, vm, "pumpsim dem pump --mix ID --speed-m-s V --out DIR [options]",
                   fmt::format(

@@ -71,6 +71,7 @@ int cmd_dem_slump(const Args& args) {
        "commit; scripts/slump_batch.sh puts it there)")
       ("quiet", po::bool_switch(), "no progress lines");
   add_reduction_options(options);
+  add_dem_table_options(options);
   po::variables_map vm;
   if (!parse_args(args, options, vm, "pumpsim dem slump --mix ID|LIST|all --out DIR [options]",
                   "The slump test in the DEM (Hao et al. 2021, sections 3.4.1, 4.1): the GB/T 50080 cone (100 mm top,\n"

@@ -56,6 +56,7 @@ int cmd_export(const Args& args) {
       ("rayleigh-fraction", po::value<std::string>()->default_value(fmt::format("{:g}", defaults.rayleigh_fraction)),
        "time step as a fraction of the smallest particle's Rayleigh step (`dem pump`: 0.35)");
   add_wall_law_options(options, defaults.setup.layer);
+  add_dem_table_options(options);
   po::variables_map vm;
   const Args rest(args.begin() + 1, args.end());
   if (!parse_args(rest, options, vm, usage, description, examples)) return kExitOk;

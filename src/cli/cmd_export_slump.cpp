@@ -53,6 +53,7 @@ int cmd_export_liggghts_slump(const Args& args) {
        "time step as a fraction of the smallest particle's Rayleigh step (as `dem slump`)")
       ("dump-interval-s", po::value<std::string>()->default_value(fmt::format("{:g}", defaults.dump_interval_s)),
        "simulated time between the deck's dumps of the particles and the cone");
+  add_dem_table_options(options);
   po::variables_map vm;
   const Args rest(args.begin() + 1, args.end());
   if (!parse_args(rest, options, vm, usage, description, examples)) return kExitOk;
@@ -97,7 +98,9 @@ int cmd_import_liggghts_slump(const Args& args) {
   po::options_description options("options");
   options.add_options()
       ("dir", po::value<std::string>()->required(), "the exported deck's folder, after its run")
-      ("out", po::value<std::string>(), "where to write slump_summary.json (default: DIR)");
+      ("out", po::value<std::string>(), "where to write slump_summary.json (default: DIR)")
+      ("mixes", po::value<std::string>()->value_name("FILE"),
+       "mix table with the mix's measured slump and slump-flow (default: the bundled data/mixes.csv)");
   po::positional_options_description positional;
   positional.add("dir", 1);
   po::variables_map vm;

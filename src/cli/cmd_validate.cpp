@@ -25,10 +25,10 @@ int cmd_validate(const Args& args) {
       "reference predictions shown beside the models (default: data/reference_predictions.csv "
       "with the bundled data file, none with other data; 'none' to leave them out)")(
       "mixes", po::value<std::string>()->value_name("FILE"),
-      "mix table giving vertical rows without density_kg_m3 their mix's density (default: the bundled "
-      "data/mixes.csv with the bundled data file, none with other data)")(
+      "mix table giving vertical rows without density_kg_m3 their mix's density, and the dem model its mixes "
+      "(default: the bundled data/mixes.csv with the bundled data file, none with other data; dem: the bundled)")(
       "materials", po::value<std::string>()->value_name("FILE"),
-      "material table for those densities (default: the bundled data/materials.csv)")(
+      "material table for those densities and the dem model (default: the bundled data/materials.csv)")(
       "models", po::value<std::string>()->default_value("all")->value_name("LIST"),
       "models, comma-separated, or 'all' (every registered model but dem, whose rows are DEM runs: name it, "
       "e.g. kaplan,jgj,dem)")(
@@ -38,6 +38,7 @@ int cmd_validate(const Args& args) {
       "run-dem", "let the dem model start DEM runs for rows without a cached or bundled result (minutes each)")(
       "out", po::value<std::string>()->value_name("DIR"), "output folder (required)");
   add_model_option_flag(options);
+  add_contact_table_option(options);
   po::variables_map vm;
   if (!parse_args(args, options, vm, "pumpsim validate --out DIR [options]",
                   "Runs every model on every measured row and writes DIR/report.md (per-row table, per-model MAPE,\n"

@@ -13,7 +13,13 @@
 
 namespace pumpsim::cli {
 
-// The user's files by table name (mixes.csv, materials.csv), from the flags the command has.
+// --mixes FILE, --materials FILE and --contact-parameters FILE, for the DEM commands (the
+// analytical ones add --mixes and --materials with their case flags, and --contact-parameters with
+// add_contact_table_option).
+void add_dem_table_options(boost::program_options::options_description& options);
+void add_contact_table_option(boost::program_options::options_description& options);
+// The user's files by table name (mixes.csv, materials.csv, contact_parameters.csv), from the
+// flags the command has.
 std::map<std::string, std::string> user_table_files(const boost::program_options::variables_map& vm);
 // The tables the named models are built from (ModelRegistry::tables_for).
 DataTables model_tables(const boost::program_options::variables_map& vm, const std::vector<std::string>& models);

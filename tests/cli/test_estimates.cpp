@@ -198,20 +198,42 @@ TEST_CASE("Estimates: blockage and feasibility checks name their rule", "[cli][f
   CHECK_THAT(j["warnings"].dump(), Contains("JGJ/T 10"));
 }
 
-TEST_CASE("Estimates: the dem model is built from the user's --mixes table, not the bundled one", "[cli][dem]") {
-  // A mix table of one mix of its own, Z1 (B1's row renamed): the dem model finds Z1 there and
-  // refuses it for want of contact parameters; from the bundled table it would not know Z1 at all.
-  const fs::path dir = est_scratch("user_mixes"), file = dir / "mixes.csv";
-  fs::create_directories(dir);
-  std::istringstream bundled(pumpsim_test::read_text(pumpsim::data_path("mixes.csv")));
+namespace {
+// A copy of a bundled table with B1's rows as the user's own mix Z1 (the comments and the header kept).
+void write_b1_as_z1(const std::string& bundled_name, const fs::path& file) {
+  std::istringstream bundled(pumpsim_test::read_text(pumpsim::data_path(bundled_name)));
   std::string line, text;
-  while (std::getline(bundled, line))  // the comments and the header, then B1 as Z1
+  while (std::getline(bundled, line))
     if (line.rfind("mix_id,", 0) == 0 || line.rfind("#", 0) == 0) text += line + "\n";
     else if (line.rfind("B1,", 0) == 0) text += "Z1," + line.substr(3) + "\n";
   pumpsim_test::write_text(file, text);
-  const Run r = cli_run("predict --model dem --mixes " + file.string() + " --mix Z1 --flow-m3h 15 --diameter-mm 100");
+}
+}  // namespace
+
+TEST_CASE("Estimates: the dem model and the DEM commands are built from the user's tables, not the bundled ones",
+          "[cli][dem]") {
+  // Z1 exists only in the user's tables: found there, or refused saying which table lacks it.
+  const fs::path dir = est_scratch("user_mixes"), mixes = dir / "mixes.csv", contacts = dir / "contacts.csv";
+  fs::create_directories(dir);
+  write_b1_as_z1("mixes.csv", mixes);
+  write_b1_as_z1("contact_parameters.csv", contacts);
+  const std::string predict = "predict --model dem --mixes " + mixes.string() + " --mix Z1 --flow-m3h 15 --diameter-mm 100";
+  Run r = cli_run(predict);
   CHECK(r.exit_code == 4);
   CHECK_THAT(r.out, Contains("mix 'Z1' has no contact parameters"));
+  // With its contact parameters the dem model takes the mix: it would run the DEM (no cached result).
+  r = cli_run(predict + " --contact-parameters " + contacts.string());
+  CHECK(r.exit_code == 4);
+  CHECK_THAT(r.out, Contains("would start 1 DEM run"));
+  // The DEM commands: the mix's particles from the user's table ...
+  r = cli_run("mix volumes --mixes " + mixes.string() + " --mix Z1");
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Contains("Mix Z1: Excess Paste Theory"));
+  // ... and a refusal naming the bundled contact table, which has no Z1.
+  r = cli_run("dem pump --mixes " + mixes.string() + " --mix Z1 --speed-m-s 0.53 --out " + (dir / "pump").string());
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.out, Contains("mix 'Z1' has no rows in") && Contains("contact_parameters.csv"));
+  CHECK_FALSE(fs::exists(dir / "pump"));
   fs::remove_all(dir);
 }
 
