@@ -17,12 +17,18 @@ namespace pumpsim::dem {
 
 inline constexpr int kContactBatchSize = 128;  // 128 pairs x 160 bytes: the batch stays in L1
 
+// The arrays start on cache lines (alignas(64): every array is a multiple of 64 bytes long, so
+// the first of each kind aligns the rest): the laws' 64-byte vector loads and the gather's stores
+// then never split a line. Unaligned, the threads' batches sat at different offsets in their lines
+// and two threads ran 7 % slower (same results: only where the arrays lie moved; docs/benchmarks.md).
 struct ContactBatch {
   int size = 0;
   // In: which pair (list slot k, spheres i and j, index of the pair parameters) and x_i - x_j
   // (found by the gather, which keeps the pairs in reach); the rest is read by index (ContactSources).
-  std::int32_t slot[kContactBatchSize], i[kContactBatchSize], j[kContactBatchSize], params[kContactBatchSize];
-  double dx[kContactBatchSize], dy[kContactBatchSize], dz[kContactBatchSize], dist2[kContactBatchSize];
+  alignas(64) std::int32_t slot[kContactBatchSize];
+  std::int32_t i[kContactBatchSize], j[kContactBatchSize], params[kContactBatchSize];
+  alignas(64) double dx[kContactBatchSize];
+  double dy[kContactBatchSize], dz[kContactBatchSize], dist2[kContactBatchSize];
   // In and out: the tangential spring (copied in by the gather, a row read where a gather by slot
   // would be three).
   double sx[kContactBatchSize], sy[kContactBatchSize], sz[kContactBatchSize];
@@ -161,11 +167,13 @@ template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw 
 // Sphere-wall contacts in batches, the same way: the kernel computes each candidate's geometry
 // (scalar: it depends on the wall's shape) into the batch, the laws run over it vectorised, the
 // kernel adds the results to the sphere and the wall.
-struct WallBatch {
+struct WallBatch {  // aligned as ContactBatch
   int size = 0;
   // In: the wall history's index, the sphere, the index of the pair parameters, and the geometry.
-  std::int32_t slot[kContactBatchSize], i[kContactBatchSize], params[kContactBatchSize];
-  double overlap[kContactBatchSize], nx[kContactBatchSize], ny[kContactBatchSize], nz[kContactBatchSize];
+  alignas(64) std::int32_t slot[kContactBatchSize];
+  std::int32_t i[kContactBatchSize], params[kContactBatchSize];
+  alignas(64) double overlap[kContactBatchSize];
+  double nx[kContactBatchSize], ny[kContactBatchSize], nz[kContactBatchSize];
   double vx[kContactBatchSize], vy[kContactBatchSize], vz[kContactBatchSize];  // relative velocity, contact point
   double wx[kContactBatchSize], wy[kContactBatchSize], wz[kContactBatchSize];  // relative angular velocity
   double radius[kContactBatchSize], mass[kContactBatchSize], sjkr_area[kContactBatchSize], cbrt_radius[kContactBatchSize];
