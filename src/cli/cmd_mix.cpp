@@ -170,7 +170,7 @@ int cmd_mix(const Args& args) {
       ("pipe-diameter-mm", po::value<std::string>()->default_value("100"), "inner pipe diameter")
       ("solid-fraction", po::value<std::string>()->default_value(fmt::format("{}", kDefaultPlugSolidFraction)),
        "share of the plug's volume the particles fill (assumed packing of the generated plug)");
-  add_dem_table_options(options);
+  add_dem_table_options(options, /*contacts=*/false);
   po::variables_map vm;
   const Args rest(args.begin() + 1, args.end());
   if (!parse_args(rest, options, vm, usage, description, examples)) return kExitOk;

@@ -13,13 +13,13 @@ void add_contact_table_option(po::options_description& options) {
                         "data/contact_parameters.csv; data/README.md)");
 }
 
-void add_dem_table_options(po::options_description& options) {
+void add_dem_table_options(po::options_description& options, bool contacts) {
   options.add_options()("mixes", po::value<std::string>()->value_name("FILE"),
                         "mix table (default: the bundled data/mixes.csv)")(
       "materials", po::value<std::string>()->value_name("FILE"),
       "material table: densities and the moduli of the DEM's glass and steel (default: the bundled "
       "data/materials.csv)");
-  add_contact_table_option(options);
+  if (contacts) add_contact_table_option(options);
 }
 
 std::map<std::string, std::string> user_table_files(const po::variables_map& vm) {

@@ -16,7 +16,8 @@ namespace pumpsim::cli {
 // --mixes FILE, --materials FILE and --contact-parameters FILE, for the DEM commands (the
 // analytical ones add --mixes and --materials with their case flags, and --contact-parameters with
 // add_contact_table_option).
-void add_dem_table_options(boost::program_options::options_description& options);
+// `contacts` false: --mixes and --materials only (a command that makes no contacts).
+void add_dem_table_options(boost::program_options::options_description& options, bool contacts = true);
 void add_contact_table_option(boost::program_options::options_description& options);
 // The user's files by table name (mixes.csv, materials.csv, contact_parameters.csv), from the
 // flags the command has.

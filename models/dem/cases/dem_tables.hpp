@@ -18,7 +18,7 @@
 
 namespace pumpsim::dem {
 
-// The tables' names in data/, in the order of DataTables the callers read.
+// The tables' names in data/: the keys of the DataTables a caller reads for the DEM.
 inline constexpr const char* kMixesTable = "mixes.csv";
 inline constexpr const char* kMaterialsTable = "materials.csv";
 inline constexpr const char* kCoarseGradingTable = "grading_coarse.csv";

@@ -43,6 +43,10 @@ PumpSetup make_pump_setup(const PumpSetupSpec& spec) {
         "the plug ({:.3f} m from a piston at {:.3f} m) must lie in the {:.2f} m horizontal pipe",
         spec.plug_length_m, spec.piston_start_m, s.path.horizontal_length_m));
   const MixInputs in = spec.tables->mix_inputs(spec.mix_id);
+  // The contact table first: a bad one is refused before the packing, which can take minutes.
+  s.contacts = spec.tables->contacts(spec.mix_id);
+  for (PairType wall_pair : {PairType::MpWall, PairType::CapWall})
+    s.contacts[wall_pair].surface_energy_J_m2 *= spec.wall_surface_energy_scale;
   s.rheology = in.mix.rheology;
   if (spec.layer.enabled) (void)pipe_layer_law(spec.layer, s.rheology, false);  // refuses bad values up front
   s.ept = excess_paste_of(in, spec.zeta);
@@ -71,9 +75,6 @@ PumpSetup make_pump_setup(const PumpSetupSpec& spec) {
   plug.seed = spec.reduction.seed;
   s.plug = generate_plug(plug);
   for (auto& p : s.plug.particles) p.position.x += spec.piston_start_m;
-  s.contacts = spec.tables->contacts(spec.mix_id);
-  for (PairType wall_pair : {PairType::MpWall, PairType::CapWall})
-    s.contacts[wall_pair].surface_energy_J_m2 *= spec.wall_surface_energy_scale;
   const double front = spec.piston_start_m + spec.plug_length_m;
   s.front_at_bend_s = (s.path.horizontal_length_m - front) / spec.piston_speed_m_s;
   s.tail_leaves_bend_s =
