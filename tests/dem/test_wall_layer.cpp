@@ -203,3 +203,91 @@ TEST_CASE("Layer: where it is on, the wall's Coulomb friction is off; off, nothi
     CHECK(a[i].z == b[i].z);
   }
 }
+
+namespace {
+// A plate (a plane with a patched extent: walls.hpp) carrying B1's layer, no gravity; a glass
+// sphere of 8 mm in the layer's band above it.
+constexpr double kPlateHalf = 0.1;
+Simulation plate_case(const LubricatingLayerLaw& law, bool at_centre, double density_kg_m3) {
+  MaterialSet m;
+  m.phases = {{"glass", density_kg_m3, 1e8, 0.25}};
+  m.walls = {{"steel", 7800, 2e9, 0.3}};
+  m.set_pair(0, 0, {0.5, 0.3, 0.0, 0.0, 0.0});
+  m.set_wall_pair(0, 0, {0.5, 0.3, 0.0, 0.0, 0.0});
+  m.set_wall_layer(0, 0, law);
+  m.layer_patch_m = kPatch;
+  m.layer_at_centre = at_centre;
+  SimulationConfig c;
+  c.gravity_m_s2 = {0, 0, 0};
+  c.time_step_s = 1e-6;
+  Simulation s(std::move(m), ContactModel{}, c);
+  Wall plate = make_plane("plate", 0, {0, 0, 0}, {0, 0, 1});
+  plate.radius = kPlateHalf;
+  s.add_wall(plate);
+  return s;
+}
+}  // namespace
+
+TEST_CASE("Layer on a plate: square patches cover its extent, a sliding sphere feels its patch's area times tau_w(u)",
+          "[dem][layer]") {
+  std::vector<Wall> walls = {make_plane("plate", 0, {0, 0, 0}, {0, 0, 1})};
+  walls[0].radius = kPlateHalf;
+  WallLayer layer;
+  layer.build(walls, {b1_layer()}, 1, 1, kPatch);
+  REQUIRE(layer.active());
+  const int per_side = static_cast<int>(std::ceil(2 * kPlateHalf / kPatch - 1e-9));  // 13
+  const double side = 2 * kPlateHalf / per_side, area = side * side;
+  double total = 0;
+  for (int k = 0; k < per_side * per_side; ++k) total += layer.patch_area_m2(0, k);
+  CHECK(total == Approx(4 * kPlateHalf * kPlateHalf).epsilon(1e-12));
+  // Points one patch apart fall in neighbouring patches; a point beyond the extent in the edge patch.
+  const int k0 = layer.patch_of(walls, 0, {0.001, 0.001, 0});
+  CHECK(layer.patch_of(walls, 0, {0.001 + side, 0.001, 0}) != k0);
+  CHECK(layer.patch_of(walls, 0, {0.001, 0.001 + side, 0}) != k0);
+  CHECK(layer.patch_of(walls, 0, {5.0, 5.0, 0}) == layer.patch_of(walls, 0, {kPlateHalf - 1e-4, kPlateHalf - 1e-4, 0}));
+  // An unbounded plane cannot be divided.
+  walls[0].radius = 0;
+  CHECK_THROWS_AS(layer.build(walls, {b1_layer()}, 1, 1, kPatch), std::invalid_argument);
+
+  const LubricatingLayerLaw law = b1_layer();
+  Simulation sim = plate_case(law, false, 1e9);  // heavy: the velocity does not change over a step
+  const double r = 0.004, u = 0.2;
+  sim.add_particle({0.003, 0.002, r + 0.001}, {u, 0, 0}, r, 0);  // a 1 mm gap: in the 3 mm band
+  sim.initialize();
+  sim.step();
+  const double expected = area * layer_wall_stress_Pa(law, u);  // alone in its patch: the patch's area
+  CHECK(-sim.particles().force[0].x == Approx(expected).epsilon(1e-6));
+  CHECK(sim.particles().torque[0].y == Approx(r * expected).epsilon(1e-6));  // (0, 0, -r) x (-F, 0, 0) = (0, F r, 0)
+  CHECK(sim.walls()[0].force.x == Approx(expected).epsilon(1e-6));
+  CHECK(sim.layer_record().band_particles == 1);
+  CHECK(sim.layer_record().wetted_area_m2 == Approx(area).epsilon(1e-12));
+}
+
+TEST_CASE("Layer on a plate: a sliding sphere slows as the closed form of m du/dt = -A (tau0 + eta u)",
+          "[dem][layer]") {
+  // Bingham drag on a patch of area A: u(t) = (u0 + tau0 / eta) exp(-t / T) - tau0 / eta with T = m / (A eta)
+  // when the force acts at the centre; at the point nearest the plate the force also spins the sphere,
+  // du/dt = -F (1 / m + r^2 / I) = -3.5 F / m for a solid sphere: T = m / (3.5 A eta).
+  LubricatingLayerLaw law = b1_layer();
+  law.regularisation_speed_m_s = 1e-4;  // the yield term within 1e-5 of tau0 above 0.02 m/s
+  const double r = 0.004, rho = 2487, m = rho * 4.0 / 3 * pi * r * r * r, u0 = 0.5;
+  const int per_side = static_cast<int>(std::ceil(2 * kPlateHalf / kPatch - 1e-9));
+  const double area = std::pow(2 * kPlateHalf / per_side, 2);
+  const double eta = law.viscous_constant_Pa_s_m, v_yield = law.yield_stress_Pa / eta;
+  for (const bool at_centre : {true, false}) {
+    Simulation sim = plate_case(law, at_centre, rho);
+    sim.add_particle({0.0005, 0.0005, r + 0.001}, {u0, 0, 0}, r, 0);
+    sim.initialize();
+    const double T = m / ((at_centre ? 1.0 : 3.5) * area * eta);
+    for (const double t_end : {0.2 * T, 1.0 * T, 2.0 * T}) {
+      sim.run(std::llround((t_end - sim.time_s()) / sim.time_step_s()));
+      const auto& p = sim.particles();
+      const double slip = p.velocity[0].x - (at_centre ? 0.0 : p.angular_velocity[0].y * r);  // the point nearest the plate
+      const double expected = (u0 + v_yield) * std::exp(-sim.time_s() / T) - v_yield;
+      INFO("at_centre " << at_centre << ", t = " << sim.time_s() << " s, T = " << T << " s");
+      REQUIRE(expected > 0.02);
+      CHECK(slip == Approx(expected).epsilon(2e-3));
+      if (at_centre) CHECK(p.angular_velocity[0].y == 0.0);
+    }
+  }
+}

@@ -75,10 +75,18 @@ void WallLayer::build(const std::vector<Wall>& walls, const std::vector<Lubricat
           const double psi0 = -units::pi + k * dpsi, psi1 = psi0 + dpsi;
           patch_area_.push_back(r * lw.ring_step * (w.radius * dpsi + r * (std::sin(psi1) - std::sin(psi0))));
         }
+    } else if (w.shape == WallShape::Plane && w.radius > 0) {
+      // A plate: a square grid of side 2 x radius (the patched extent) centred on the origin, each
+      // patch its own ring (an empty patch hands its area to none: the concrete is not there).
+      const int per_side = std::max(1, static_cast<int>(std::ceil(2 * w.radius / patch_m - 1e-9)));
+      lw.ring_step = 2 * w.radius / per_side;
+      lw.rings = per_side * per_side;
+      lw.around = 1;
+      patch_area_.insert(patch_area_.end(), static_cast<std::size_t>(lw.rings), lw.ring_step * lw.ring_step);
     } else {
       throw std::invalid_argument(fmt::format(
-          "lubricating layer on wall '{}': only a bounded cylinder touched from inside or a torus segment (a pipe) "
-          "can carry it",
+          "lubricating layer on wall '{}': only a bounded cylinder touched from inside, a torus segment (a pipe) or "
+          "a plane with a patched extent (radius > 0: a plate) can carry it",
           w.name));
     }
     walls_.push_back(std::move(lw));
@@ -87,6 +95,14 @@ void WallLayer::build(const std::vector<Wall>& walls, const std::vector<Lubricat
 
 int WallLayer::patch_index(const LayeredWall& lw, const Wall& w, const Vec3& x) const {
   const Vec3 rel = x - w.origin;
+  if (w.shape == WallShape::Plane) {  // the plate's square grid; a point beyond it takes the edge patch
+    const int per_side = static_cast<int>(std::lround(2 * w.radius / lw.ring_step));
+    const Vec3 e1 = cylinder_zero_direction(w), e2 = cross(w.axis, e1);
+    const auto cell = [&](double c) {
+      return std::clamp(static_cast<int>(std::floor((c + w.radius) / lw.ring_step)), 0, per_side - 1);
+    };
+    return lw.first_patch + cell(dot(rel, e2)) * per_side + cell(dot(rel, e1));
+  }
   if (w.shape == WallShape::Cylinder) {
     const double s = dot(rel, w.axis);
     const int ring = std::clamp(static_cast<int>(std::floor(s / lw.ring_step)), 0, lw.rings - 1);

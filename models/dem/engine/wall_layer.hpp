@@ -2,10 +2,11 @@
 // the law). No published DEM of pumping carries the layer (LUBRICATING-LAYER.md), so this is
 // pumpsim's own scheme; docs/dem-pump.md says why it is sound. In short:
 //
-// - Each wall that has a layer for some particle class (a cylinder or a torus segment: the pipe)
-//   is divided into patches about a particle in size (`patch_m`): rings along the axis (the
-//   bend's angle), patches around it. A torus patch's area carries the (1 + (r/R_b) cos psi)
-//   factor of the extrados.
+// - Each wall that has a layer for some particle class (a cylinder or a torus segment: the pipe;
+//   a plane with a patched extent: the slump test's plate) is divided into patches about a
+//   particle in size (`patch_m`): rings along the axis (the bend's angle), patches around it. A
+//   torus patch's area carries the (1 + (r/R_b) cos psi) factor of the extrados. A plate's
+//   patches are squares over its extent (Wall::radius, the half-width), each its own ring.
 // - A particle is in a patch's layer band when its gap to the wall (minus the overlap) is at most
 //   the layer's thickness e; a particle near two layered walls belongs to the nearer one.
 // - A patch's particles share the patch's force A tau_w(u) in proportion to their projected areas
@@ -54,10 +55,10 @@ struct LayerStepRecord {
 
 class WallLayer {
  public:
-  // Patches for every cylinder or torus wall whose material has an enabled layer for some phase
-  // (table: phases x wall materials, index phase * n_wall_materials + material). Throws
-  // std::invalid_argument for a layer on a wall shape it cannot divide (a plane, a disc, a cone,
-  // an unbounded cylinder), naming the wall.
+  // Patches for every cylinder, torus or bounded plane whose material has an enabled layer for some
+  // phase (table: phases x wall materials, index phase * n_wall_materials + material). Throws
+  // std::invalid_argument for a layer on a wall shape it cannot divide (a plane without an extent,
+  // a disc, a cone, an unbounded cylinder), naming the wall.
   void build(const std::vector<Wall>& walls, const std::vector<LubricatingLayerLaw>& table, std::size_t n_phases,
              std::size_t n_wall_materials, double patch_m, bool at_centre = false);
   bool active() const { return !walls_.empty(); }

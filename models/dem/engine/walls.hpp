@@ -30,7 +30,7 @@ struct Wall {
   Vec3 origin;               // m
   Vec3 axis{0, 0, 1};        // unit
   Vec3 reference{1, 0, 0};   // unit, perpendicular to axis (torus start direction)
-  double radius = 0;         // m
+  double radius = 0;         // m (a plane: the half-width of the square a lubricating layer divides, 0: none)
   double tube_radius = 0;    // m (torus)
   double top_radius = 0;     // m (cone)
   double length = 0;         // m (cylinder, cone height)
