@@ -59,6 +59,16 @@ int cmd_dem_slump(const Args& args) {
        "longest simulated time after the lift starts, s")
       ("fill-solid-fraction", po::value<std::string>()->default_value(fmt::format("{:g}", d.fill_solid_fraction)),
        "solid fraction of the generated filling, before it settles")
+      ("dense-fill", po::bool_switch(),
+       "settle the fill with no friction, rolling resistance or adhesion between particles (a dense fill, as the "
+       "standard's rodding gives), the mix's coefficients from the strike-off on; without it the fill settles with them")
+      ("plate-friction-scale", po::value<std::string>()->default_value("1"),
+       "static friction of the particles on the plate x this (the mix's MP-wall and CAP-wall rows; the cone keeps them)")
+      ("plate-surface-energy-scale", po::value<std::string>()->default_value("1"),
+       "surface energy (JKR adhesion) of the particles on the plate x this (0: no adhesion to the plate)")
+      ("plate-layer", po::bool_switch(),
+       "the moistened plate as a lubricating layer: the mix's tribometer law (tau0_ll_Pa + mu_ll_Pas / e x slip speed, "
+       "data/mixes.csv; e = 3 mm) on the particles within e of the plate, in place of its Coulomb friction")
       ("cone-scale", po::value<std::string>()->default_value("1"),
        "geometric scale of the cone for quick checks (1 = GB/T 50080: 100/200/300 mm)")
       ("snapshot-interval-s", po::value<std::string>()->default_value(fmt::format("{:g}", d.snapshot_interval_s)),
@@ -103,6 +113,10 @@ int cmd_dem_slump(const Args& args) {
   spec.flow_stop.speed_m_s = units::mm_to_m(quantity(vm, "stop-speed-mm-s", "mm/s", 1e-3, 1000));
   spec.max_flow_time_s = quantity(vm, "max-flow-time-s", "s", 0.01, 1000);
   spec.fill_solid_fraction = quantity(vm, "fill-solid-fraction", "", 0.05, 0.62);
+  spec.dense_fill = vm["dense-fill"].as<bool>();
+  spec.plate.friction_scale = quantity(vm, "plate-friction-scale", "", 0, 100);
+  spec.plate.surface_energy_scale = quantity(vm, "plate-surface-energy-scale", "", 0, 100);
+  spec.plate.lubricating_layer = vm["plate-layer"].as<bool>();
   const double cone_scale = quantity(vm, "cone-scale", "", 0.1, 3);
   spec.cone = SlumpCone{}.scaled(cone_scale);
   spec.snapshot_interval_s = quantity(vm, "snapshot-interval-s", "s", 0, 100);

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <sys/stat.h>
+#include <utility>
 
 #include "../dem_pump/run_pumpsim.hpp"
 #include "models/dem/slump/comparison.hpp"
@@ -129,4 +130,73 @@ TEST_CASE("Slump CLI: a tiny cone writes summary.json, history, profile plot, VT
   CHECK(rows[0].mix_id == "B1");
   CHECK(rows[0].pumpsim_dem_m > 0);
   std::filesystem::remove_all(out);
+}
+
+TEST_CASE("Slump plate: its friction and adhesion scales and its layer act on the plate only, not the cone",
+          "[dem_slump]") {
+  const auto tables = pumpsim::testing::bundled_dem_tables();
+  const MixInputs inputs = tables->mix_inputs("B1");
+  const ExcessPasteResult ept = excess_paste_of(inputs);
+  const MixContactParameters contact = tables->contacts("B1");
+  SlumpPlate plate;
+  plate.friction_scale = 0.5;
+  plate.surface_energy_scale = 0;
+  plate.lubricating_layer = true;
+  const MaterialSet m = mix_material_set(inputs, ept, contact, 0.01, plate);
+  REQUIRE(m.walls.size() == 2);
+  for (const auto& [phase, type] : {std::pair{kPhaseCap, PairType::CapWall}, std::pair{kPhaseMp, PairType::MpWall}}) {
+    const InteractionCoefficients& cone = m.wall_pair(phase, kSlumpConeMaterial);
+    const InteractionCoefficients& on_plate = m.wall_pair(phase, kSlumpPlateMaterial);
+    CHECK(cone.static_friction == contact[type].static_friction);
+    CHECK(cone.surface_energy_J_m2 == contact[type].surface_energy_J_m2);
+    CHECK(on_plate.static_friction == 0.5 * contact[type].static_friction);
+    CHECK(on_plate.surface_energy_J_m2 == 0.0);
+    CHECK(on_plate.rolling_friction == contact[type].rolling_friction);
+    // The layer: B1's tribometer values (Table 6: 12.2 Pa, 2.2 Pa.s) with e = 3 mm, on the plate alone.
+    const LubricatingLayerLaw& law = m.wall_layer_table.at(phase * 2 + kSlumpPlateMaterial);
+    CHECK(law.enabled);
+    CHECK(law.yield_stress_Pa == Approx(12.2));
+    CHECK(law.viscous_constant_Pa_s_m == Approx(2.2 / 0.003));
+    CHECK_FALSE(m.wall_layer_table.at(phase * 2 + kSlumpConeMaterial).enabled);
+  }
+  // The defaults: the plate's pairs are the cone's, and no layer.
+  const MaterialSet d = mix_material_set(inputs, ept, contact, 0.01);
+  for (int phase : {kPhaseCap, kPhaseMp}) {
+    CHECK(d.wall_pair(phase, kSlumpPlateMaterial).static_friction == d.wall_pair(phase, kSlumpConeMaterial).static_friction);
+    CHECK(d.wall_pair(phase, kSlumpPlateMaterial).surface_energy_J_m2 ==
+          d.wall_pair(phase, kSlumpConeMaterial).surface_energy_J_m2);
+  }
+  CHECK(d.wall_layer_table.empty());
+  plate.friction_scale = -1;
+  CHECK_THROWS_AS(mix_material_set(inputs, ept, contact, 0.01, plate), UsageError);
+}
+
+TEST_CASE("Slump run: a dense fill packs denser, a lubricated plate spreads further and slumps more", "[dem_slump]") {
+  // A half-scale cone (about 1,100 particles): the quarter-scale cone's walls leave too little core.
+  const auto run = [](bool dense, bool layer) {
+    SlumpSpec s;
+    s.tables = pumpsim::testing::bundled_dem_tables();
+    s.mix_id = "B1";
+    s.cone = SlumpCone{}.scaled(0.5);
+    s.reduction.shear_modulus_scale = 0.001;
+    s.lift_speed_m_s = 0.12;
+    s.max_flow_time_s = 3;
+    s.progress = false;
+    s.dense_fill = dense;
+    s.plate.lubricating_layer = layer;
+    return run_slump(s);
+  };
+  const SlumpResult poured = run(false, false), dense = run(true, false), lubricated = run(false, true);
+  // Settled without friction and adhesion between particles, the fill packs denser (measured: core
+  // solid fraction 0.687 against 0.649, 1,133 particles below the rim against 1,076).
+  CHECK(dense.fill_bulk.core_solid_fraction > poured.fill_bulk.core_solid_fraction + 0.02);
+  CHECK(dense.particles > poured.particles * 1.02);
+  CHECK(dense.particles_at_end == dense.particles);
+  // On a plate that carries the layer's 12 Pa (+ 733 Pa.s/m x u) in place of Coulomb friction
+  // (mu 0.18 x the weight, ~170 Pa under this cone's fill) the heap spreads further and drops more
+  // (measured: 274 mm against 257, slump 125 mm against 120): the signature of any easier plate.
+  CHECK(lubricated.flow.mean_m > poured.flow.mean_m + 0.008);
+  CHECK(lubricated.slump_m > poured.slump_m);
+  CHECK(lubricated.flow_stopped);
+  CHECK(lubricated.particles_at_end == lubricated.particles);
 }

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include "models/dem/engine/limits.hpp"
 #include "models/dem/output/checkpoint.hpp"
@@ -110,7 +111,12 @@ void load_progress(StateReader& in, SlumpResult& r) {
 }  // namespace
 
 MaterialSet mix_material_set(const MixInputs& inputs, const ExcessPasteResult& ept,
-                             const MixContactParameters& contact, double shear_modulus_scale) {
+                             const MixContactParameters& contact, double shear_modulus_scale,
+                             const SlumpPlate& plate) {
+  if (!(plate.friction_scale >= 0) || !(plate.surface_energy_scale >= 0) || !std::isfinite(plate.friction_scale) ||
+      !std::isfinite(plate.surface_energy_scale))
+    throw UsageError(fmt::format("the plate's friction and surface-energy scales must be finite and >= 0 (got {:g}, {:g})",
+                                 plate.friction_scale, plate.surface_energy_scale));
   const Material& coarse = find_material(inputs.materials, "coarse_glass");
   const Material& fine = find_material(inputs.materials, "fine_glass");
   const Material& steel = find_material(inputs.materials, "stainless_steel");
@@ -119,12 +125,29 @@ MaterialSet mix_material_set(const MixInputs& inputs, const ExcessPasteResult& e
   const std::string& file = inputs.materials_file;
   m.phases[kPhaseCap] = elastic_material("CAP", coarse, ept.cap_density_kg_m3, shear_modulus_scale, file);
   m.phases[kPhaseMp] = elastic_material("MP", fine, ept.mp_density_kg_m3, shear_modulus_scale, file);
-  m.walls = {elastic_material("stainless steel", steel, steel.density_kg_m3, shear_modulus_scale, file)};
+  const ElasticMaterial steel_e = elastic_material("stainless steel", steel, steel.density_kg_m3, shear_modulus_scale, file);
+  m.walls = {steel_e, steel_e};
+  m.walls[kSlumpPlateMaterial].name = "stainless steel (plate)";
   m.set_pair(kPhaseCap, kPhaseCap, contact[PairType::CapCap]);
   m.set_pair(kPhaseCap, kPhaseMp, contact[PairType::MpCap]);
   m.set_pair(kPhaseMp, kPhaseMp, contact[PairType::MpMp]);
-  m.set_wall_pair(kPhaseCap, 0, contact[PairType::CapWall]);
-  m.set_wall_pair(kPhaseMp, 0, contact[PairType::MpWall]);
+  for (const auto& [phase, type] : {std::pair{kPhaseCap, PairType::CapWall}, std::pair{kPhaseMp, PairType::MpWall}}) {
+    m.set_wall_pair(phase, kSlumpConeMaterial, contact[type]);
+    InteractionCoefficients c = contact[type];
+    c.static_friction *= plate.friction_scale;
+    c.surface_energy_J_m2 *= plate.surface_energy_scale;
+    m.set_wall_pair(phase, kSlumpPlateMaterial, c);
+  }
+  if (plate.lubricating_layer) {
+    const Rheology& rh = inputs.mix.rheology;
+    if (!(rh.tau0_ll_Pa >= 0) || !(rh.mu_ll_Pas > 0) || !(plate.layer_thickness_m > 0) || !(plate.layer_patch_m > 0))
+      throw UsageError(fmt::format("the plate's lubricating layer needs the mix's tribometer values (tau0_ll_Pa >= 0, "
+                                   "mu_ll_Pas > 0; got {:g} Pa, {:g} Pa.s) and a thickness and patch > 0 m",
+                                   rh.tau0_ll_Pa, rh.mu_ll_Pas));
+    for (int phase : {kPhaseCap, kPhaseMp})
+      m.set_wall_layer(phase, kSlumpPlateMaterial, kaplan_layer(rh.tau0_ll_Pa, rh.mu_ll_Pas, plate.layer_thickness_m));
+    m.layer_patch_m = plate.layer_patch_m;
+  }
   return m;
 }
 
@@ -224,12 +247,20 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
   config.threads = spec.reduction.threads;
   config.rayleigh_safety = spec.rayleigh_safety;
   config.time_step_s = spec.reduction.time_step_s;  // 0: the automatic one
-  Simulation sim(mix_material_set(inputs, ept, contact, spec.reduction.shear_modulus_scale), slump_contact_model(),
-                 config);
+  const MaterialSet materials =
+      mix_material_set(inputs, ept, contact, spec.reduction.shear_modulus_scale, spec.plate);
+  MaterialSet settle_materials = materials;  // a dense fill settles without friction and adhesion
+  if (spec.dense_fill)
+    for (auto& c : settle_materials.pair_table) c.static_friction = c.rolling_friction = c.surface_energy_J_m2 = 0;
+  Simulation sim(settle_materials, slump_contact_model(), config);
   r.contact_model = sim.contact_model().describe();
-  sim.add_wall(make_plane("plate", 0, {0, 0, 0}, {0, 0, 1}));
-  const std::size_t cone_wall =
-      sim.add_wall(make_cone("cone", 0, {0, 0, 0}, {0, 0, 1}, cone.bottom_radius_m, fill_top_radius, fill_height));
+  {
+    Wall plate = make_plane("plate", kSlumpPlateMaterial, {0, 0, 0}, {0, 0, 1});
+    plate.radius = spec.plate_half_width_m;  // the extent a lubricating layer divides (walls.hpp)
+    sim.add_wall(plate);
+  }
+  const std::size_t cone_wall = sim.add_wall(make_cone("cone", kSlumpConeMaterial, {0, 0, 0}, {0, 0, 1},
+                                                       cone.bottom_radius_m, fill_top_radius, fill_height));
   for (const auto& s : packing.spheres)
     sim.add_particle(s.position, {}, s.radius_m, phase_of(s.kind));
   sim.initialize();
@@ -332,6 +363,7 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
                                     "the lift started anyway",
                                     spec.settle_stop.speed_m_s, spec.settle_max_s));
 
+    if (spec.dense_fill) sim.change_model(materials, sim.contact_model(), sim.config());
     // 2. Strike-off at the rim.
     const std::size_t before = sim.particles().size();
     sim.remove_particles([&](std::size_t i) { return sim.particles().position[i].z <= cone.height_m; });

@@ -24,12 +24,29 @@
 
 namespace pumpsim::dem {
 
+// The plate's contact with the concrete. The defaults are the mix's MP-wall and CAP-wall rows of
+// data/contact_parameters.csv, as for the cone; the other settings are there to trace the slump's
+// difference from the test (docs/dem-slump.md, "Tracing the difference"), one at a time.
+struct SlumpPlate {
+  double friction_scale = 1;        // static friction of MP-plate and CAP-plate x this
+  double surface_energy_scale = 1;  // their surface energy (JKR adhesion to the plate) x this
+  // The moistened plate as a lubricating layer: the mix's tribometer interface law (Kaplan:
+  // tau0_ll_Pa + mu_ll_Pas / e x slip speed, data/mixes.csv; contact/lubricating_layer.hpp)
+  // carried by the particles within e of the plate (engine/wall_layer.hpp, square patches), in place
+  // of the plate's Coulomb friction (the normal repulsion, adhesion and rolling resistance stay).
+  bool lubricating_layer = false;
+  double layer_thickness_m = kDefaultLayerThickness_m;
+  double layer_patch_m = kDefaultLayerPatch_m;
+};
+
 // The materials of a mix's DEM: phase kPhaseCap (coarse glass, the CAP density of the EPT), phase
-// kPhaseMp (fine glass, the MP density), wall material 0 (stainless steel, the plate and the
-// cone), every shear modulus times `shear_modulus_scale`; pair coefficients from the mix's rows of
-// data/contact_parameters.csv.
+// kPhaseMp (fine glass, the MP density), wall material 0 (stainless steel, the cone) and 1 (the
+// same steel, the plate, with `plate`'s changes), every shear modulus times `shear_modulus_scale`;
+// pair coefficients from the mix's rows of data/contact_parameters.csv.
+constexpr int kSlumpConeMaterial = 0, kSlumpPlateMaterial = 1;
 MaterialSet mix_material_set(const MixInputs& inputs, const ExcessPasteResult& ept,
-                             const MixContactParameters& contact, double shear_modulus_scale);
+                             const MixContactParameters& contact, double shear_modulus_scale,
+                             const SlumpPlate& plate = {});
 
 // Hertz-Mindlin with JKR cohesion, viscous damping from e, constant directional torque rolling
 // friction: EDEM's model as the paper used it (section 3.4.1).
@@ -48,6 +65,11 @@ struct SlumpSpec {
   // then those with their centre above the rim struck off, as the standard strikes off the top.
   double fill_solid_fraction = 0.55;
   double fill_height_factor = 1.3;
+  // A dense fill (the standard rods each of three layers): the fill settles with no friction,
+  // rolling resistance or adhesion between particles, and takes the mix's coefficients at the
+  // strike-off. Off: it settles with them (a poured fill).
+  bool dense_fill = false;
+  SlumpPlate plate;
   FlowStopCriterion settle_stop{0.01, 0.05};
   double settle_min_s = 0.1, settle_max_s = 1.0;
   // The flow has stopped (once the cone has cleared the concrete) when the rms speed stayed below

@@ -82,7 +82,13 @@ nlohmann::json slump_summary_json(const SlumpResult& r, const SlumpSpec& spec, c
                          {"max_flow_time_s", spec.max_flow_time_s}};
   j["fill"] = {{"solid_fraction_asked", spec.fill_solid_fraction},
                {"solid_fraction", r.fill_solid_fraction},
-               {"height_factor", spec.fill_height_factor}};
+               {"height_factor", spec.fill_height_factor},
+               {"dense", spec.dense_fill}};
+  j["plate"] = {{"friction_scale", spec.plate.friction_scale},
+                {"surface_energy_scale", spec.plate.surface_energy_scale},
+                {"lubricating_layer", spec.plate.lubricating_layer}};
+  if (spec.plate.lubricating_layer)
+    j["plate"]["layer"] = {{"thickness_mm", mm(spec.plate.layer_thickness_m)}, {"patch_mm", mm(spec.plate.layer_patch_m)}};
   for (const auto& row : rows) {
     nlohmann::json q = {{"measured_mm", mm(row.measured_m)},
                         {"pumpsim_dem_mm", mm(row.pumpsim_dem_m)},
