@@ -239,6 +239,7 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
   const double fill_top_radius = filling.fill_top_radius_m;
   const Packing& packing = filling.packing;
   r.fill_solid_fraction = filling.solid_fraction;
+  r.mix_density_kg_m3 = inputs.volumes.concrete_density_kg_m3;
   r.notes = filling.notes;
 
   r.packing_wall_s = seconds_since(wall_start);

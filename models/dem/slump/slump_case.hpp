@@ -128,6 +128,7 @@ struct SlumpResult {
   long generated = 0, struck_off = 0, particles = 0, cap_particles = 0, mp_particles = 0;
   double particle_mass_kg = 0;           // after strike-off
   double concrete_density_kg_m3 = 0;     // mass / cone volume (the bulk density the fill reached)
+  double mix_density_kg_m3 = 0;          // the concrete's: Table 4's batch mass / absolute volume
   double fill_height_m = 0;              // highest point of the fill when the lift starts
   // The bulk (measure.hpp heap_bulk: the envelope volume, the core's solid fraction) of the fill
   // when the lift starts and of the heap at the end: the concrete keeps its volume, a packing may

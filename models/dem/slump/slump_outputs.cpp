@@ -1,4 +1,5 @@
 #include "models/dem/slump/slump_outputs.hpp"
+#include "models/dem/slump/yield_stress.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -99,6 +100,21 @@ nlohmann::json slump_summary_json(const SlumpResult& r, const SlumpSpec& spec, c
     }
     j["comparison"][row.quantity] = q;
   }
+  // The yield stress each number stands for (yield_stress.hpp): one from the slump (Bingham in the
+  // cone), one from the slump-flow (Roussel & Coussot); a material with one yield stress gives one.
+  const auto strengths = [&](double slump_m, double spread_m, double density) -> nlohmann::json {
+    if (!(slump_m > 0 && slump_m < r.cone.height_m && spread_m > 0 && density > 0)) return nullptr;
+    const TwoStrengths t = two_strengths(r.cone, slump_m, spread_m, density);
+    return {{"from_slump_Pa", t.from_slump_Pa}, {"from_slump_flow_Pa", t.from_spread_Pa}, {"ratio", t.ratio()},
+            {"density_kg_m3", density}};
+  };
+  j["two_strengths"]["dem"] = strengths(r.slump_m, r.flow.mean_m, r.concrete_density_kg_m3);
+  const SlumpComparisonRow* measured_slump = nullptr;
+  const SlumpComparisonRow* measured_spread = nullptr;
+  for (const auto& row : rows) (row.quantity == "slump" ? measured_slump : measured_spread) = &row;
+  if (measured_slump && measured_spread && measured_slump->cone_scale == 1)  // Table 5 is of the full cone
+    j["two_strengths"]["measured"] =
+        strengths(measured_slump->measured_m, measured_spread->measured_m, r.mix_density_kg_m3);
   j["notes"] = r.notes;
   return j;
 }
