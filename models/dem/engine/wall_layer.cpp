@@ -224,7 +224,12 @@ void WallLayer::apply(const Particles& p, std::vector<Wall>& walls, Vec3* force,
     }
   // 4. The forces: particle i's share of its patch's A tau_w(|u|) along -u, projected on its own
   // tangent plane, at its point nearest the wall. tau_w(s) / s is finite at s = 0 (regularised).
-  double yield_sum = 0, viscous_sum = 0, power = 0;
+  // Each particle's on the threads (its own slots), then the sums over particles in their order
+  // (the same bits for any thread count).
+  yield_part_.assign(n, 0.0);
+  viscous_part_.assign(n, 0.0);
+  capped_.assign(n, 0);
+#pragma omp parallel for num_threads(threads) schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const std::int32_t k = patch_[i];
     if (k < 0) continue;
@@ -232,7 +237,7 @@ void WallLayer::apply(const Particles& p, std::vector<Wall>& walls, Vec3* force,
     const Vec3 u_patch = patch_slip_[kk] * (1.0 / patch_weight_[kk]);
     const double s = norm(u_patch);
     const LayeredWall& lw = walls_[static_cast<std::size_t>(layered_wall_[i])];
-    Wall& w = walls[lw.wall];
+    const Wall& w = walls[lw.wall];
     const auto& law = table_[p.phase[i] * nmat + static_cast<std::size_t>(w.material)];
     const double ue = law.regularisation_speed_m_s;
     const double yield_per_speed = ue > 0 ? law.yield_stress_Pa / std::sqrt(s * s + ue * ue)
@@ -243,7 +248,7 @@ void WallLayer::apply(const Particles& p, std::vector<Wall>& walls, Vec3* force,
     const double base = share * (yield_per_speed + law.viscous_constant_Pa_s_m);  // N s/m
     const double cap = 0.5 * p.mass[i] / dt;                                       // c dt / m <= 1/2
     double drag = base;
-    if (drag > cap) drag = cap, ++last_.capped_particles;
+    if (drag > cap) drag = cap, capped_[i] = 1;
     const double scale = base > 0 ? drag / base : 1.0;
     const Vec3 f = along * (-drag);
     const Vec3 lever = nrm * (-p.radius[i]);
@@ -252,12 +257,21 @@ void WallLayer::apply(const Particles& p, std::vector<Wall>& walls, Vec3* force,
     torque[i] += tq;
     particle_force_[i] = f;
     particle_torque_[i] = tq;
-    const Vec3 contact = at_centre_ ? p.position[i] : p.position[i] + lever;
+    yield_part_[i] = scale * share * yield_per_speed * s;
+    viscous_part_[i] = scale * share * law.viscous_constant_Pa_s_m * s;
+  }
+  double yield_sum = 0, viscous_sum = 0, power = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (patch_[i] < 0) continue;
+    Wall& w = walls[walls_[static_cast<std::size_t>(layered_wall_[i])].wall];
+    const Vec3& f = particle_force_[i];
+    const Vec3 contact = at_centre_ ? p.position[i] : p.position[i] + normal_[i] * (-p.radius[i]);
     w.force -= f;
     w.torque -= cross(contact - w.origin, f);
-    force_by_wall_[lw.wall] += f;
-    yield_sum += scale * share * yield_per_speed * s;
-    viscous_sum += scale * share * law.viscous_constant_Pa_s_m * s;
+    force_by_wall_[walls_[static_cast<std::size_t>(layered_wall_[i])].wall] += f;
+    last_.capped_particles += capped_[i];
+    yield_sum += yield_part_[i];
+    viscous_sum += viscous_part_[i];
     power -= dot(f, slip_[i]);
   }
   last_.yield_force_N = yield_sum;

@@ -102,6 +102,8 @@ class WallLayer {
   std::vector<Vec3> patch_slip_;
   std::vector<std::int64_t> reach_flag_;
   std::vector<Vec3> force_by_wall_, particle_force_, particle_torque_;
+  std::vector<double> yield_part_, viscous_part_;  // per particle: its share's yield and viscous force
+  std::vector<std::uint8_t> capped_;
   LayerStepRecord last_;
 };
 

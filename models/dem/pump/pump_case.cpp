@@ -10,6 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <unordered_map>
 
+#include <omp.h>
+
 #include "models/dem/cases/calibration.hpp"
 #include "models/dem/engine/limits.hpp"
 #include "models/dem/engine/simulation.hpp"
@@ -89,11 +91,12 @@ void place_piston(const PipePath& path, double s, double speed, Wall& w) {
   w.angular_velocity = in_bend ? Vec3{0, -speed / path.bend_radius_m, 0} : Vec3{};
 }
 
-// Calls touching(i, j, overlap) for every pair of spheres that overlap (i < j), from a cell grid
-// of cell 2 R_max (for the sampled contact numbers and the failure report; the engine's own
-// neighbour list is private to it).
+// Calls touching(i, j, overlap, thread) for every pair of spheres that overlap (i < j), from a cell
+// grid of cell 2 R_max (for the sampled contact numbers and the failure report; the engine's own
+// neighbour list is private to it); the spheres i split between `threads` OpenMP threads (touching
+// must then be safe to call at once from them: `thread` indexes its own accumulators).
 template <class F>
-void for_each_contact(const Particles& p, F&& touching) {
+void for_each_contact(const Particles& p, F&& touching, int threads = 1) {
   double r_max = 0;
   for (double r : p.radius) r_max = std::max(r_max, r);
   if (r_max <= 0) return;
@@ -104,7 +107,11 @@ void for_each_contact(const Particles& p, F&& touching) {
   for (size_t i = 0; i < p.size(); ++i)
     grid[key(cell_of(p.position[i].x), cell_of(p.position[i].y), cell_of(p.position[i].z))].push_back(
         static_cast<int>(i));
-  for (size_t i = 0; i < p.size(); ++i) {
+  const auto n = static_cast<std::int64_t>(p.size());
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::int64_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<size_t>(ii);
+    const int thread = omp_get_thread_num();
     const long long cx = cell_of(p.position[i].x), cy = cell_of(p.position[i].y), cz = cell_of(p.position[i].z);
     for (long long dx = -1; dx <= 1; ++dx)
       for (long long dy = -1; dy <= 1; ++dy)
@@ -114,7 +121,7 @@ void for_each_contact(const Particles& p, F&& touching) {
           for (int j : it->second) {
             if (j <= static_cast<int>(i)) continue;
             const double overlap = p.radius[i] + p.radius[j] - norm(p.position[i] - p.position[j]);
-            if (overlap > 0) touching(static_cast<int>(i), j, overlap);
+            if (overlap > 0) touching(static_cast<int>(i), j, overlap, thread);
           }
         }
   }
@@ -132,7 +139,7 @@ struct WorstOverlap {
 WorstOverlap worst_overlap(const Simulation& sim) {
   const Particles& p = sim.particles();
   WorstOverlap worst;
-  for_each_contact(p, [&](int i, int j, double overlap) {
+  for_each_contact(p, [&](int i, int j, double overlap, int) {
     const double f = overlap / std::min(p.radius[i], p.radius[j]);
     if (f <= worst.fraction) return;
     worst.fraction = f;
@@ -210,13 +217,21 @@ class PumpObserver : public Observer {
       for (size_t i = 0; i < p.size(); ++i) pe -= p.mass[i] * dot(g, p.position[i]);
       s.potential_energy_J = pe;
     }
+    // The per-sphere measures on the run's threads, each sphere's into its own slot; the sums
+    // below run in sphere order (the same bits for any thread count).
+    const int threads = sim.config().threads;
+    const auto n = static_cast<std::int64_t>(p.size());
     std::vector<double> arc(p.size());
     const double radius = 0.5 * path_.diameter_m;
-    for (size_t i = 0; i < p.size(); ++i) {
+    long outside = 0;
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : outside)
+    for (std::int64_t ii = 0; ii < n; ++ii) {
+      const auto i = static_cast<size_t>(ii);
       arc[i] = path_.arc_length_of(p.position[i]);
       if (norm(p.position[i] - path_.point(arc[i])) > radius + 1e-3 && arc[i] > 0 && arc[i] < path_.total_length_m())
-        ++s.particles_outside;
+        ++outside;
     }
+    s.particles_outside += outside;
     s.tail_m = quantile(arc, 0.005);
     s.front_m = quantile(arc, 0.995);
     const double bend_end = path_.horizontal_length_m + path_.bend_length_m();
@@ -240,42 +255,71 @@ class PumpObserver : public Observer {
     st.layer_reach_through[k] += static_cast<double>(s.layer_reach_through);
     st.layer_wetted_area_m2[k] += s.layer_wetted_area_m2;
     // Axial velocity across the pipe: particles in a straight part, by radial bin.
-    std::array<double, 5> sum{}, n{};
-    for (size_t i = 0; i < p.size(); ++i) {
+    std::vector<int> bin_of(p.size(), -1);
+    std::vector<double> axial(p.size(), 0.0);
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (std::int64_t ii = 0; ii < n; ++ii) {
+      const auto i = static_cast<size_t>(ii);
       const double a = arc[i];
       const bool straight = a < path_.horizontal_length_m || a > bend_end;
       if (!straight) continue;
       const Vec3 t = path_.tangent(a);
       const double r = norm(p.position[i] - path_.point(a)) / radius;
-      const int bin = std::min(4, static_cast<int>(r * 5));
-      sum[bin] += dot(p.velocity[i], t) / speed;
-      n[bin] += 1;
+      bin_of[i] = std::min(4, static_cast<int>(r * 5));
+      axial[i] = dot(p.velocity[i], t) / speed;
+    }
+    std::array<double, 5> sum{}, count{};
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (bin_of[i] < 0) continue;
+      sum[static_cast<size_t>(bin_of[i])] += axial[i];
+      count[static_cast<size_t>(bin_of[i])] += 1;
     }
     for (int b = 0; b < 5; ++b) {  // particle-weighted: a sample with the plug all in the bend adds nothing
       st.velocity_profile[k][b] += sum[b];
-      st.velocity_profile_particles[k][b] += n[b];
+      st.velocity_profile_particles[k][b] += count[b];
     }
   }
 
  private:
   void count_contacts(const Simulation& sim, PumpSample& s) {
     const Particles& p = sim.particles();
-    for_each_contact(p, [&](int i, int j, double) {
-      const bool ci = p.phase[i] == kPhaseCap, cj = p.phase[j] == kPhaseCap;
-      ++s.contacts[counted_pair_index(ci && cj ? PairType::CapCap : (ci || cj ? PairType::MpCap : PairType::MpMp))];
-    });
-    // Pipe contacts and the normal force they carry (JKR at the overlap, the engine's functions).
-    double cap_force = 0, all_force = 0;
-    for (size_t i = 0; i < p.size(); ++i) {
+    const int threads = sim.config().threads;
+    // Pair contacts counted per thread (integers: any order gives the same counts).
+    std::vector<std::array<long, 5>> by_thread(static_cast<size_t>(std::max(1, threads)), std::array<long, 5>{});
+    for_each_contact(
+        p,
+        [&](int i, int j, double, int thread) {
+          const bool ci = p.phase[i] == kPhaseCap, cj = p.phase[j] == kPhaseCap;
+          ++by_thread[static_cast<size_t>(thread)][counted_pair_index(
+              ci && cj ? PairType::CapCap : (ci || cj ? PairType::MpCap : PairType::MpMp))];
+        },
+        threads);
+    for (const auto& counts : by_thread)
+      for (size_t c = 0; c < counts.size(); ++c) s.contacts[c] += counts[c];
+    // Pipe contacts and the normal force they carry (JKR at the overlap, the engine's functions),
+    // each sphere's on the run's threads, summed in sphere and wall order.
+    constexpr int kPipeWalls = kWallVertical - kWallHorizontal + 1;
+    const auto n = static_cast<std::int64_t>(p.size());
+    std::vector<double> wall_force(p.size() * kPipeWalls, -1.0);  // -1: no contact
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (std::int64_t ii = 0; ii < n; ++ii) {
+      const auto i = static_cast<size_t>(ii);
       for (int w = kWallHorizontal; w <= kWallVertical; ++w) {
         const auto g = wall_contact_geometry(sim.walls()[w], p.position[i], p.radius[i]);
         if (!g.candidate || g.overlap <= 0) continue;
-        const bool cap = p.phase[i] == kPhaseCap;
-        ++s.contacts[counted_pair_index(cap ? PairType::CapWall : PairType::MpWall)];
         const PairParameters& pp = sim.wall_pair_parameters(p.phase[i], sim.walls()[w].material);
         const double a = jkr_contact_radius(pp.effective_youngs_Pa, p.radius[i], pp.surface_energy_J_m2, g.overlap);
-        const double f = std::fabs(
+        wall_force[i * kPipeWalls + static_cast<size_t>(w - kWallHorizontal)] = std::fabs(
             jkr_force_from_contact_radius(pp.effective_youngs_Pa, p.radius[i], pp.surface_energy_J_m2, a));
+      }
+    }
+    double cap_force = 0, all_force = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+      const bool cap = p.phase[i] == kPhaseCap;
+      for (int w = 0; w < kPipeWalls; ++w) {
+        const double f = wall_force[i * kPipeWalls + static_cast<size_t>(w)];
+        if (f < 0) continue;
+        ++s.contacts[counted_pair_index(cap ? PairType::CapWall : PairType::MpWall)];
         all_force += f;
         if (cap) cap_force += f;
       }
