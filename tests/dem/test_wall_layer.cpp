@@ -14,6 +14,25 @@ using pumpsim::units::pi;
 
 namespace {
 constexpr double kPipeRadius = 0.05, kPipeLength = 0.064, kPatch = 0.016;
+// One glass phase of the given density, one steel wall with (or without) the layer, no gravity,
+// a step of 1 microsecond.
+Simulation one_wall_case(const Wall& wall, const LubricatingLayerLaw& law, bool layer, bool at_centre,
+                         double density_kg_m3) {
+  MaterialSet m;
+  m.phases = {{"glass", density_kg_m3, 1e8, 0.25}};
+  m.walls = {{"steel", 7800, 2e9, 0.3}};
+  m.set_pair(0, 0, {0.5, 0.3, 0.0, 0.0, 0.0});
+  m.set_wall_pair(0, 0, {0.5, 0.3, 0.0, 0.0, 0.0});
+  if (layer) m.set_wall_layer(0, 0, law);
+  m.layer_patch_m = kPatch;
+  m.layer_at_centre = at_centre;
+  SimulationConfig c;
+  c.gravity_m_s2 = {0, 0, 0};
+  c.time_step_s = 1e-6;
+  Simulation s(std::move(m), ContactModel{}, c);
+  s.add_wall(wall);
+  return s;
+}
 // A heavy sphere (its velocity does not change over a step), no gravity, a short pipe of 4 rings.
 struct OneSphere {
   Simulation sim;
@@ -21,20 +40,8 @@ struct OneSphere {
   explicit OneSphere(const LubricatingLayerLaw& l, bool layer = true, bool at_centre = false)
       : sim(make(l, layer, at_centre)), law(l) {}
   static Simulation make(const LubricatingLayerLaw& l, bool layer, bool at_centre) {
-    MaterialSet m;
-    m.phases = {{"heavy glass", 1e9, 1e8, 0.25}};
-    m.walls = {{"steel", 7800, 2e9, 0.3}};
-    m.set_pair(0, 0, {0.5, 0.3, 0.0, 0.0, 0.0});
-    m.set_wall_pair(0, 0, {0.5, 0.3, 0.0, 0.0, 0.0});
-    if (layer) m.set_wall_layer(0, 0, l);
-    m.layer_patch_m = kPatch;
-    m.layer_at_centre = at_centre;
-    SimulationConfig c;
-    c.gravity_m_s2 = {0, 0, 0};
-    c.time_step_s = 1e-6;
-    Simulation s(std::move(m), ContactModel{}, c);
-    s.add_wall(make_cylinder("pipe", 0, {0, 0, 0}, {1, 0, 0}, kPipeRadius, kPipeLength));
-    return s;
+    return one_wall_case(make_cylinder("pipe", 0, {0, 0, 0}, {1, 0, 0}, kPipeRadius, kPipeLength), l, layer, at_centre,
+                         1e9);
   }
 };
 LubricatingLayerLaw b1_layer() { return kaplan_layer(12.2, 2.2, 0.003); }  // B1's tribometer values, e = 3 mm
@@ -209,22 +216,9 @@ namespace {
 // sphere of 8 mm in the layer's band above it.
 constexpr double kPlateHalf = 0.1;
 Simulation plate_case(const LubricatingLayerLaw& law, bool at_centre, double density_kg_m3) {
-  MaterialSet m;
-  m.phases = {{"glass", density_kg_m3, 1e8, 0.25}};
-  m.walls = {{"steel", 7800, 2e9, 0.3}};
-  m.set_pair(0, 0, {0.5, 0.3, 0.0, 0.0, 0.0});
-  m.set_wall_pair(0, 0, {0.5, 0.3, 0.0, 0.0, 0.0});
-  m.set_wall_layer(0, 0, law);
-  m.layer_patch_m = kPatch;
-  m.layer_at_centre = at_centre;
-  SimulationConfig c;
-  c.gravity_m_s2 = {0, 0, 0};
-  c.time_step_s = 1e-6;
-  Simulation s(std::move(m), ContactModel{}, c);
   Wall plate = make_plane("plate", 0, {0, 0, 0}, {0, 0, 1});
   plate.radius = kPlateHalf;
-  s.add_wall(plate);
-  return s;
+  return one_wall_case(plate, law, true, at_centre, density_kg_m3);
 }
 }  // namespace
 
