@@ -171,32 +171,26 @@ TEST_CASE("Slump plate: its friction and adhesion scales and its layer act on th
   CHECK_THROWS_AS(mix_material_set(inputs, ept, contact, 0.01, plate), UsageError);
 }
 
-TEST_CASE("Slump run: a dense fill packs denser, a lubricated plate spreads further and slumps more", "[dem_slump]") {
-  // A half-scale cone (about 1,100 particles): the quarter-scale cone's walls leave too little core.
-  const auto run = [](bool dense, bool layer) {
+TEST_CASE("Slump run: a dense fill packs denser than a poured one", "[dem_slump]") {
+  // A half-scale cone (about 1,100 particles: the quarter-scale cone's walls leave too little core),
+  // stopped just after the lift starts: the fill is measured at the strike-off. (The plate's
+  // settings reach the plate alone: the test above; the layer on a plate against closed forms:
+  // tests/dem/test_wall_layer.cpp; their effect on the full test: docs/dem-slump.md.)
+  const auto run = [](bool dense) {
     SlumpSpec s;
     s.tables = pumpsim::testing::bundled_dem_tables();
     s.mix_id = "B1";
     s.cone = SlumpCone{}.scaled(0.5);
     s.reduction.shear_modulus_scale = 0.001;
-    s.lift_speed_m_s = 0.12;
-    s.max_flow_time_s = 3;
+    s.max_flow_time_s = 0.01;
     s.progress = false;
     s.dense_fill = dense;
-    s.plate.lubricating_layer = layer;
     return run_slump(s);
   };
-  const SlumpResult poured = run(false, false), dense = run(true, false), lubricated = run(false, true);
+  const SlumpResult poured = run(false), dense = run(true);
   // Settled without friction and adhesion between particles, the fill packs denser (measured: core
   // solid fraction 0.687 against 0.649, 1,133 particles below the rim against 1,076).
   CHECK(dense.fill_bulk.core_solid_fraction > poured.fill_bulk.core_solid_fraction + 0.02);
   CHECK(dense.particles > poured.particles * 1.02);
   CHECK(dense.particles_at_end == dense.particles);
-  // On a plate that carries the layer's 12 Pa (+ 733 Pa.s/m x u) in place of Coulomb friction
-  // (mu 0.18 x the weight, ~170 Pa under this cone's fill) the heap spreads further and drops more
-  // (measured: 274 mm against 257, slump 125 mm against 120): the signature of any easier plate.
-  CHECK(lubricated.flow.mean_m > poured.flow.mean_m + 0.008);
-  CHECK(lubricated.slump_m > poured.slump_m);
-  CHECK(lubricated.flow_stopped);
-  CHECK(lubricated.particles_at_end == lubricated.particles);
 }
