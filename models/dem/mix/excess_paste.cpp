@@ -1,9 +1,10 @@
 #include "models/dem/mix/excess_paste.hpp"
 
+#include "src/core/bisect.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
-#include <functional>
 
 #include "src/core/errors.hpp"
 #include "src/core/mix_density.hpp"
@@ -22,16 +23,6 @@ double density_of(const std::map<std::string, Material>& materials, const std::s
                                  "Excess Paste Theory volumes",
                                  name));
   return it->second.density_kg_m3;
-}
-
-// Root of a continuous increasing function on [lo, hi] with f(lo) < 0 < f(hi), by bisection to
-// a relative width of 1e-13 (the functions here are cubics: cheap and monotone).
-double bisect_increasing(const std::function<double(double)>& f, double lo, double hi) {
-  for (int i = 0; i < 200 && (hi - lo) > 1e-13 * std::max(std::abs(hi), 1e-300); ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (f(mid) < 0 ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
 }
 
 std::vector<double> radii_of(const Grading& grading) {

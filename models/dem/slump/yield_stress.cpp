@@ -3,12 +3,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "src/core/bisect.hpp"
 #include "src/core/units.hpp"
 
 namespace pumpsim::dem {
 
 namespace {
-constexpr double kG = 9.81;  // m/s^2, as the DEM's gravity
+constexpr double kG = units::gravity_m_s2;
 
 // The filled cone seen from its top: radius r(y) = r_top + k y at depth y, V(y) = pi (r_top^2 y +
 // r_top k y^2 + k^2 y^3 / 3), sigma(y) = rho g V(y) / (pi r(y)^2).
@@ -32,13 +33,8 @@ double bingham_slump_m(const SlumpCone& cone, double yield_stress_Pa, double den
   const double limit = 2 * yield_stress_Pa;  // Tresca: the slice yields where sigma > 2 tau0
   if (yield_stress_Pa == 0) return cone.height_m;
   if (f.stress(f.height, density_kg_m3) <= limit) return 0.0;
-  // y0, where sigma(y0) = 2 tau0 (sigma grows with depth): bisection.
-  double lo = 0, hi = f.height;
-  for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (f.stress(mid, density_kg_m3) < limit ? lo : hi) = mid;
-  }
-  const double y0 = 0.5 * (lo + hi);
+  // y0, where sigma(y0) = 2 tau0 (sigma grows with depth).
+  const double y0 = bisect_increasing([&](double y) { return f.stress(y, density_kg_m3) - limit; }, 0.0, f.height);
   // integral_{y0}^{H} 2 tau0 / sigma(y) dy: Gauss-Legendre on the variable u = ln y (sigma ~ y
   // near a thin top, the integrand ~ 1/y), 64 panels of 4 points.
   const double a = std::log(y0), b = std::log(f.height);
@@ -63,12 +59,8 @@ double yield_stress_from_slump_Pa(const SlumpCone& cone, double slump_m, double 
                                 "density be > 0");
   // The slump falls as tau0 grows; it is 0 from sigma(H) / 2 on.
   const Frustum f = frustum_of(cone);
-  double lo = 0, hi = 0.5 * f.stress(f.height, density_kg_m3);
-  for (int it = 0; it < 200 && hi - lo > 1e-12 * hi; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (bingham_slump_m(cone, mid, density_kg_m3) > slump_m ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
+  return bisect_increasing([&](double tau) { return slump_m - bingham_slump_m(cone, tau, density_kg_m3); }, 0.0,
+                           0.5 * f.stress(f.height, density_kg_m3), 1e-12);
 }
 
 double yield_stress_from_spread_Pa(double volume_m3, double spread_diameter_m, double density_kg_m3) {

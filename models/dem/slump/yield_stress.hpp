@@ -21,7 +21,7 @@ namespace pumpsim::dem {
 // The slump (m) of a Bingham material of yield stress tau0 (Pa) and density rho (kg/m3) in `cone`.
 // 0 when the material holds its shape (sigma at the base <= 2 tau0); the cone's height at tau0 = 0.
 double bingham_slump_m(const SlumpCone& cone, double yield_stress_Pa, double density_kg_m3);
-// The yield stress (Pa) whose bingham_slump_m is `slump_m` (0 < slump < height; bisection, to 1e-9
+// The yield stress (Pa) whose bingham_slump_m is `slump_m` (0 < slump < height; bisection, to 1e-12
 // relative). Throws std::invalid_argument outside that range or for a density <= 0.
 double yield_stress_from_slump_Pa(const SlumpCone& cone, double slump_m, double density_kg_m3);
 // Roussel & Coussot (2005): tau0 = 225 rho g Omega^2 / (128 pi^2 R^5), R = spread diameter / 2.
