@@ -17,6 +17,12 @@ namespace pumpsim::dem {
 // (A named namespace, not an anonymous one: the kernel's templates capture it, and in a unity
 // build, scripts/test.sh, GCC warns about a template's field of an internal type.)
 namespace force_kernel_detail {
+// A sphere's own work in the kernel and the half-kicks, in listed pairs (the threads' blocks are
+// split on it). Measured on the short pump case (docs/benchmarks.md), whose first 30 % of spheres
+// (the CAP, each with many pairs) hold half the list, on 2 threads: 0 (the list alone) gave the
+// worker thread 2.3 x the main thread's spheres; 2 ran 4 % less wall time (farm-bench --vs, 5
+// pairs), single runs with 0 / 1 / 2 / 3 took 2.86 / 2.84 / 2.75 / 2.76 s; the bench unchanged.
+inline constexpr std::int64_t kSphereWork = 2;
 // Where a thread adds a pair's force on sphere j: its block's spheres [.., end) in the particle
 // arrays, those past its block in its halo (index j - end). Held by value, so that the loops
 // keep the pointers in registers.
@@ -38,6 +44,7 @@ struct BlockSums {
 };
 }  // namespace force_kernel_detail
 using force_kernel_detail::BlockSums;
+using force_kernel_detail::kSphereWork;
 
 template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
 void Simulation::Impl::force_kernel(Simulation& sim) {
@@ -72,14 +79,25 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
 #pragma omp parallel num_threads(threads) reduction(max : max_overlap) reduction(+ : contacts, contact_power)
   {
     const int t = omp_get_thread_num();
-    // Each thread a contiguous block of spheres holding an equal share of the list (by list share:
-    // balanced); it computes the block's pairs and wall contacts and writes the block's sums
-    // straight into the particle arrays, those of the spheres past its block that its pairs reach
-    // (its halo) apart, which the halo's owner adds after the barrier.
+    // Each thread a contiguous block of spheres holding an equal share of the work, counted as its
+    // listed pairs plus kSphereWork per sphere (the per-sphere passes: walls, half-kicks, the last
+    // loop); it computes the block's pairs and wall contacts and writes the block's sums straight
+    // into the particle arrays, those of the spheres past its block that its pairs reach (its halo)
+    // apart, which the halo's owner adds after the barrier. The split depends on the list only, so
+    // a thread count gives the same blocks, and the same bits, on every run.
     const int nt = omp_get_num_threads();
+    const auto work_before = [&](std::size_t i) {
+      return static_cast<std::int64_t>(rows[i]) + kSphereWork * static_cast<std::int64_t>(i);
+    };
     const auto share_start = [&](int k) {
-      const std::int64_t target = static_cast<std::int64_t>(rows[n]) * k / nt;
-      return static_cast<std::size_t>(std::lower_bound(rows, rows + n, target) - rows);
+      const std::int64_t target = work_before(n) * k / nt;
+      std::size_t lo = 0, hi = n;  // the first sphere with work_before >= target
+      while (lo < hi) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        if (work_before(mid) < target) lo = mid + 1;
+        else hi = mid;
+      }
+      return lo;
     };
     const std::size_t block_begin = t == 0 ? 0 : share_start(t), block_end = t == nt - 1 ? n : share_start(t + 1);
     std::size_t top = block_end;
