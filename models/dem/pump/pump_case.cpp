@@ -445,6 +445,7 @@ PumpResult run_pump_case(const PumpCaseSpec& spec, RunControl& control) {
   SimulationConfig config;
   config.threads = spec.setup.reduction.threads;
   config.rayleigh_safety = spec.rayleigh_safety;
+  config.skin_fraction = kPumpSkinFraction;
   config.time_step_s = spec.setup.reduction.time_step_s;  // 0: rayleigh_safety x the Rayleigh step
   config.max_overlap_fraction = spec.max_overlap_fraction;
   Simulation sim(std::move(materials), model, config);

@@ -49,6 +49,14 @@ constexpr double kHorizontalStageShearModulusScale = 0.01;
 constexpr double kCoulombHorizontalShearModulusScale = 0.03;
 constexpr double kCoulombWholeCaseShearModulusScale = 0.1;
 constexpr double kPumpRayleighSafety = 0.35;
+// The neighbour list's Verlet skin, a fraction of the largest radius (the engine's default 0.2):
+// the plug moves as a whole, so the list is rebuilt for its travel, not for its spheres' relative
+// motion; a wider skin rebuilds it half as often for a few more listed pairs. The same results
+// to the bit on one thread (every pair within reach is listed with either skin); measured: 3.2 %
+// less wall time on the pump case to 0.2 s, 4.2 % on the short case (farm-bench --vs, 1 thread;
+// single runs of the short case: 0.2 / 0.4 / 0.6 took 3.38 / 3.21 / 3.26 s). The slump case,
+// whose spheres move apart, was 1 % slower with it and keeps the default.
+constexpr double kPumpSkinFraction = 0.4;
 
 struct PumpCaseSpec {
   PumpSetupSpec setup;         // mix, speed, reduction, plug
