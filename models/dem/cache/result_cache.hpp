@@ -32,7 +32,9 @@ namespace pumpsim::dem {
 
 // Raise when the pump case's physics or the file layout change in a way the key's fields do not
 // capture: every older file then misses (and `pumpsim dem cache --list` shows it as stale).
-inline constexpr int kDemCacheSchemaVersion = 2;  // 2: the pipe wall's law (Coulomb or the layer) in the key
+// 2: the pipe wall's law (Coulomb or the layer) in the key; 3: the plug's spheres numbered along
+// the pipe (the same physics, other round-off: a result moves within the case's chaos).
+inline constexpr int kDemCacheSchemaVersion = 3;
 
 // FNV-1a, 64 bit (Fowler, Noll, Vo), as 16 lower-case hex digits: the key's file name.
 std::string fnv1a64_hex(const std::string& text);

@@ -68,6 +68,12 @@ Plug generate_plug(const PlugSpec& spec) {
   Packing packed = pack_region(packing);
   Plug plug;
   plug.particles = std::move(packed.spheres);
+  // Numbered along the pipe (the packing leaves them in random order): a thread's block of spheres
+  // is then a slab of the plug whose pairs stay within it (small halos, rows of even length in the
+  // half list), and a sphere's neighbours lie near it in memory. Measured on B1's plug to 0.2 s
+  // (docs/benchmarks.md): 10 % less wall time on one thread, 28 % on two.
+  std::stable_sort(plug.particles.begin(), plug.particles.end(),
+                   [](const PlugParticle& a, const PlugParticle& b) { return a.position.x < b.position.x; });
   plug.max_overlap_fraction = packed.max_overlap_fraction;
   plug.solid_fraction = packed.solid_fraction;
   plug.sweeps = packed.sweeps;
