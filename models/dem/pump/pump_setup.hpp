@@ -21,8 +21,9 @@ namespace pumpsim::dem {
 
 // c of the loop's second effect, fitted ONCE to the 18 rows of the pumping test (data/
 // pumping_test.csv) from the DEM's own response, measured (`scripts/dem_loop.py --fit` over two
-// batches of the 18 rows, at c = 0 and c = 24.7, the secant between them: 33.66, rounded; leaving
-// one mix out the refitted c lies in 33.3-34.0 and the error is 3.60 %; docs/dem-pump.md): an
+// batches of the 18 rows, at c = 0 and c = 24.7, the secant between them: 33.70 (33.66 with
+// the plug in the packing's order), rounded; leaving one mix out the refitted c lies in 33.4-34.1
+// and the error is 3.59 %; docs/dem-pump.md): an
 // assumption of pumpsim fitted to the test, not a table value of the paper. The residual it closes
 // is rate-independent and scales with the bulk's yield stress.
 constexpr double kDemBulkYieldFactor = 33.7;
