@@ -18,10 +18,11 @@ namespace pumpsim::dem {
 // build, scripts/test.sh, GCC warns about a template's field of an internal type.)
 namespace force_kernel_detail {
 // A sphere's own work in the kernel and the half-kicks, in listed pairs (the threads' blocks are
-// split on it). Measured on the short pump case (docs/benchmarks.md), whose first 30 % of spheres
-// (the CAP, each with many pairs) hold half the list, on 2 threads: 0 (the list alone) gave the
-// worker thread 2.3 x the main thread's spheres; 2 ran 4 % less wall time (farm-bench --vs, 5
-// pairs), single runs with 0 / 1 / 2 / 3 took 2.86 / 2.84 / 2.75 / 2.76 s; the bench unchanged.
+// split on it). Measured on the short pump case (docs/benchmarks.md) with its plug in random order,
+// where the half list (j > i) gave the first 30 % of the spheres half the pairs, on 2 threads: 0
+// (the list alone) gave the worker thread 2.3 x the main thread's spheres; 2 ran 4 % less wall
+// time (farm-bench --vs, 5 pairs), single runs with 0 / 1 / 2 / 3 took 2.86 / 2.84 / 2.75 / 2.76 s;
+// the bench unchanged (its spheres, and so its rows, in spatial order).
 inline constexpr std::int64_t kSphereWork = 2;
 // Where a thread adds a pair's force on sphere j: its block's spheres [.., end) in the particle
 // arrays, those past its block in its halo (index j - end). Held by value, so that the loops
