@@ -62,7 +62,10 @@ int cmd_dem_slump(const Args& args) {
       ("dense-fill", po::bool_switch(),
        "settle the fill with no friction, rolling resistance or adhesion between particles (a dense fill, as the "
        "standard's rodding gives), the mix's coefficients from the strike-off on; without it the fill settles with them")
-      ("plate-friction-scale", po::value<std::string>()->default_value("1"),
+      ("rest-bond-scale", po::value<std::string>()->default_value(fmt::format("{:g}", SlumpSpec{}.rest_bond_scale)),
+       "structural build-up at rest: the particle contacts touching when the cone starts to rise keep this x the "
+       "mix's surface energy until they break (1: none; docs/dem-slump.md)")
+      ("plate-friction-scale", po::value<std::string>()->default_value(fmt::format("{:g}", SlumpPlate{}.friction_scale)),
        "static friction of the particles on the plate x this (the mix's MP-wall and CAP-wall rows; the cone keeps them)")
       ("plate-surface-energy-scale", po::value<std::string>()->default_value("1"),
        "surface energy (JKR adhesion) of the particles on the plate x this (0: no adhesion to the plate)")
@@ -114,6 +117,7 @@ int cmd_dem_slump(const Args& args) {
   spec.max_flow_time_s = quantity(vm, "max-flow-time-s", "s", 0.01, 1000);
   spec.fill_solid_fraction = quantity(vm, "fill-solid-fraction", "", 0.05, 0.62);
   spec.dense_fill = vm["dense-fill"].as<bool>();
+  spec.rest_bond_scale = quantity(vm, "rest-bond-scale", "", 1, 1000);
   spec.plate.friction_scale = quantity(vm, "plate-friction-scale", "", 0, 100);
   spec.plate.surface_energy_scale = quantity(vm, "plate-surface-energy-scale", "", 0, 100);
   spec.plate.lubricating_layer = vm["plate-layer"].as<bool>();

@@ -67,6 +67,11 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
   Vec3* __restrict roll = im.list.rolling.data();
   const double* __restrict neighbour_cbrt = im.list.neighbour_cbrt_r_star.data();
   const double* __restrict cbrt_rad = im.list.cbrt_radius.data();
+  // Rest bonds (contact/rest_bond.hpp; scalar loops only): a bonded pair takes the bonded
+  // parameters; bond_now bonds every pair found touching in this evaluation.
+  std::uint8_t* __restrict bonded = im.list.bonded.size() == im.list.neighbours.size() && !im.list.bonded.empty()
+                                        ? im.list.bonded.data() : nullptr;
+  const bool bond_now = im.bond_now && bonded != nullptr;
   const std::size_t np = im.n_phases, nwm = im.n_wall_materials;
   double max_overlap = 0;
   std::int64_t contacts = 0;
@@ -203,6 +208,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
         const Vec3 xi = x[i], vi = v[i], wi = w[i];
         const double ri = rad[i], mi = mass[i];
         const PairParameters* pp_row = &im.pair_params[phase[i] * np];
+        const PairParameters* bond_row = bonded ? &im.bonded_pair_params[phase[i] * np] : nullptr;
         Vec3 fi, ti;
         std::int32_t count_i = 0;
         for (std::int32_t k = rows[i]; k < rows[i + 1]; ++k) {
@@ -214,13 +220,19 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
           if (dist2 >= reach * reach) {
             if constexpr (kShearSpring) shear[k] = {};
             if constexpr (kRollingSpring) roll[k] = {};
+            if (bonded) bonded[k] = 0;
             continue;
           }
           double arm_i, arm_j;
           ContactGeometry g = sphere_contact_geometry(d, dist2, ri, rj, mi, mass[j], vi - v[j], wi, w[j], arm_i, arm_j);
           if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = neighbour_cbrt[k];
           ContactResult res;
-          if (!compose_contact<N, D, T, R, C>(pp_row[phase[j]], g, dt, shear[k], roll[k], res)) continue;
+          const bool bond = bonded && (bond_now || bonded[k]);
+          if (!compose_contact<N, D, T, R, C>((bond ? bond_row : pp_row)[phase[j]], g, dt, shear[k], roll[k], res)) {
+            if (bonded) bonded[k] = 0;  // a bond that breaks is lost
+            continue;
+          }
+          if (bond_now) bonded[k] = 1;
           fi += res.force;
           if (audit) contact_power += dot(res.force, g.relative_velocity) + dot(res.rolling_torque, g.relative_angular_velocity);
           const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
@@ -367,6 +379,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
   }
   im.max_overlap_fraction = max_overlap;
   im.contacts = contacts;
+  im.bond_now = false;
   im.contact_power = contact_power;
 }
 

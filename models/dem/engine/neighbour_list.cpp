@@ -14,12 +14,14 @@ void NeighbourList::build(const Particles& p, double reach, int threads_wanted, 
   const std::size_t n = p.size();
   std::vector<std::int32_t> old_rows = std::move(row_start), old_nb = std::move(neighbours);
   std::vector<Vec3> old_shear = std::move(shear), old_roll = std::move(rolling);
+  std::vector<std::uint8_t> old_bonded = std::move(bonded);
   const bool had_list = valid;
   const std::size_t old_n = had_list ? old_rows.size() - 1 : 0;
   row_start.assign(n + 1, 0);
   neighbours.clear();
   shear.clear();
   rolling.clear();
+  bonded.clear();
   size_cube_roots(false, 0);
   position_at_build = p.position;
   if (n == 0) {
@@ -105,6 +107,8 @@ void NeighbourList::build(const Particles& p, double reach, int threads_wanted, 
   neighbours.resize(total);
   shear.assign(total, Vec3{});
   rolling.assign(total, Vec3{});
+  if (bonds) bonded.assign(total, 0);
+  const bool carry_bonds = bonds && old_bonded.size() == old_nb.size();
   size_cube_roots(jkr, n);
   // Each block into place, carrying the histories over from the previous list (rows sorted by j).
 #pragma omp parallel num_threads(used_threads)
@@ -122,6 +126,7 @@ void NeighbourList::build(const Particles& p, double reach, int threads_wanted, 
         if (ko < ko_end && old_nb[ko] == j) {
           shear[k] = old_shear[ko];
           rolling[k] = old_roll[ko];
+          if (carry_bonds) bonded[k] = old_bonded[ko];
         }
       }
     }
@@ -134,6 +139,8 @@ void NeighbourList::compact(const std::vector<std::int32_t>& new_index) {
   std::vector<std::int32_t> rows{0}, nb;
   std::vector<Vec3> sh, ro, xb;
   std::vector<double> cb;
+  std::vector<std::uint8_t> bo;
+  const bool carry_bonds = bonded.size() == neighbours.size();
   for (std::size_t i = 0; i < new_index.size(); ++i) {
     if (new_index[i] < 0) continue;
     for (auto k = row_start[i]; k < row_start[i + 1]; ++k) {
@@ -142,6 +149,7 @@ void NeighbourList::compact(const std::vector<std::int32_t>& new_index) {
       nb.push_back(j);
       sh.push_back(shear[k]);
       ro.push_back(rolling[k]);
+      if (carry_bonds) bo.push_back(bonded[k]);
       if (!neighbour_cbrt_r_star.empty()) cb.push_back(neighbour_cbrt_r_star[k]);
     }
     rows.push_back(static_cast<std::int32_t>(nb.size()));
@@ -151,6 +159,7 @@ void NeighbourList::compact(const std::vector<std::int32_t>& new_index) {
   neighbours = std::move(nb);
   shear = std::move(sh);
   rolling = std::move(ro);
+  if (carry_bonds) bonded = std::move(bo);
   neighbour_cbrt_r_star = std::move(cb);
   position_at_build = std::move(xb);
 }

@@ -15,6 +15,10 @@ struct NeighbourList {
   std::vector<std::int32_t> row_start, neighbours;
   // The contact histories per listed pair: tangential spring and rolling spring.
   std::vector<Vec3> shear, rolling;
+  // Rest bonds (contact/rest_bond.hpp): with `bonds`, a flag per listed pair (1: bonded), carried
+  // with the histories; empty otherwise.
+  bool bonds = false;
+  std::vector<std::uint8_t> bonded;
   // Under JKR, R*^(1/3) of each listed pair and R^(1/3) of each sphere (its R* on a wall), filled
   // with the list: the radii do not change, so the kernel needs no cube root.
   std::vector<double> neighbour_cbrt_r_star, cbrt_radius;

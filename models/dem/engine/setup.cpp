@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "models/dem/contact/contact_kernel.hpp"
+#include "models/dem/contact/rest_bond.hpp"
 #include "models/dem/engine/simulation_impl.hpp"
 #include "src/core/units.hpp"
 
@@ -140,6 +141,7 @@ void Simulation::initialize() {
       im.wall_params[a * im.n_wall_materials + w] =
           mix_pair(mats.phases[a], mats.walls[w], mats.wall_pair_table[a * im.n_wall_materials + w]);
   }
+  im.mix_rest_bonds();
   if (!mats.wall_layer_table.empty()) {
     if (mats.wall_layer_table.size() != im.n_phases * im.n_wall_materials)
       throw std::invalid_argument("lubricating-layer table: call MaterialSet::set_wall_layer after filling phases and walls");
@@ -194,12 +196,42 @@ void Simulation::initialize() {
   im.select_batch(model_, t);
 }
 
+void Simulation::Impl::mix_rest_bonds() {
+  bonded_pair_params.clear();
+  if (rest_bond_scale > 0)
+    for (const auto& pp : pair_params) bonded_pair_params.push_back(rest_bond_parameters(pp, rest_bond_scale));
+}
+
+// The batched laws have no rest bonds: with bonds the contacts run in the scalar loops.
 void Simulation::Impl::select_batch(const ContactModel& m, int threads) {
-  const bool on = batched_contacts && !audit;
+  const bool on = batched_contacts && !audit && rest_bond_scale <= 0;
   batch = on ? contact_batch_function(m) : nullptr;
   wall_batch = on ? wall_batch_function(m) : nullptr;
   thread_batch.assign(batch ? threads : 0, ContactBatch{});
   thread_wall_batch.assign(wall_batch ? threads : 0, WallBatch{});
+}
+
+void Simulation::bond_touching_pairs(double surface_energy_scale) {
+  auto& im = *impl_;
+  if (!im.initialized) initialize();
+  if (model_.normal != NormalLaw::Jkr)
+    throw std::invalid_argument("rest bonds need the JKR normal law (they scale its surface energy)");
+  if (!std::isfinite(surface_energy_scale) || surface_energy_scale < 1)
+    throw std::invalid_argument(fmt::format("rest bonds: a surface-energy scale of at least 1 expected, got {}", surface_energy_scale));
+  if (im.rest_bond_scale > 0 && im.rest_bond_scale != surface_energy_scale)
+    throw std::invalid_argument("rest bonds: this run's bonds were made with another scale");
+  im.rest_bond_scale = surface_energy_scale;
+  im.mix_rest_bonds();
+  im.list.bonds = true;
+  if (im.list.valid && im.list.bonded.size() != im.list.neighbours.size()) im.list.bonded.assign(im.list.neighbours.size(), 0);
+  im.bond_now = true;
+  im.select_batch(model_, config_.threads);
+}
+
+std::int64_t Simulation::bonded_pairs() const {
+  std::int64_t n = 0;
+  for (const auto b : impl_->list.bonded) n += b;
+  return n;
 }
 
 void Simulation::set_batched_contacts(bool on) {

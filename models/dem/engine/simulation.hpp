@@ -136,6 +136,11 @@ class Simulation {
   // (engine/contact_batch.hpp); off: the scalar loops, for comparison (the same forces to round-off).
   // Not saved; on by default.
   void set_batched_contacts(bool on);
+  // Rest bonds (contact/rest_bond.hpp): the sphere-sphere contacts found touching in the next
+  // force evaluation are bonded, with surface_energy_scale (>= 1) x their surface energy until they
+  // break; needs JKR. The contacts then run in the scalar loops. Saved with the state.
+  void bond_touching_pairs(double surface_energy_scale);
+  std::int64_t bonded_pairs() const;  // listed pairs bonded now
   // Which compiled variant the batched laws run here ("x86-64-v4", "x86-64-v3", "baseline"), or
   // "scalar" when the laws are not batched.
   const char* kernel_variant() const;

@@ -18,6 +18,12 @@ struct Simulation::Impl {
   std::vector<PairParameters> pair_params;  // phases x phases
   std::vector<PairParameters> wall_params;  // phases x wall materials
   std::size_t n_phases = 0, n_wall_materials = 0;
+  // Rest bonds (contact/rest_bond.hpp): the surface-energy scale of a bonded contact (0: none made),
+  // the bonded contacts' parameters (phases x phases), and whether the next force evaluation bonds
+  // the contacts it finds touching (Simulation::bond_touching_pairs).
+  double rest_bond_scale = 0;
+  std::vector<PairParameters> bonded_pair_params;
+  bool bond_now = false;
   double max_radius = 0, skin = 0, range = 0;  // range: largest JKR reach beyond contact
   NeighbourList list;  // pairs j > i and their histories
   // Sphere-wall histories, index i * n_walls + w, and whether each may be non-zero (it was a
@@ -59,6 +65,8 @@ struct Simulation::Impl {
   static Kernel select_kernel(const ContactModel& m);
   // The batch functions for the model, or none (set_batched_contacts(false) or the energy audit).
   void select_batch(const ContactModel& m, int threads);
+  // bonded_pair_params from pair_params and rest_bond_scale.
+  void mix_rest_bonds();
 };
 
 }  // namespace pumpsim::dem

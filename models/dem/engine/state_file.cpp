@@ -16,12 +16,13 @@
 namespace pumpsim::dem {
 
 namespace {
-// Version 4 adds the layer's point of action (at the end: a flag, WallLayer::build). Version 3
+// Version 5 adds the rest bonds (at the end: the scale and a flag per listed pair). Version 4 adds the layer's point of action (at the end: a flag, WallLayer::build). Version 3
 // adds the lubricating-layer table and patch size (at the end). Version 2 adds the
 // neighbour-search scales (largest radius seen, skin, reach) and the Rayleigh time step of the
 // run, which initialize() would recompute from the particles left after a removal; version 1
 // files still load.
-constexpr char kMagic[] = "PUMPSIM-DEM-STATE-4";
+constexpr char kMagic[] = "PUMPSIM-DEM-STATE-5";
+constexpr char kMagicVersion4[] = "PUMPSIM-DEM-STATE-4";
 constexpr char kMagicVersion3[] = "PUMPSIM-DEM-STATE-3";
 constexpr char kMagicVersion2[] = "PUMPSIM-DEM-STATE-2";
 constexpr char kMagicVersion1[] = "PUMPSIM-DEM-STATE-1";
@@ -82,6 +83,7 @@ void Simulation::save(const std::string& path) const {
   w.vec(materials_.wall_layer_table);
   w.pod(materials_.layer_patch_m);
   w.pod(materials_.layer_at_centre);
+  w.pod(im.rest_bond_scale); w.pod(im.list.bonds); w.vec(im.list.bonded);
   write_file_atomic(path, w.bytes());
 }
 
@@ -92,7 +94,7 @@ Simulation Simulation::load(const std::string& path) {
   buffer << file.rdbuf();
   StateReader r(buffer.str(), path, "DEM state file");
   const std::string magic = r.str();
-  if (magic != kMagic && magic != kMagicVersion3 && magic != kMagicVersion2 && magic != kMagicVersion1)
+  if (magic != kMagic && magic != kMagicVersion4 && magic != kMagicVersion3 && magic != kMagicVersion2 && magic != kMagicVersion1)
     throw InputError(path, 0, 0, fmt::format("not a DEM state file (expected header {})", kMagic));
   const auto config = r.pod<SimulationConfig>();
   ContactModel model;
@@ -144,11 +146,19 @@ Simulation Simulation::load(const std::string& path) {
   const bool has_scales = magic != kMagicVersion1;
   const double max_radius = has_scales ? r.pod<double>() : 0, skin = has_scales ? r.pod<double>() : 0,
                range = has_scales ? r.pod<double>() : 0;
-  if (magic == kMagic || magic == kMagicVersion3) {
+  if (magic == kMagic || magic == kMagicVersion4 || magic == kMagicVersion3) {
     r.vec(sim.materials_.wall_layer_table);
     sim.materials_.layer_patch_m = r.pod<double>();
   }
-  if (magic == kMagic) sim.materials_.layer_at_centre = r.flag();
+  if (magic == kMagic || magic == kMagicVersion4) sim.materials_.layer_at_centre = r.flag();
+  double rest_bond_scale = 0;
+  bool bonds = false;
+  std::vector<std::uint8_t> bonded;
+  if (magic == kMagic) {
+    rest_bond_scale = r.pod<double>();
+    bonds = r.flag();
+    r.vec(bonded);
+  }
   r.expect_end();
   // Every index the engine follows must point inside its array: a damaged file is refused here,
   // never followed out of bounds.
@@ -219,7 +229,16 @@ Simulation Simulation::load(const std::string& path) {
         bad("contact histories and neighbour list of different lengths");
       if (L.position_at_build.size() != n) bad("the list's build positions do not match the particles");
     }
+    if (!std::isfinite(rest_bond_scale) || (rest_bond_scale != 0 && rest_bond_scale < 1)) bad("a rest-bond scale below 1");
+    if (rest_bond_scale > 0 && model.normal != NormalLaw::Jkr) bad("rest bonds without the JKR normal law");
+    if (!bonded.empty() && (!list_valid || bonded.size() != im.list.neighbours.size()))
+      bad("rest bonds and neighbour list of different lengths");
+    for (const auto b : bonded)
+      if (b > 1) bad("a rest-bond flag that is not a flag");
   }
+  im.rest_bond_scale = rest_bond_scale;
+  im.list.bonds = bonds;
+  im.list.bonded = std::move(bonded);
   if (initialized) {
     // Mix and select the kernel again; keep the saved time step, list and energy scale.
     const double dt = sim.dt_, rayleigh_dt = sim.rayleigh_dt_;

@@ -155,6 +155,8 @@ LiggghtsSlumpExportResult export_liggghts_slump(const LiggghtsSlumpExportSpec& s
       "modulus x {gs:g}, seed {seed}\n"
       "# {n} particles generated; dt {dt:.3e} s (= {rf} x Rayleigh); at most {steps} steps ({tmax:.3f} s)\n"
       "# run: mpirun -np 16 liggghts -in in.slump   (see README.txt)\n"
+      "# not carried (LIGGGHTS 3.8 has no such law; docs/dem-slump.md): pumpsim's rest bonds (the contacts touching\n"
+      "# when the cone rises keep {bond:g} x the surface energy) and the wetted plate (its friction x {pf:g}; here the plate is the cone's steel)\n"
       "atom_style   granular\n"
       "atom_modify  map array\n"
       "boundary     f f f\n"
@@ -171,7 +173,7 @@ LiggghtsSlumpExportResult export_liggghts_slump(const LiggghtsSlumpExportSpec& s
       fmt::arg("v", ss.lift_speed_m_s), fmt::arg("mp", units::m_to_mm(2 * r_mp)), fmt::arg("gs", g_scale),
       fmt::arg("seed", ss.reduction.seed), fmt::arg("n", result.particles), fmt::arg("dt", dt),
       fmt::arg("rf", ss.rayleigh_safety), fmt::arg("steps", result.max_steps), fmt::arg("tmax", t_max),
-      fmt::arg("skin", 0.4 * r_mp),
+      fmt::arg("skin", 0.4 * r_mp), fmt::arg("bond", ss.rest_bond_scale), fmt::arg("pf", ss.plate.friction_scale),
       fmt::arg("soft", std::min(materials.cap.youngs_modulus_Pa, materials.mp.youngs_modulus_Pa) < 5e6
                            ? "# (a heavily reduced modulus: LIGGGHTS refuses E < 5 MPa in SI units without this)\n"
                              "soft_particles yes\n"

@@ -389,6 +389,7 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
     // 3. Lift, then flow until it stops.
     flow_start = std::chrono::steady_clock::now();
     sim.wall(cone_wall).velocity = {0, 0, spec.lift_speed_m_s};
+    if (spec.rest_bond_scale > 1) sim.bond_touching_pairs(spec.rest_bond_scale);  // in the next step
     stage = SlumpStage::Lift;
     r.lift_start_s = sim.time_s();
   }
@@ -403,6 +404,7 @@ SlumpResult run_slump(const SlumpSpec& spec, RunControl& control) {
     if (stop.update(s.time_s, s.rms_speed_m_s, stage == SlumpStage::Flow)) break;
   }
   r.flow_stopped = stop.stopped();
+  r.bonded_pairs_at_end = sim.bonded_pairs();
   r.flow_wall_s = seconds_since(flow_start);
   r.end_s = sim.time_s();
   r.steps = sim.step_count();

@@ -70,6 +70,10 @@ struct SlumpSpec {
   // strike-off. Off: it settles with them (a poured fill).
   bool dense_fill = false;
   SlumpPlate plate;
+  // Rest bonds (contact/rest_bond.hpp): the particle contacts touching when the cone starts to rise
+  // (the fill that has stood in the cone) keep rest_bond_scale x the mix's surface energy until they
+  // break; 1: none.
+  double rest_bond_scale = 1;
   FlowStopCriterion settle_stop{0.01, 0.05};
   double settle_min_s = 0.1, settle_max_s = 1.0;
   // The flow has stopped (once the cone has cleared the concrete) when the rms speed stayed below
@@ -129,6 +133,7 @@ struct SlumpResult {
   double particle_mass_kg = 0;           // after strike-off
   double concrete_density_kg_m3 = 0;     // mass / cone volume (the bulk density the fill reached)
   double mix_density_kg_m3 = 0;          // the concrete's: Table 4's batch mass / absolute volume
+  std::int64_t bonded_pairs_at_end = 0;  // rest bonds left when the run ends (spec.rest_bond_scale)
   double fill_height_m = 0;              // highest point of the fill when the lift starts
   // The bulk (measure.hpp heap_bulk: the envelope volume, the core's solid fraction) of the fill
   // when the lift starts and of the heap at the end: the concrete keeps its volume, a packing may

@@ -88,6 +88,7 @@ nlohmann::json slump_summary_json(const SlumpResult& r, const SlumpSpec& spec, c
   j["plate"] = {{"friction_scale", spec.plate.friction_scale},
                 {"surface_energy_scale", spec.plate.surface_energy_scale},
                 {"lubricating_layer", spec.plate.lubricating_layer}};
+  j["rest_bonds"] = {{"surface_energy_scale", spec.rest_bond_scale}, {"bonded_pairs_at_end", r.bonded_pairs_at_end}};
   if (spec.plate.lubricating_layer)
     j["plate"]["layer"] = {{"thickness_mm", mm(spec.plate.layer_thickness_m)}, {"patch_mm", mm(spec.plate.layer_patch_m)}};
   for (const auto& row : rows) {
