@@ -21,8 +21,7 @@ using namespace pumpsim;
 using namespace pumpsim::dem;
 
 namespace {
-const SlumpResult& small_run() {
-  static const SlumpResult r = [] {
+SlumpSpec small_spec() {
     SlumpSpec s;
     s.tables = pumpsim::testing::bundled_dem_tables();
     s.mix_id = "B1";
@@ -32,8 +31,11 @@ const SlumpResult& small_run() {
     s.lift_speed_m_s = 0.12;  // twice the standard's, to keep the test short
     s.max_flow_time_s = 3;
     s.progress = false;
-    return run_slump(s);
-  }();
+    s.rest_bond_scale = 1;  // the granular collapse without bonds (the default's bonds: below)
+    return s;
+}
+const SlumpResult& small_run() {
+  static const SlumpResult r = run_slump(small_spec());
   return r;
 }
 bool exists(const std::string& path) {
@@ -63,6 +65,21 @@ TEST_CASE("Slump run: a small cone collapses and its flow stops before the time 
   CHECK(r.stages.lift_start_s <= r.stages.rapid_start_s);
   CHECK(r.stages.rapid_start_s <= r.stages.rapid_end_s);
   CHECK(r.stages.rapid_end_s <= r.stages.end_s);
+}
+
+TEST_CASE("Slump run: the default rest bonds hold the small cone's top (less than half the unbonded slump), some kept to the end", "[dem_slump]") {
+  SlumpSpec s = small_spec();
+  s.rest_bond_scale = SlumpSpec{}.rest_bond_scale;
+  REQUIRE(s.rest_bond_scale > 1);
+  const SlumpResult bonded = run_slump(s);
+  const SlumpResult& free = small_run();
+  WARN("small slump with rest bonds x " << s.rest_bond_scale << ": " << bonded.slump_m * 1e3 << " mm against "
+                                        << free.slump_m * 1e3 << " mm, " << bonded.bonded_pairs_at_end << " bonds left");
+  CHECK(bonded.particles == free.particles);  // the same fill
+  CHECK(bonded.slump_m < 0.5 * free.slump_m);
+  CHECK(bonded.bonded_pairs_at_end > 0);
+  CHECK(free.bonded_pairs_at_end == 0);
+  CHECK(bonded.flow_stopped);
 }
 
 TEST_CASE("Slump run: the spread grows monotonically after the lift, within one MP diameter", "[dem_slump]") {
@@ -139,7 +156,7 @@ TEST_CASE("Slump plate: its friction and adhesion scales and its layer act on th
   const ExcessPasteResult ept = excess_paste_of(inputs);
   const MixContactParameters contact = tables->contacts("B1");
   SlumpPlate plate;
-  plate.friction_scale = 0.5;
+  plate.friction_scale = 0.3;  // not the default (0.5)
   plate.surface_energy_scale = 0;
   plate.lubricating_layer = true;
   const MaterialSet m = mix_material_set(inputs, ept, contact, 0.01, plate);
@@ -149,7 +166,7 @@ TEST_CASE("Slump plate: its friction and adhesion scales and its layer act on th
     const InteractionCoefficients& on_plate = m.wall_pair(phase, kSlumpPlateMaterial);
     CHECK(cone.static_friction == contact[type].static_friction);
     CHECK(cone.surface_energy_J_m2 == contact[type].surface_energy_J_m2);
-    CHECK(on_plate.static_friction == 0.5 * contact[type].static_friction);
+    CHECK(on_plate.static_friction == 0.3 * contact[type].static_friction);
     CHECK(on_plate.surface_energy_J_m2 == 0.0);
     CHECK(on_plate.rolling_friction == contact[type].rolling_friction);
     // The layer: B1's tribometer values (Table 6: 12.2 Pa, 2.2 Pa.s) with e = 3 mm, on the plate alone.
@@ -159,10 +176,11 @@ TEST_CASE("Slump plate: its friction and adhesion scales and its layer act on th
     CHECK(law.viscous_constant_Pa_s_m == Approx(2.2 / 0.003));
     CHECK_FALSE(m.wall_layer_table.at(phase * 2 + kSlumpConeMaterial).enabled);
   }
-  // The defaults: the plate's pairs are the cone's, and no layer.
+  // The defaults: the moistened plate's friction half the cone's (SlumpPlate), its adhesion the cone's, no layer.
   const MaterialSet d = mix_material_set(inputs, ept, contact, 0.01);
   for (int phase : {kPhaseCap, kPhaseMp}) {
-    CHECK(d.wall_pair(phase, kSlumpPlateMaterial).static_friction == d.wall_pair(phase, kSlumpConeMaterial).static_friction);
+    CHECK(d.wall_pair(phase, kSlumpPlateMaterial).static_friction ==
+          0.5 * d.wall_pair(phase, kSlumpConeMaterial).static_friction);
     CHECK(d.wall_pair(phase, kSlumpPlateMaterial).surface_energy_J_m2 ==
           d.wall_pair(phase, kSlumpConeMaterial).surface_energy_J_m2);
   }

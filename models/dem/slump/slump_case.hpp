@@ -28,7 +28,10 @@ namespace pumpsim::dem {
 // data/contact_parameters.csv, as for the cone; the other settings are there to trace the slump's
 // difference from the test (docs/dem-slump.md, "Tracing the difference"), one at a time.
 struct SlumpPlate {
-  double friction_scale = 1;        // static friction of MP-plate and CAP-plate x this
+  // Static friction of MP-plate and CAP-plate x this. 0.5: an assumption (no table of the paper
+  // gives the plate's friction): GB/T 50080 moistens the plate, the paper's wall rows (Table 7 and
+  // section 3.3) are the calibration's steel; one value tried, with the rest bonds (docs/dem-slump.md).
+  double friction_scale = 0.5;
   double surface_energy_scale = 1;  // their surface energy (JKR adhesion to the plate) x this
   // The moistened plate as a lubricating layer: the mix's tribometer interface law (Kaplan:
   // tau0_ll_Pa + mu_ll_Pas / e x slip speed, data/mixes.csv; contact/lubricating_layer.hpp)
@@ -72,8 +75,10 @@ struct SlumpSpec {
   SlumpPlate plate;
   // Rest bonds (contact/rest_bond.hpp): the particle contacts touching when the cone starts to rise
   // (the fill that has stood in the cone) keep rest_bond_scale x the mix's surface energy until they
-  // break; 1: none.
-  double rest_bond_scale = 1;
+  // break; 1: none. 38: an assumption of the reduced model, calibrated once on B1's slump and
+  // slump-flow (Table 5) with the plate's friction x 0.5, for every mix (docs/dem-slump.md, "Rest
+  // bonds"); no table of the paper gives it.
+  double rest_bond_scale = 38;
   FlowStopCriterion settle_stop{0.01, 0.05};
   double settle_min_s = 0.1, settle_max_s = 1.0;
   // The flow has stopped (once the cone has cleared the concrete) when the rms speed stayed below
