@@ -4,11 +4,15 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "models/dem/contact/normal.hpp"
 #include "models/dem/contact/rest_bond.hpp"
 #include "models/dem/engine/simulation.hpp"
+#include "src/core/errors.hpp"
 #include "src/core/units.hpp"
 
 using namespace pumpsim::dem;
@@ -16,30 +20,30 @@ using pumpsim::units::pi;
 
 namespace {
 // JKR in EDEM's form, independently of normal.hpp: F(a) and delta(a).
-double curve_force(double e, double r, double g, double a) {
+double bond_curve_force(double e, double r, double g, double a) {
   return 4 * e * a * a * a / (3 * r) - 4 * std::sqrt(pi * g * e) * std::pow(a, 1.5);
 }
-double curve_overlap(double e, double r, double g, double a) { return a * a / r - std::sqrt(4 * pi * g * a / e); }
+double bond_curve_overlap(double e, double r, double g, double a) { return a * a / r - std::sqrt(4 * pi * g * a / e); }
 // The stable-branch contact radius for an overlap, by bisection.
-double stable_radius(double e, double r, double g, double delta) {
+double bond_stable_radius(double e, double r, double g, double delta) {
   const double a_min = std::cbrt(pi * g * r * r / (4 * e));
   double lo = a_min, hi = 1.0;
   for (int k = 0; k < 200; ++k) {
     const double mid = 0.5 * (lo + hi);
-    (curve_overlap(e, r, g, mid) < delta ? lo : hi) = mid;
+    (bond_curve_overlap(e, r, g, mid) < delta ? lo : hi) = mid;
   }
   return 0.5 * (lo + hi);
 }
 // The attraction (> 0) of a JKR pair at an overlap, on the stable branch.
-double pull_at(double e, double r, double g, double delta) { return -curve_force(e, r, g, stable_radius(e, r, g, delta)); }
+double bond_pull_at(double e, double r, double g, double delta) { return -bond_curve_force(e, r, g, bond_stable_radius(e, r, g, delta)); }
 
 // Two 1 mm spheres on the x axis, held in place by the test (positions set, velocities zeroed each
 // step), no damping (e = 1), no gravity, a time step so short that the half-kick's drift is nil.
-struct PairRig {
+struct RestBondRig {
   static constexpr double r = 1e-3, gamma = 0.1, youngs = 1e7, poisson = 0.25;
   double e_star = youngs / (2 * (1 - poisson * poisson)), r_star = r / 2;
   Simulation sim;
-  PairRig()
+  RestBondRig()
       : sim([] {
           MaterialSet m;
           m.phases = {{"soft", 2500, youngs, poisson}};
@@ -73,7 +77,7 @@ struct PairRig {
 }  // namespace
 
 TEST_CASE("Rest bonds: the bonded pair pulls with (8/3) pi K gamma R* at zero overlap, the unbonded with (8/3) pi gamma R*", "[dem][rest_bond]") {
-  PairRig rig;
+  RestBondRig rig;
   const double unbonded = rig.pull(0);
   CHECK(unbonded == Approx(8.0 / 3 * pi * rig.gamma * rig.r_star).epsilon(1e-6));
   CHECK(rig.sim.bonded_pairs() == 0);
@@ -86,7 +90,7 @@ TEST_CASE("Rest bonds: the bonded pair pulls with (8/3) pi K gamma R* at zero ov
 }
 
 TEST_CASE("Rest bonds: pulled apart, the bond follows the K gamma curve, breaks at the unbonded delta_c and is lost for good", "[dem][rest_bond]") {
-  PairRig rig;
+  RestBondRig rig;
   const double k = 20;
   rig.pull(0);
   rig.sim.bond_touching_pairs(k);
@@ -98,7 +102,7 @@ TEST_CASE("Rest bonds: pulled apart, the bond follows the K gamma curve, breaks 
   // On the way out, at 0.5 and 0.99 of the unbonded break overlap: the K gamma curve.
   for (const double f : {0.5, 0.99}) {
     const double d = f * delta_c;
-    CHECK(rig.pull(d) == Approx(pull_at(rig.e_star, rig.r_star, k * rig.gamma, d)).epsilon(1e-6));
+    CHECK(rig.pull(d) == Approx(bond_pull_at(rig.e_star, rig.r_star, k * rig.gamma, d)).epsilon(1e-6));
     CHECK(rig.sim.bonded_pairs() == 1);
   }
   // Past it: no force, no bond.
@@ -106,12 +110,12 @@ TEST_CASE("Rest bonds: pulled apart, the bond follows the K gamma curve, breaks 
   CHECK(rig.sim.bonded_pairs() == 0);
   // Touching again: an ordinary JKR contact.
   CHECK(rig.pull(0) == Approx(8.0 / 3 * pi * rig.gamma * rig.r_star).epsilon(1e-6));
-  CHECK(rig.pull(0.5 * delta_c) == Approx(pull_at(rig.e_star, rig.r_star, rig.gamma, 0.5 * delta_c)).epsilon(1e-6));
+  CHECK(rig.pull(0.5 * delta_c) == Approx(bond_pull_at(rig.e_star, rig.r_star, rig.gamma, 0.5 * delta_c)).epsilon(1e-6));
   CHECK(rig.sim.bonded_pairs() == 0);
 }
 
 TEST_CASE("Rest bonds: a pair apart when the bonds are made is an ordinary contact when it touches later", "[dem][rest_bond]") {
-  PairRig rig;
+  RestBondRig rig;
   const double delta_c = jkr_critical_overlap(rig.e_star, rig.r_star, rig.gamma);
   CHECK(rig.pull(2 * delta_c) == 0.0);  // apart (overlap below the break point)
   rig.sim.bond_touching_pairs(20);
@@ -122,7 +126,7 @@ TEST_CASE("Rest bonds: a pair apart when the bonds are made is an ordinary conta
 }
 
 TEST_CASE("Rest bonds: kept through a neighbour-list rebuild and a state file (the same force bits)", "[dem][rest_bond]") {
-  PairRig rig;
+  RestBondRig rig;
   const double k = 20;
   rig.pull(0);
   rig.sim.bond_touching_pairs(k);
@@ -143,7 +147,7 @@ TEST_CASE("Rest bonds: kept through a neighbour-list rebuild and a state file (t
   for (Simulation* s : {&rig.sim, &loaded}) {
     auto& p = s->particles();
     p.position[0] = {1e-3, 0, 0};
-    p.position[1] = {1e-3 + 2 * PairRig::r - half_delta_c, 0, 0};
+    p.position[1] = {1e-3 + 2 * RestBondRig::r - half_delta_c, 0, 0};
     p.velocity[0] = p.velocity[1] = {};
     s->step();
   }
@@ -152,7 +156,7 @@ TEST_CASE("Rest bonds: kept through a neighbour-list rebuild and a state file (t
 }
 
 TEST_CASE("Rest bonds: refused without JKR or with a scale below 1", "[dem][rest_bond]") {
-  PairRig rig;
+  RestBondRig rig;
   CHECK_THROWS_WITH(rig.sim.bond_touching_pairs(0.5), Catch::Contains("at least 1"));
   MaterialSet m;
   m.phases = {{"soft", 2500, 1e7, 0.25}};
@@ -162,4 +166,48 @@ TEST_CASE("Rest bonds: refused without JKR or with a scale below 1", "[dem][rest
   hertz.add_particle({0, 0, 0}, {}, 1e-3, 0);
   hertz.initialize();
   CHECK_THROWS_WITH(hertz.bond_touching_pairs(2), Catch::Contains("JKR"));
+}
+
+TEST_CASE("Rest bonds: a state file with a bond flag that is not a flag, or bonds without their scale, is refused", "[dem][rest_bond][security]") {
+  RestBondRig rig;
+  rig.pull(0);
+  rig.sim.bond_touching_pairs(20);
+  rig.pull(0);
+  REQUIRE(rig.sim.neighbour_count() == 1);
+  const std::string path = "test_rest_bond_bad.state";
+  rig.sim.save(path);
+  std::string good;
+  {
+    std::ifstream in(path, std::ios::binary);
+    good.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  // The file ends with the scale (double), the bonds flag (1 byte), the flags' count (uint64) and
+  // the one listed pair's flag.
+  REQUIRE(good.size() > 18);
+  double scale = 0;
+  std::memcpy(&scale, good.data() + good.size() - 18, 8);
+  REQUIRE(scale == 20.0);
+  const auto refused = [&](const std::string& bytes, const std::string& what) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+    try {
+      (void)Simulation::load(path);
+    } catch (const pumpsim::InputError& e) {
+      CHECK_THAT(std::string(e.what()), Catch::Contains(what));
+      return true;
+    }
+    return false;
+  };
+  std::string flag = good;
+  flag.back() = 2;
+  CHECK(refused(flag, "not a flag"));
+  std::string no_scale = good;
+  const double zero = 0;
+  std::memcpy(no_scale.data() + no_scale.size() - 18, &zero, 8);
+  CHECK(refused(no_scale, "without their scale"));
+  std::string small = good;
+  const double half = 0.5;
+  std::memcpy(small.data() + small.size() - 18, &half, 8);
+  CHECK(refused(small, "below 1"));
+  CHECK_FALSE(refused(good, ""));
+  std::remove(path.c_str());
 }

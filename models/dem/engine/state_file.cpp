@@ -231,6 +231,7 @@ Simulation Simulation::load(const std::string& path) {
     }
     if (!std::isfinite(rest_bond_scale) || (rest_bond_scale != 0 && rest_bond_scale < 1)) bad("a rest-bond scale below 1");
     if (rest_bond_scale > 0 && model.normal != NormalLaw::Jkr) bad("rest bonds without the JKR normal law");
+    if ((bonds || !bonded.empty()) && rest_bond_scale == 0) bad("rest bonds without their scale");
     if (!bonded.empty() && (!list_valid || bonded.size() != im.list.neighbours.size()))
       bad("rest bonds and neighbour list of different lengths");
     for (const auto b : bonded)
