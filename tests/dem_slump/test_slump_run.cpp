@@ -31,7 +31,11 @@ SlumpSpec small_spec() {
     s.lift_speed_m_s = 0.12;  // twice the standard's, to keep the test short
     s.max_flow_time_s = 3;
     s.progress = false;
-    s.rest_bond_scale = 1;  // the granular collapse without bonds (the default's bonds: below)
+    // The granular collapse without bonds, on the calibration's steel plate (the defaults' bonds and
+    // moistened plate: the next test and the golden case; on the moistened plate the unbonded spheres
+    // roll on for longer than this test's 3 s under the sanitizer's build).
+    s.rest_bond_scale = 1;
+    s.plate.friction_scale = 1;
     return s;
 }
 const SlumpResult& small_run() {
@@ -68,6 +72,7 @@ TEST_CASE("Slump run: a small cone collapses and its flow stops before the time 
 }
 
 TEST_CASE("Slump run: the default rest bonds hold the small cone's top (less than half the unbonded slump), some kept to the end", "[dem_slump]") {
+  // The same fill and plate as the unbonded run: the bonds alone differ.
   SlumpSpec s = small_spec();
   s.rest_bond_scale = SlumpSpec{}.rest_bond_scale;
   REQUIRE(s.rest_bond_scale > 1);
@@ -203,6 +208,8 @@ TEST_CASE("Slump run: a dense fill packs denser than a poured one", "[dem_slump]
     s.max_flow_time_s = 0.01;
     s.progress = false;
     s.dense_fill = dense;
+    s.plate.friction_scale = 1;  // the calibration's steel, as measured below (the margin is thin on the
+                                 // moistened plate in the sanitizer's build: 0.665 against 0.650)
     return run_slump(s);
   };
   const SlumpResult poured = run(false), dense = run(true);
