@@ -4,27 +4,16 @@
 
 #include "models/dem/contact/normal.hpp"
 #include "models/dem/engine/simulation.hpp"
+#include "tests/dem/jkr_curve.hpp"
 #include "src/core/units.hpp"
 
 using namespace pumpsim::dem;
 using pumpsim::units::pi;
 
 namespace {
-// The issue's relations, written out here independently of normal.hpp.
-double curve_force(double e, double r, double g, double a) {
-  return 4 * e * a * a * a / (3 * r) - 4 * std::sqrt(pi * g * e) * std::pow(a, 1.5);
-}
-double curve_overlap(double e, double r, double g, double a) { return a * a / r - std::sqrt(4 * pi * g * a / e); }
-// Contact radius on the stable branch (a above the overlap minimum) by bisection.
-double stable_radius_for_overlap(double e, double r, double g, double delta) {
-  const double a_min = std::cbrt(pi * g * r * r / (4 * e));  // d delta / da = 0
-  double lo = a_min, hi = 1.0;
-  for (int k = 0; k < 200; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (curve_overlap(e, r, g, mid) < delta ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
+using pumpsim::testing::jkr_curve_force;
+using pumpsim::testing::jkr_curve_overlap;
+using pumpsim::testing::jkr_stable_radius;
 
 // A 1 mm sphere on a plane wall, JKR, soft enough for short runs.
 struct JkrRig {
@@ -62,20 +51,20 @@ TEST_CASE("JKR (EDEM form): the curve F(a), delta(a), F(a_c) = -1.5 pi gamma R*,
   const double a_c = jkr_critical_contact_radius(e, r, g);
   CHECK(a_c == Approx(std::cbrt(9 * pi * g * r * r / (2 * e) * (0.75 - 1 / std::sqrt(2.0)))).epsilon(1e-12));
   // EDEM's pull-off force is the curve's value at a_c.
-  CHECK(-curve_force(e, r, g, a_c) == Approx(1.5 * pi * g * r).epsilon(1e-9));
+  CHECK(-jkr_curve_force(e, r, g, a_c) == Approx(1.5 * pi * g * r).epsilon(1e-9));
   CHECK(jkr_edem_pull_off(r, g) == Approx(1.5 * pi * g * r).epsilon(1e-12));
   // The largest pull on the curve: scan a.
   double largest = 0;
-  for (int k = 1; k < 200000; ++k) largest = std::max(largest, -curve_force(e, r, g, a_c * 3 * k / 200000.0));
+  for (int k = 1; k < 200000; ++k) largest = std::max(largest, -jkr_curve_force(e, r, g, a_c * 3 * k / 200000.0));
   CHECK(largest == Approx(3 * pi * g * r).epsilon(1e-6));
   CHECK(jkr_max_pull(r, g) == Approx(3 * pi * g * r).epsilon(1e-12));
   // The solver returns the stable-branch contact radius; force and overlap follow the curve.
   for (double factor : {-0.99, -0.5, 0.0, 0.5, 2.0, 20.0, 500.0}) {
-    const double delta = factor * std::fabs(curve_overlap(e, r, g, a_c));
+    const double delta = factor * std::fabs(jkr_curve_overlap(e, r, g, a_c));
     const double a = jkr_contact_radius(e, r, g, delta);
-    CHECK(a == Approx(stable_radius_for_overlap(e, r, g, delta)).epsilon(1e-9));
-    CHECK(curve_overlap(e, r, g, a) == Approx(delta).margin(1e-12 * r));
-    CHECK(jkr_force_from_contact_radius(e, r, g, a) == Approx(curve_force(e, r, g, a)).epsilon(1e-12));
+    CHECK(a == Approx(jkr_stable_radius(e, r, g, delta)).epsilon(1e-9));
+    CHECK(jkr_curve_overlap(e, r, g, a) == Approx(delta).margin(1e-12 * r));
+    CHECK(jkr_force_from_contact_radius(e, r, g, a) == Approx(jkr_curve_force(e, r, g, a)).epsilon(1e-12));
   }
 }
 
@@ -147,8 +136,8 @@ TEST_CASE("JKR: pulled apart under displacement control, the contact breaks at d
   REQUIRE(break_overlap < 0);
   const double step_delta = 1e-5 * rig.sim.time_step_s();
   CHECK(break_overlap == Approx(delta_c).margin(2 * step_delta + 0.01 * std::fabs(delta_c)));
-  const double a_break = stable_radius_for_overlap(rig.e_star, rig.r, rig.gamma, delta_c);
-  const double expected = -curve_force(rig.e_star, rig.r, rig.gamma, a_break);
+  const double a_break = jkr_stable_radius(rig.e_star, rig.r, rig.gamma, delta_c);
+  const double expected = -jkr_curve_force(rig.e_star, rig.r, rig.gamma, a_break);
   CHECK(last_force == Approx(expected).epsilon(0.01));
   // In units A^3 = pi gamma R*^2 / E*: delta_c = -1.18643 A^2/R* is met at a = 0.68273 A, where
   // F = [4/3 (a/A)^3 - 4 (a/A)^1.5] pi gamma R* = -1.83218 pi gamma R* (docs/dem-engine.md, JKR conventions).
@@ -164,9 +153,9 @@ TEST_CASE("JKR: a sphere resting on a plane holds at the JKR equilibrium overlap
   double lo = std::cbrt(9 * pi * rig.gamma * rig.r * rig.r / (4 * rig.e_star)), hi = 1e-2;
   for (int k = 0; k < 200; ++k) {
     const double mid = 0.5 * (lo + hi);
-    (curve_force(rig.e_star, rig.r, rig.gamma, mid) < rig.mass * g ? lo : hi) = mid;
+    (jkr_curve_force(rig.e_star, rig.r, rig.gamma, mid) < rig.mass * g ? lo : hi) = mid;
   }
-  const double delta_eq = curve_overlap(rig.e_star, rig.r, rig.gamma, 0.5 * (lo + hi));
+  const double delta_eq = jkr_curve_overlap(rig.e_star, rig.r, rig.gamma, 0.5 * (lo + hi));
   CHECK(rig.overlap() == Approx(delta_eq).epsilon(0.01));
   CHECK(std::fabs(rig.sim.particles().velocity[0].z) < 1e-6);
 }

@@ -14,28 +14,14 @@
 #include "models/dem/engine/simulation.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
+#include "tests/dem/jkr_curve.hpp"
 
 using namespace pumpsim::dem;
 using pumpsim::units::pi;
 
 namespace {
-// JKR in EDEM's form, independently of normal.hpp: F(a) and delta(a).
-double bond_curve_force(double e, double r, double g, double a) {
-  return 4 * e * a * a * a / (3 * r) - 4 * std::sqrt(pi * g * e) * std::pow(a, 1.5);
-}
-double bond_curve_overlap(double e, double r, double g, double a) { return a * a / r - std::sqrt(4 * pi * g * a / e); }
-// The stable-branch contact radius for an overlap, by bisection.
-double bond_stable_radius(double e, double r, double g, double delta) {
-  const double a_min = std::cbrt(pi * g * r * r / (4 * e));
-  double lo = a_min, hi = 1.0;
-  for (int k = 0; k < 200; ++k) {
-    const double mid = 0.5 * (lo + hi);
-    (bond_curve_overlap(e, r, g, mid) < delta ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
 // The attraction (> 0) of a JKR pair at an overlap, on the stable branch.
-double bond_pull_at(double e, double r, double g, double delta) { return -bond_curve_force(e, r, g, bond_stable_radius(e, r, g, delta)); }
+double bond_pull_at(double e, double r, double g, double delta) { return -pumpsim::testing::jkr_curve_force(e, r, g, pumpsim::testing::jkr_stable_radius(e, r, g, delta)); }
 
 // Two 1 mm spheres on the x axis, held in place by the test (positions set, velocities zeroed each
 // step), no damping (e = 1), no gravity, a time step so short that the half-kick's drift is nil.
