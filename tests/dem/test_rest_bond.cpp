@@ -59,6 +59,12 @@ struct RestBondRig {
     sim.step();
     return sim.particles().force[0].x;
   }
+  // Touching at zero overlap, bonded with scale k in the next step.
+  void bond_at_zero_overlap(double k) {
+    pull(0);
+    sim.bond_touching_pairs(k);
+    pull(0);
+  }
 };
 }  // namespace
 
@@ -78,9 +84,7 @@ TEST_CASE("Rest bonds: the bonded pair pulls with (8/3) pi K gamma R* at zero ov
 TEST_CASE("Rest bonds: pulled apart, the bond follows the K gamma curve, breaks at the unbonded delta_c and is lost for good", "[dem][rest_bond]") {
   RestBondRig rig;
   const double k = 20;
-  rig.pull(0);
-  rig.sim.bond_touching_pairs(k);
-  rig.pull(0);
+  rig.bond_at_zero_overlap(k);
   REQUIRE(rig.sim.bonded_pairs() == 1);
   const double delta_c = jkr_critical_overlap(rig.e_star, rig.r_star, rig.gamma);
   const double delta_c_bonded = jkr_critical_overlap(rig.e_star, rig.r_star, k * rig.gamma);
@@ -114,9 +118,7 @@ TEST_CASE("Rest bonds: a pair apart when the bonds are made is an ordinary conta
 TEST_CASE("Rest bonds: kept through a neighbour-list rebuild and a state file (the same force bits)", "[dem][rest_bond]") {
   RestBondRig rig;
   const double k = 20;
-  rig.pull(0);
-  rig.sim.bond_touching_pairs(k);
-  rig.pull(0);
+  rig.bond_at_zero_overlap(k);
   const auto builds = rig.sim.neighbour_builds();
   // The pair carried 1 mm along x (more than half the skin): the list is rebuilt, the bond kept.
   rig.pull(0, 1e-3);
@@ -156,9 +158,7 @@ TEST_CASE("Rest bonds: refused without JKR or with a scale below 1", "[dem][rest
 
 TEST_CASE("Rest bonds: a state file with a bond flag that is not a flag, or bonds without their scale, is refused", "[dem][rest_bond][security]") {
   RestBondRig rig;
-  rig.pull(0);
-  rig.sim.bond_touching_pairs(20);
-  rig.pull(0);
+  rig.bond_at_zero_overlap(20);
   REQUIRE(rig.sim.neighbour_count() == 1);
   const std::string path = "test_rest_bond_bad.state";
   rig.sim.save(path);
