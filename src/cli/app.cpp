@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -245,6 +246,14 @@ double quantity(const po::variables_map& vm, const std::string& flag, std::strin
   const auto v = optional_quantity(vm, flag, unit, min, max);
   if (!v) throw UsageError(fmt::format("--{} is required", flag));
   return *v;
+}
+
+long whole_number(const po::variables_map& vm, const std::string& flag, long fallback, long min, long max) {
+  if (!vm.count(flag)) return fallback;
+  const double v = parse_flag_value(flag, vm[flag].as<std::string>(), "", static_cast<double>(min),
+                                    static_cast<double>(max));
+  if (v != std::floor(v)) throw UsageError(fmt::format("--{} must be a whole number, got {}", flag, v));
+  return static_cast<long>(v);
 }
 
 std::vector<std::string> model_list(const std::string& text) {

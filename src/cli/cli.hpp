@@ -41,6 +41,9 @@ double quantity(const po::variables_map& vm, const std::string& flag, std::strin
 // Same, or nullopt when the flag is absent.
 std::optional<double> optional_quantity(const po::variables_map& vm, const std::string& flag,
                                         std::string_view unit, double min, double max);
+// The value of a flag holding a whole number (a count), checked: `fallback` when the flag is
+// absent; UsageError outside [min, max] or when not whole.
+long whole_number(const po::variables_map& vm, const std::string& flag, long fallback, long min, long max);
 
 // Splits "a,b,c" (a name given twice counts once); "all" expands to every registered model.
 // UsageError for an unknown model or when no name is given.

@@ -18,6 +18,7 @@
 #include "src/cli/dem_flags.hpp"
 #include "src/core/errors.hpp"
 #include "src/core/units.hpp"
+#include "src/io/csv.hpp"
 #include "src/io/output.hpp"
 #include "src/io/tables.hpp"
 
@@ -28,6 +29,58 @@ namespace {
 using namespace pumpsim::dem;
 
 double mm(double m) { return units::m_to_mm(m); }
+
+// Fills of the cone a mix's figures average by default. An assumption of the reduced model's
+// protocol, not a table of the paper's: at 8 mm MP a heap of about 9,000 spheres fails in a few
+// blocks, and one fill's slump-flow moves by up to 6 % with its packing (two seeds of the nine
+// mixes, docs/dem-slump.md); the mean of two halves the variance and stays within 10 minutes a
+// mix on one core (2 x 202-261 CPU-s).
+constexpr int kDefaultFills = 2;
+
+// A fill's figures as its summary.json gives them (a fill finished before a resumed one).
+SlumpFill fill_from_summary(const std::string& folder) {
+  const std::string path = join_path(folder, "summary.json");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(read_input_file(path));
+    SlumpFill f;
+    f.seed = j.at("reduction").at("seed").get<long>();
+    f.slump_m = units::mm_to_m(j.at("slump_mm").get<double>());
+    f.slump_flow_m = units::mm_to_m(j.at("slump_flow_mm").get<double>());
+    f.particles = j.at("particles").get<long>();
+    f.flow_stopped = j.at("flow_stopped").get<bool>();
+    return f;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, 0, 0, fmt::format("not the summary.json of a finished slump fill ({})", e.what()));
+  }
+}
+
+// The fills of a mix in DIR/MIX/fills.json: each fill's figures and folder, their mean and range.
+nlohmann::json fills_json(const std::string& mix_id, const std::vector<SlumpFill>& fills,
+                          const std::vector<std::string>& folders, const SlumpRunFigures& mean) {
+  nlohmann::json j;
+  j["mix_id"] = mix_id;
+  j["fills"] = nlohmann::json::array();
+  for (std::size_t k = 0; k < fills.size(); ++k)
+    j["fills"].push_back({{"seed", fills[k].seed},
+                          {"folder", folders[k]},
+                          {"slump_mm", mm(fills[k].slump_m)},
+                          {"slump_flow_mm", mm(fills[k].slump_flow_m)},
+                          {"particles", fills[k].particles},
+                          {"flow_stopped", fills[k].flow_stopped}});
+  j["slump_mm"] = mm(mean.slump_m);
+  j["slump_flow_mm"] = mm(mean.slump_flow_m);
+  j["slump_range_mm"] = mm(mean.slump_range_m);
+  j["slump_flow_range_mm"] = mm(mean.slump_flow_range_m);
+  j["flow_stopped"] = mean.flow_stopped;
+  return j;
+}
+
+// The run control's label of a fill: the mix id alone for a single fill (as before fills), else
+// MIX/seed-N.
+std::string fill_label(const std::string& id, int fills, long seed) {
+  return fills == 1 ? id : fmt::format("{}/seed-{}", id, seed);
+}
 
 std::vector<std::string> mix_ids(const std::string& text, const std::vector<Mix>& mixes) {
   std::vector<std::string> ids;
@@ -72,6 +125,10 @@ int cmd_dem_slump(const Args& args) {
       ("plate-layer", po::bool_switch(),
        "the moistened plate as a lubricating layer: the mix's tribometer law (tau0_ll_Pa + mu_ll_Pas / e x slip speed, "
        "data/mixes.csv; e = 3 mm) on the particles within e of the plate, in place of its Coulomb friction")
+      ("fills", po::value<std::string>()->default_value(std::to_string(kDefaultFills)),
+       "fills of the cone a mix's figures are the mean of, packed at --seed, --seed + 1, ... (one fill's slump-flow "
+       "moves by up to 6 % with its packing: docs/dem-slump.md); each fill's outputs in DIR[/MIX]/seed-N when more "
+       "than one")
       ("cone-scale", po::value<std::string>()->default_value("1"),
        "geometric scale of the cone for quick checks (1 = GB/T 50080: 100/200/300 mm)")
       ("snapshot-interval-s", po::value<std::string>()->default_value(fmt::format("{:g}", d.snapshot_interval_s)),
@@ -96,12 +153,14 @@ int cmd_dem_slump(const Args& args) {
                   "diameter and the one perpendicular to it), beside the measured (Table 5) and the paper's DEM (Table 8).\n"
                   "Reduced as `pumpsim dem pump` is (MP diameter, shear-modulus scale: docs/dem-pump.md and\n"
                   "docs/dem-slump.md).\n\n"
-                  "Writes, per mix: summary.json, history.csv, profile.csv, profile/history/energy plots (.svg, .png, .gp),\n"
-                  "vtk/slump_*.vtk (slump_fill.vtk: the struck-off fill as the lift starts; slump_final.vtk); and\n"
-                  "DIR/slump_table.csv (the comparison, schema in docs/dem-slump.md) and slump_table.md.",
+                  "A mix's figures are the mean of --fills fills of the cone (2: packings drawn at --seed and --seed + 1).\n\n"
+                  "Writes, per fill: summary.json, history.csv, profile.csv, profile/history/energy plots (.svg, .png, .gp),\n"
+                  "vtk/slump_*.vtk (slump_fill.vtk: the struck-off fill as the lift starts; slump_final.vtk), in\n"
+                  "DIR[/MIX]/seed-N (in DIR[/MIX] itself with --fills 1); per mix fills.json (each fill's figures, their\n"
+                  "mean and range); and DIR/slump_table.csv (the comparison, schema in docs/dem-slump.md) and slump_table.md.",
                   "  pumpsim dem slump --mix B1 --out out/slump-B1\n"
                   "  pumpsim dem slump --mix all --out out/slump --threads 2\n"
-                  "  pumpsim dem slump --mix B1 --cone-scale 0.4 --out /tmp/slump-small"))
+                  "  pumpsim dem slump --mix B1 --fills 1 --cone-scale 0.4 --out /tmp/slump-small"))
     return kExitOk;
   if (!vm.count("mix")) throw UsageError("--mix is required (a mix id, a comma-separated list, or 'all')");
   if (!vm.count("out")) throw UsageError("--out DIR is required");
@@ -133,8 +192,12 @@ int cmd_dem_slump(const Args& args) {
   dem::RunControl control(checkpoint_options(vm, "slump", args, out));
   std::string command = "pumpsim";
   for (const auto& a : control.options().command) command += " " + a;
+  const int fills = static_cast<int>(whole_number(vm, "fills", kDefaultFills, 1, 100));
+  const long first_seed = static_cast<long>(spec.reduction.seed);
   const std::string provenance =
-      fmt::format("`{}` ({}){}", command, spec.reduction.describe(),
+      fmt::format("`{}` ({}{}){}", command, spec.reduction.describe(),
+                  fills == 1 ? "" : fmt::format("; the mean of {} fills, seeds {}-{}", fills, first_seed,
+                                                first_seed + fills - 1),
                   source_note.empty() ? "" : "; " + source_note);
   if (provenance.find('"') != std::string::npos)
     throw UsageError("the command line must not hold a double quote (it goes into the table's quoted source column)");
@@ -144,55 +207,94 @@ int cmd_dem_slump(const Args& args) {
   if (vm["merge-table"].as<bool>() && std::ifstream(table_path).good()) kept = load_slump_comparison(table_path);
 
   std::vector<SlumpComparisonRow> table;
-  // Resuming a batch: the mixes before the checkpointed one have finished and are in the table.
+  // Resuming a batch: the mixes before the checkpointed one have finished and are in the table; of
+  // the checkpointed mix, the fills before its checkpointed one are in their folders.
   std::size_t first = 0;
-  if (control.resuming() && ids.size() > 1) {
-    const auto at = std::find(ids.begin(), ids.end(), control.resumed_label());
-    if (at == ids.end())
-      throw InputError(join_path(dem::checkpoint_folder(out), "checkpoint.json"), 0, 0,
-                       fmt::format("the checkpoint is of mix '{}', which is not in --mix", control.resumed_label()));
+  int first_fill = 0;
+  if (control.resuming()) {
+    const std::string label = control.resumed_label();
+    const std::string mix_of_label = label.substr(0, label.find('/'));
+    const auto at = std::find(ids.begin(), ids.end(), mix_of_label);
+    const auto bad_label = [&](const std::string& why) {
+      return InputError(join_path(dem::checkpoint_folder(out), "checkpoint.json"), 0, 0,
+                        fmt::format("the checkpoint is of '{}', {}", label, why));
+    };
+    if (at == ids.end()) throw bad_label("whose mix is not in --mix");
+    for (int f = 0; f < fills && fills > 1; ++f)
+      if (label == fill_label(mix_of_label, fills, first_seed + f)) first_fill = f;
+    if (label != fill_label(mix_of_label, fills, first_seed + first_fill))
+      throw bad_label(fmt::format("not a fill of {} fills from seed {}", fills, first_seed));
     first = static_cast<std::size_t>(at - ids.begin());
     if (first > 0) kept = load_slump_comparison(table_path);
   }
   for (std::size_t k = first; k < ids.size(); ++k) {
     const std::string& id = ids[k];
-    control.set_label(id);
-    SlumpSpec s = spec;
-    s.mix_id = id;
     const std::string folder = ids.size() == 1 ? out : join_path(out, id);
-    s.snapshot_folder = join_path(folder, "vtk");
-    if (spec.progress)
-      std::fprintf(stderr, "%s\n", fmt::format("slump {}: {}, cone {:.0f}/{:.0f}/{:.0f} mm", id, s.reduction.describe(),
-                                               mm(2 * s.cone.top_radius_m), mm(2 * s.cone.bottom_radius_m),
-                                               mm(s.cone.height_m)).c_str());
-    const SlumpResult r = run_slump(s, control);
-    control.resumed_case_done();  // the next mixes start fresh
+    std::vector<SlumpFill> done;
+    std::vector<std::string> fill_folders;
     SlumpRunFigures figures;
     figures.mix_id = id;
-    figures.slump_m = r.slump_m;
-    figures.slump_flow_m = r.flow.mean_m;
-    figures.particles = r.particles;
-    figures.mp_diameter_m = r.reduction.mp_diameter_m;
-    figures.shear_modulus_scale = r.reduction.shear_modulus_scale;
-    figures.seed = static_cast<long>(r.reduction.seed);
     figures.cone_scale = cone_scale;
-    figures.flow_stopped = r.flow_stopped;
     figures.provenance = provenance;
+    for (int f = 0; f < fills; ++f) {
+      const long seed = first_seed + f;
+      const std::string fill_folder = fills == 1 ? folder : join_path(folder, fmt::format("seed-{}", seed));
+      fill_folders.push_back(fill_folder);
+      if (k == first && f < first_fill) {  // finished before the resumed fill
+        done.push_back(fill_from_summary(fill_folder));
+        continue;
+      }
+      control.set_label(fill_label(id, fills, seed));
+      SlumpSpec s = spec;
+      s.mix_id = id;
+      s.reduction.seed = static_cast<std::uint64_t>(seed);
+      s.snapshot_folder = join_path(fill_folder, "vtk");
+      const std::string which = fills == 1 ? id : fmt::format("{} seed {}", id, seed);
+      if (spec.progress)
+        std::fprintf(stderr, "%s\n", fmt::format("slump {}: {}, cone {:.0f}/{:.0f}/{:.0f} mm", which,
+                                                 s.reduction.describe(), mm(2 * s.cone.top_radius_m),
+                                                 mm(2 * s.cone.bottom_radius_m), mm(s.cone.height_m)).c_str());
+      const SlumpResult r = run_slump(s, control);
+      control.resumed_case_done();  // the next fills and mixes start fresh
+      figures.slump_m = r.slump_m;
+      figures.slump_flow_m = r.flow.mean_m;
+      figures.particles = r.particles;
+      figures.mp_diameter_m = r.reduction.mp_diameter_m;
+      figures.shear_modulus_scale = r.reduction.shear_modulus_scale;
+      figures.seed = seed;
+      figures.flow_stopped = r.flow_stopped;
+      const auto rows = comparison_rows(figures, find_mix(mixes, id), tables->mixes_table.file, paper);
+      write_slump_outputs(r, s, rows, fill_folder);
+      done.push_back({seed, r.slump_m, r.flow.mean_m, r.particles, r.flow_stopped});
+      fmt::print("{}: slump {:.0f} mm (measured {:.0f}), slump-flow {:.0f} mm (measured {:.0f}; diameters {:.0f} "
+                 "and {:.0f}), {} particles, {:.0f} s wall, {:.0f} s CPU (packing {:.0f} s, settle {:.0f} s, flow "
+                 "{:.0f} s){}\n",
+                 which, mm(r.slump_m), mm(rows[0].measured_m), mm(r.flow.mean_m), mm(rows[1].measured_m),
+                 mm(r.flow.largest_m), mm(r.flow.perpendicular_m), r.particles, r.wall_time_s, r.cpu_time_s,
+                 r.packing_wall_s, r.settle_wall_s, r.flow_wall_s,
+                 r.flow_stopped ? "" : " (flow not stopped at the time limit)");
+      for (const auto& note : r.notes) fmt::print("  note: {}\n", note);
+      std::fflush(stdout);
+    }
+    // One fill: its figures as run (the table as before fills); several: their mean.
+    if (fills > 1) {
+      figures.mp_diameter_m = spec.reduction.mp_diameter_m;
+      figures.shear_modulus_scale = spec.reduction.shear_modulus_scale;
+      figures = figures_over_fills(done, figures);
+    }
     const auto rows = comparison_rows(figures, find_mix(mixes, id), tables->mixes_table.file, paper);
     table.insert(table.end(), rows.begin(), rows.end());
-    write_slump_outputs(r, s, rows, folder);
+    if (fills > 1) {
+      write_file_atomic(join_path(folder, "fills.json"), fills_json(id, done, fill_folders, figures).dump(2) + "\n");
+      fmt::print("{}, mean of {} fills: slump {:.1f} mm (range {:.1f}; measured {:.0f}), slump-flow {:.1f} mm (range "
+                 "{:.1f}; measured {:.0f})\n",
+                 id, fills, mm(figures.slump_m), mm(figures.slump_range_m), mm(rows[0].measured_m),
+                 mm(figures.slump_flow_m), mm(figures.slump_flow_range_m), mm(rows[1].measured_m));
+    }
     // The table after every mix, so that an interrupted batch keeps what it finished.
     const auto merged = merge_comparison_rows(kept, table);
     write_file_atomic(table_path, comparison_csv(merged));
     write_file_atomic(join_path(out, "slump_table.md"), comparison_markdown(merged));
-    fmt::print("{}: slump {:.0f} mm (measured {:.0f}), slump-flow {:.0f} mm (measured {:.0f}; diameters {:.0f} and "
-               "{:.0f}), {} particles, {:.0f} s wall, {:.0f} s CPU (packing {:.0f} s, settle {:.0f} s, flow {:.0f} s){}\n",
-               id, mm(r.slump_m), mm(rows[0].measured_m), mm(r.flow.mean_m), mm(rows[1].measured_m),
-               mm(r.flow.largest_m), mm(r.flow.perpendicular_m), r.particles, r.wall_time_s, r.cpu_time_s,
-               r.packing_wall_s, r.settle_wall_s, r.flow_wall_s,
-               r.flow_stopped ? "" : " (flow not stopped at the time limit)");
-    for (const auto& note : r.notes) fmt::print("  note: {}\n", note);
-    std::fflush(stdout);
   }
   control.finished();  // every output is written: a checkpoint would be stale
   fmt::print("\n{}", comparison_markdown(merge_comparison_rows(kept, table)));

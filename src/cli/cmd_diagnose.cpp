@@ -26,14 +26,6 @@ namespace pumpsim::cli {
 
 namespace {
 
-long integer_flag(const po::variables_map& vm, const std::string& flag, long fallback, long min, long max) {
-  if (!vm.count(flag)) return fallback;
-  const double v = parse_flag_value(flag, vm[flag].as<std::string>(), "", static_cast<double>(min),
-                                    static_cast<double>(max));
-  if (v != std::floor(v)) throw UsageError(fmt::format("--{} must be a whole number, got {}", flag, v));
-  return static_cast<long>(v);
-}
-
 std::string effect_help() {
   std::string s = "effects of the library (each a physical term the model may lack):\n";
   for (const auto& e : effect_catalogue()) {
@@ -98,12 +90,12 @@ int cmd_diagnose(const Args& args) {
   if (groups != "mix" && groups != "series")
     throw UsageError(fmt::format("--cv-groups must be 'mix' or 'series', got '{}'", groups));
   o.cv_groups = groups == "mix" ? GroupBy::Mix : GroupBy::Series;
-  o.permutations = static_cast<int>(integer_flag(vm, "permutations", 999, 0, 1000000));
-  o.seed = static_cast<std::uint64_t>(integer_flag(vm, "seed", 1, 0, 4294967295L));
-  o.sample_rows = static_cast<std::size_t>(integer_flag(vm, "sample-rows", 2000, 20, 10000000));
-  o.covariate_columns = static_cast<int>(integer_flag(vm, "covariate-columns", 3, 0, 1000));
+  o.permutations = static_cast<int>(whole_number(vm, "permutations", 999, 0, 1000000));
+  o.seed = static_cast<std::uint64_t>(whole_number(vm, "seed", 1, 0, 4294967295L));
+  o.sample_rows = static_cast<std::size_t>(whole_number(vm, "sample-rows", 2000, 20, 10000000));
+  o.covariate_columns = static_cast<int>(whole_number(vm, "covariate-columns", 3, 0, 1000));
   o.pairs = !vm.count("no-pairs");
-  o.max_steps = static_cast<int>(integer_flag(vm, "max-steps", 4, 1, 20));
+  o.max_steps = static_cast<int>(whole_number(vm, "max-steps", 4, 1, 20));
   o.outliers = !vm.count("no-outliers");
   if (vm.count("effects")) {
     std::stringstream in(vm["effects"].as<std::string>());

@@ -36,14 +36,6 @@ std::vector<double> number_list(const po::variables_map& vm, const std::string& 
   return out;
 }
 
-long whole(const po::variables_map& vm, const std::string& flag, long fallback, long min, long max) {
-  if (!vm.count(flag)) return fallback;
-  const double v = parse_flag_value(flag, vm[flag].as<std::string>(), "", static_cast<double>(min),
-                                    static_cast<double>(max));
-  if (v != std::floor(v)) throw UsageError(fmt::format("--{} must be a whole number, got {}", flag, v));
-  return static_cast<long>(v);
-}
-
 // "KIND[column:target] NAME=VALUE ... [ref=X_REF]": one effect to inject, as the reports name it.
 // group_factor's levels come from its parameters f[LEVEL]=VALUE, in the order given.
 std::shared_ptr<const PressureModel> add_effect_spec(std::shared_ptr<const PressureModel> model, const std::string& spec,
@@ -154,8 +146,8 @@ int cmd_synth(const Args& args) {
     for (const auto& id : split_commas(mix_text)) design.mixes.push_back(find_mix(mixes, id));
   for (double q : number_list(vm, "flows-m3h", "m3/h", 0.1, 1000)) design.flows_m3_s.push_back(units::m3h_to_m3s(q));
   for (double dmm : number_list(vm, "diameters-mm", "mm", 10, 2000)) design.diameters_m.push_back(units::mm_to_m(dmm));
-  design.replicates = static_cast<int>(whole(vm, "replicates", 1, 1, 1000000));
-  design.rows = static_cast<std::size_t>(whole(vm, "rows", 0, 1, 100000000));
+  design.replicates = static_cast<int>(whole_number(vm, "replicates", 1, 1, 1000000));
+  design.rows = static_cast<std::size_t>(whole_number(vm, "rows", 0, 1, 100000000));
   if (vm.count("random-covariate"))
     for (const auto& spec : vm["random-covariate"].as<std::vector<std::string>>()) {
       const auto eq = spec.find('='), colon = spec.find(':');
@@ -184,11 +176,11 @@ int cmd_synth(const Args& args) {
     }
 
   SynthOptions o;
-  o.blunders = static_cast<int>(whole(vm, "blunders", 0, 0, 100000000));
+  o.blunders = static_cast<int>(whole_number(vm, "blunders", 0, 0, 100000000));
   if (vm.count("blunder-factor"))
     o.blunder_factor = parse_flag_value("blunder-factor", vm["blunder-factor"].as<std::string>(), "", 0.01, 100);
   o.noise_relative = parse_flag_value("noise-percent", vm["noise-percent"].as<std::string>(), "%", 0, 30) / 100.0;
-  o.seed = static_cast<std::uint64_t>(whole(vm, "seed", 1, 0, 4294967295L));
+  o.seed = static_cast<std::uint64_t>(whole_number(vm, "seed", 1, 0, 4294967295L));
 
   const std::string model_name = vm["model"].as<std::string>();
   // The bundled tables: this command's --mixes is a list of mix ids, not a file.

@@ -280,6 +280,11 @@ std::string CheckedTable::text(const CsvRow& row, std::string_view column) const
   return i < 0 ? std::string() : row.fields[i].text;
 }
 
+int CheckedTable::column_of(const CsvRow& row, std::string_view column) const {
+  const int i = index(column);
+  return i >= 0 && i < static_cast<int>(row.fields.size()) ? row.fields[i].column : 0;
+}
+
 static std::string describe_range(const ColumnSpec& spec) {
   const bool has_min = spec.min > -std::numeric_limits<double>::infinity();
   const bool has_max = spec.max < std::numeric_limits<double>::infinity();

@@ -107,6 +107,9 @@ class CheckedTable {
   std::optional<double> number(const CsvRow& row, std::string_view column) const;
   double required_number(const CsvRow& row, std::string_view column) const;
   std::string text(const CsvRow& row, std::string_view column) const;  // "" when absent
+  // Where a cell of the row stands in the file, for an InputError: its column (1-based); 0 when the
+  // column is absent.
+  int column_of(const CsvRow& row, std::string_view column) const;
   // Unknown numeric columns kept as covariates (when the schema allows them).
   const std::vector<std::string>& extra_columns() const { return extra_; }
   const std::vector<int>& extra_indices() const { return extra_index_; }  // their columns, in the same order

@@ -22,6 +22,37 @@ std::optional<double> SlumpComparisonRow::paper_dem_error_percent() const {
   return 100 * (*paper_dem_m - measured_m) / measured_m;
 }
 
+SlumpRunFigures figures_over_fills(const std::vector<SlumpFill>& fills, SlumpRunFigures base) {
+  if (fills.empty()) throw UsageError("the figures over fills need at least one fill");
+  double slump_sum = 0, flow_sum = 0, particle_sum = 0;
+  double slump_lo = fills[0].slump_m, slump_hi = slump_lo, flow_lo = fills[0].slump_flow_m, flow_hi = flow_lo;
+  bool stopped = true;
+  for (std::size_t k = 0; k < fills.size(); ++k) {
+    const SlumpFill& f = fills[k];
+    if (f.seed != fills[0].seed + static_cast<long>(k))
+      throw UsageError(fmt::format("fill {} has seed {}, expected {} (the fills' seeds follow on from the first)",
+                                   k + 1, f.seed, fills[0].seed + static_cast<long>(k)));
+    slump_sum += f.slump_m;
+    flow_sum += f.slump_flow_m;
+    particle_sum += static_cast<double>(f.particles);
+    slump_lo = std::min(slump_lo, f.slump_m);
+    slump_hi = std::max(slump_hi, f.slump_m);
+    flow_lo = std::min(flow_lo, f.slump_flow_m);
+    flow_hi = std::max(flow_hi, f.slump_flow_m);
+    stopped = stopped && f.flow_stopped;
+  }
+  const double n = static_cast<double>(fills.size());
+  base.slump_m = slump_sum / n;
+  base.slump_flow_m = flow_sum / n;
+  base.particles = std::lround(particle_sum / n);
+  base.seed = fills[0].seed;
+  base.fills = static_cast<int>(fills.size());
+  base.slump_range_m = slump_hi - slump_lo;
+  base.slump_flow_range_m = flow_hi - flow_lo;
+  base.flow_stopped = stopped;
+  return base;
+}
+
 std::vector<SlumpComparisonRow> comparison_rows(const SlumpRunFigures& run, const Mix& mix, const std::string& mixes_file,
                                                 const std::vector<SlumpReference>& paper) {
   if (!mix.slump_m || !mix.slump_flow_m)
@@ -39,6 +70,7 @@ std::vector<SlumpComparisonRow> comparison_rows(const SlumpRunFigures& run, cons
   base.mp_diameter_m = run.mp_diameter_m;
   base.shear_modulus_scale = run.shear_modulus_scale;
   base.seed = run.seed;
+  base.fills = run.fills;
   base.cone_scale = run.cone_scale;
   base.flow_stopped = run.flow_stopped;
   base.coarse_aggregate_kg_m3 = k.coarse_aggregate;
@@ -54,9 +86,11 @@ std::vector<SlumpComparisonRow> comparison_rows(const SlumpRunFigures& run, cons
   slump.quantity = "slump";
   slump.measured_m = *mix.slump_m;
   slump.pumpsim_dem_m = run.slump_m;
+  slump.fill_range_m = run.slump_range_m;
   flow.quantity = "slump_flow";
   flow.measured_m = *mix.slump_flow_m;
   flow.pumpsim_dem_m = run.slump_flow_m;
+  flow.fill_range_m = run.slump_flow_range_m;
   if (reference) {
     slump.paper_dem_m = reference->slump_m;
     flow.paper_dem_m = reference->slump_flow_m;
@@ -78,14 +112,14 @@ std::string comparison_csv(const std::vector<SlumpComparisonRow>& rows) {
       "# Slump test: measured (Table 5), the paper's DEM (Table 8) and pumpsim's DEM (pumpsim dem slump), one row per\n"
       "# mix and quantity; errors are (DEM - measured) / measured. Schema: docs/dem-slump.md.\n"
       "mix_id,quantity,measured_mm,paper_dem_mm,pumpsim_dem_mm,pumpsim_error_percent,paper_dem_error_percent,"
-      "particles,mp_diameter_mm,shear_modulus_scale,seed,cone_scale,flow_stopped,coarse_aggregate_kg_m3,binder_kg_m3,"
+      "particles,mp_diameter_mm,shear_modulus_scale,seed,fills,fill_range_mm,cone_scale,flow_stopped,coarse_aggregate_kg_m3,binder_kg_m3,"
       "water_kg_m3,w_c,surface_energy_J_m2,source\n";
   for (const auto& r : rows)
-    out += fmt::format("{},{},{:.1f},{},{:.1f},{:.2f},{},{},{:g},{:g},{},{:g},{},{:g},{:g},{:g},{:g},{},\"{}\"\n",
+    out += fmt::format("{},{},{:.1f},{},{:.1f},{:.2f},{},{},{:g},{:g},{},{},{:.1f},{:g},{},{:g},{:g},{:g},{:g},{},\"{}\"\n",
                        r.mix_id, r.quantity, units::m_to_mm(r.measured_m), optional_mm(r.paper_dem_m, 1),
                        units::m_to_mm(r.pumpsim_dem_m), r.pumpsim_error_percent(),
                        optional_number(r.paper_dem_error_percent(), 2), r.particles, units::m_to_mm(r.mp_diameter_m),
-                       r.shear_modulus_scale, r.seed, r.cone_scale, r.flow_stopped ? 1 : 0, r.coarse_aggregate_kg_m3,
+                       r.shear_modulus_scale, r.seed, r.fills, units::m_to_mm(r.fill_range_m), r.cone_scale, r.flow_stopped ? 1 : 0, r.coarse_aggregate_kg_m3,
                        r.binder_kg_m3, r.water_kg_m3, r.w_c, optional_number(r.surface_energy_J_m2, 3), r.source);
   return out;
 }
@@ -105,9 +139,7 @@ void check_stored_error(const CheckedTable& t, const CsvRow& row, const std::str
   const double computed = 100 * (dem_mm - measured_mm) / measured_mm;
   const double tolerance = 100 * 0.1 / measured_mm + 0.01;
   if (std::fabs(*stored - computed) <= tolerance) return;
-  const int index = t.raw().index(column);
-  const int col = index >= 0 && index < static_cast<int>(row.fields.size()) ? row.fields[index].column : 0;
-  throw InputError(t.file(), row.line, col,
+  throw InputError(t.file(), row.line, t.column_of(row, column),
                    fmt::format("{} is {:.2f} but the row's values give {:.2f} (DEM - measured) / measured; "
                                "the table was edited by hand or is not a pumpsim slump table",
                                column, *stored, computed));
@@ -130,7 +162,9 @@ std::vector<SlumpComparisonRow> load_slump_comparison(const std::string& path) {
       number_column("particles", "particles of the run", 1, false, 1e9),
       number_column("mp_diameter_mm", "mortar particle diameter, mm", 0, true, 100),
       number_column("shear_modulus_scale", "factor on the shear moduli", 0, true, 1),
-      number_column("seed", "random seed", 0, false, 1e15),
+      number_column("seed", "random seed (of the first fill)", 0, false, 1e15),
+      number_column("fills", "fills of the cone averaged (a whole number)", 1, false, 1000),
+      number_column("fill_range_mm", "largest - smallest of the fills' values, mm (0 for one fill)", 0, false, 2000),
       number_column("cone_scale", "geometric scale of the cone (1 = GB/T 50080)", 0, true, 3),
       number_column("flow_stopped", "1 when the flow stopped before the time limit, else 0", 0, false, 1),
       number_column("coarse_aggregate_kg_m3", "coarse aggregate, kg/m3", 0, false, 5000),
@@ -158,6 +192,15 @@ std::vector<SlumpComparisonRow> load_slump_comparison(const std::string& path) {
     r.mp_diameter_m = units::mm_to_m(t.required_number(row, "mp_diameter_mm"));
     r.shear_modulus_scale = t.required_number(row, "shear_modulus_scale");
     r.seed = std::lround(t.required_number(row, "seed"));
+    const double fills = t.required_number(row, "fills");
+    if (fills != std::floor(fills))
+      throw InputError(t.file(), row.line, t.column_of(row, "fills"),
+                       fmt::format("fills must be a whole number of fills, got {:g}", fills));
+    r.fills = static_cast<int>(fills);
+    r.fill_range_m = units::mm_to_m(t.required_number(row, "fill_range_mm"));
+    if (r.fills == 1 && r.fill_range_m != 0)
+      throw InputError(t.file(), row.line, t.column_of(row, "fill_range_mm"),
+                       "fill_range_mm must be 0 for a row of one fill");
     r.cone_scale = t.required_number(row, "cone_scale");
     r.flow_stopped = t.required_number(row, "flow_stopped") > 0.5;
     r.coarse_aggregate_kg_m3 = t.required_number(row, "coarse_aggregate_kg_m3");
@@ -249,7 +292,8 @@ std::string comparison_markdown(const std::vector<SlumpComparisonRow>& rows) {
     const std::string paper = r->paper_dem_m ? fmt::format("{:.0f} | {:+.1f} %", mm(*r->paper_dem_m),
                                                            *r->paper_dem_error_percent())
                                              : std::string("- | -");
-    return fmt::format("{:.0f} | {} | {:.0f} | {:+.1f} % |", mm(r->measured_m), paper, mm(r->pumpsim_dem_m),
+    const std::string range = r->fills > 1 ? fmt::format(" (range {:.0f})", mm(r->fill_range_m)) : std::string();
+    return fmt::format("{:.0f} | {} | {:.0f}{} | {:+.1f} % |", mm(r->measured_m), paper, mm(r->pumpsim_dem_m), range,
                        r->pumpsim_error_percent());
   };
   std::string out =
@@ -261,6 +305,9 @@ std::string comparison_markdown(const std::vector<SlumpComparisonRow>& rows) {
     const SlumpComparisonRow& any = slump ? *slump : *flow;
     std::string note;
     if (!any.is_standard_cone()) note = fmt::format("cone x {:g}: not comparable, left out of the metrics", any.cone_scale);
+    if (any.fills > 1)
+      note += std::string(note.empty() ? "" : "; ") +
+              fmt::format("mean of {} fills (seeds {}-{})", any.fills, any.seed, any.seed + any.fills - 1);
     if (!any.flow_stopped) note += std::string(note.empty() ? "" : "; ") + "flow not stopped at the time limit";
     out += fmt::format("| {} | {} {} {} | {} |\n", id, cells(slump), cells(flow), any.particles, note);
   }

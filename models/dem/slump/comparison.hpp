@@ -6,8 +6,10 @@
 // covariate columns. Schema (docs/dem-slump.md):
 //   mix_id, quantity (slump | slump_flow), measured_mm, paper_dem_mm, pumpsim_dem_mm,
 //   pumpsim_error_percent, paper_dem_error_percent, particles, mp_diameter_mm,
-//   shear_modulus_scale, seed, cone_scale, flow_stopped (0/1), coarse_aggregate_kg_m3,
+//   shear_modulus_scale, seed, fills, fill_range_mm, cone_scale, flow_stopped (0/1), coarse_aggregate_kg_m3,
 //   binder_kg_m3, water_kg_m3, w_c, surface_energy_J_m2, source
+// A row of several fills (`fills` > 1: packings drawn at seeds seed, seed + 1, ...) holds their mean,
+// and fill_range_mm the largest minus the smallest of the fills' values (0 for one fill).
 // paper_dem_mm, paper_dem_error_percent and surface_energy_J_m2 may be blank (a mix the paper has
 // no DEM result or surface energy for). The loader checks the schema, that each stored error is
 // the one its row's values give, and that the cone is the standard one (cone_scale 1) or says
@@ -30,7 +32,9 @@ struct SlumpComparisonRow {
   double pumpsim_dem_m = 0;
   long particles = 0;
   double mp_diameter_m = 0, shear_modulus_scale = 0;
-  long seed = 0;
+  long seed = 0;          // of the first fill
+  int fills = 1;          // fills averaged (seeds seed ... seed + fills - 1)
+  double fill_range_m = 0;  // largest - smallest of the fills' values
   double cone_scale = 1;  // 1: the GB/T 50080 cone; other values are quick checks, not comparable
   bool flow_stopped = false;
   // covariates
@@ -46,19 +50,35 @@ struct SlumpComparisonRow {
   bool is_standard_cone() const { return cone_scale == 1; }
 };
 
-// What one pumpsim run gives for a mix.
+// What pumpsim gives for a mix: one fill's figures, or the mean of several (figures_over_fills).
 struct SlumpRunFigures {
   std::string mix_id;
   double slump_m = 0, slump_flow_m = 0;
   long particles = 0;
   double mp_diameter_m = 0, shear_modulus_scale = 0;
   long seed = 0;
+  int fills = 1;
+  double slump_range_m = 0, slump_flow_range_m = 0;  // largest - smallest over the fills
   double cone_scale = 1;
   bool flow_stopped = false;
   // What made the figures, for the source column: the command line, the commit (a --source-note),
   // the reduction. Must not hold a double quote (the CSV cell is quoted).
   std::string provenance;
 };
+
+// One fill of the cone (a packing drawn at its own seed), as the table needs it.
+struct SlumpFill {
+  long seed = 0;
+  double slump_m = 0, slump_flow_m = 0;
+  long particles = 0;
+  bool flow_stopped = false;
+};
+
+// A mix's figures over its fills, in the order run: the mean slump and slump-flow, the range
+// (largest - smallest) of each, the mean particle count (rounded), the first fill's seed,
+// flow_stopped when every fill's flow stopped; the rest (mix, reduction, cone, provenance) from
+// `base`. Throws UsageError for no fills or fills whose seeds do not follow on from the first.
+SlumpRunFigures figures_over_fills(const std::vector<SlumpFill>& fills, SlumpRunFigures base);
 
 // Two rows (slump, slump-flow) for a run, with the measured values of the mix and the paper's
 // DEM result if it has one. Throws InputError naming the mix table (`mixes_file`) when the mix has
