@@ -37,6 +37,9 @@ double mm(double m) { return units::m_to_mm(m); }
 // mix on one core (2 x 202-261 CPU-s).
 constexpr int kDefaultFills = 2;
 
+// A fill's folder within its mix's, when a mix has several.
+std::string fill_folder_name(long seed) { return fmt::format("seed-{}", seed); }
+
 // A fill's figures as its summary.json gives them (a fill finished before a resumed one).
 SlumpFill fill_from_summary(const std::string& folder) {
   const std::string path = join_path(folder, "summary.json");
@@ -55,15 +58,15 @@ SlumpFill fill_from_summary(const std::string& folder) {
   }
 }
 
-// The fills of a mix in DIR/MIX/fills.json: each fill's figures and folder, their mean and range.
-nlohmann::json fills_json(const std::string& mix_id, const std::vector<SlumpFill>& fills,
-                          const std::vector<std::string>& folders, const SlumpRunFigures& mean) {
+// The fills of a mix in DIR[/MIX]/fills.json: each fill's figures and folder (beside fills.json),
+// their mean and range.
+nlohmann::json fills_json(const std::string& mix_id, const std::vector<SlumpFill>& fills, const SlumpRunFigures& mean) {
   nlohmann::json j;
   j["mix_id"] = mix_id;
   j["fills"] = nlohmann::json::array();
   for (std::size_t k = 0; k < fills.size(); ++k)
     j["fills"].push_back({{"seed", fills[k].seed},
-                          {"folder", folders[k]},
+                          {"folder", fill_folder_name(fills[k].seed)},
                           {"slump_mm", mm(fills[k].slump_m)},
                           {"slump_flow_mm", mm(fills[k].slump_flow_m)},
                           {"particles", fills[k].particles},
@@ -231,15 +234,13 @@ int cmd_dem_slump(const Args& args) {
     const std::string& id = ids[k];
     const std::string folder = ids.size() == 1 ? out : join_path(out, id);
     std::vector<SlumpFill> done;
-    std::vector<std::string> fill_folders;
     SlumpRunFigures figures;
     figures.mix_id = id;
     figures.cone_scale = cone_scale;
     figures.provenance = provenance;
     for (int f = 0; f < fills; ++f) {
       const long seed = first_seed + f;
-      const std::string fill_folder = fills == 1 ? folder : join_path(folder, fmt::format("seed-{}", seed));
-      fill_folders.push_back(fill_folder);
+      const std::string fill_folder = fills == 1 ? folder : join_path(folder, fill_folder_name(seed));
       if (k == first && f < first_fill) {  // finished before the resumed fill
         done.push_back(fill_from_summary(fill_folder));
         continue;
@@ -285,7 +286,7 @@ int cmd_dem_slump(const Args& args) {
     const auto rows = comparison_rows(figures, find_mix(mixes, id), tables->mixes_table.file, paper);
     table.insert(table.end(), rows.begin(), rows.end());
     if (fills > 1) {
-      write_file_atomic(join_path(folder, "fills.json"), fills_json(id, done, fill_folders, figures).dump(2) + "\n");
+      write_file_atomic(join_path(folder, "fills.json"), fills_json(id, done, figures).dump(2) + "\n");
       fmt::print("{}, mean of {} fills: slump {:.1f} mm (range {:.1f}; measured {:.0f}), slump-flow {:.1f} mm (range "
                  "{:.1f}; measured {:.0f})\n",
                  id, fills, mm(figures.slump_m), mm(figures.slump_range_m), mm(rows[0].measured_m),

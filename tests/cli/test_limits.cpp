@@ -104,7 +104,7 @@ TEST_CASE("Limits: an automatic time step with a safety factor above 0.4 is refu
 
 TEST_CASE("Limits: dem slump with a time step above the stability limit is refused, exit 4", "[limits]") {
   const std::string dir = fresh("slump-dt");
-  const auto r = run_pumpsim("dem slump --mix B1 --cone-scale 0.3 --time-step-s 5e-3 --quiet --out " + dir);
+  const auto r = run_pumpsim("dem slump --mix B1 --fills 1 --cone-scale 0.3 --time-step-s 5e-3 --quiet --out " + dir);
   CHECK(r.exit_code == kExitInfeasible);
   CHECK_THAT(r.output, Catch::Contains("the time step 0.005 s (--time-step-s) is above the stability limit"));
   CHECK_FALSE(std::filesystem::exists(dir + "/summary.json"));

@@ -26,7 +26,7 @@ const std::string kRunsPump =
 // A 0.3-scale cone (30/60/90 mm: a few hundred particles) with a soft material (step 8e-5 s) and a
 // short flow.
 const std::string kRunsSlump =
-    "dem slump --mix B1 --cone-scale 0.3 --shear-modulus-scale 0.001 --max-flow-time-s 0.2 --lift-speed-m-s 0.12 "
+    "dem slump --mix B1 --fills 1 --cone-scale 0.3 --shear-modulus-scale 0.001 --max-flow-time-s 0.2 --lift-speed-m-s 0.12 "
     "--snapshot-interval-s 0.1 --quiet --threads 1";
 
 template <class T> bool runs_same_bytes(const std::vector<T>& a, const std::vector<T>& b) {

@@ -14,7 +14,7 @@ namespace {
 const std::string kPump =
     "dem pump --mix B1 --speed-m-s 0.53 --plug-length-m 0.05 --piston-start-m 3.0 --end-time-s 0.03";
 const std::string kSlump =
-    "dem slump --mix B1 --cone-scale 0.3 --shear-modulus-scale 0.001 --max-flow-time-s 0.2 --lift-speed-m-s 0.12 "
+    "dem slump --mix B1 --fills 1 --cone-scale 0.3 --shear-modulus-scale 0.001 --max-flow-time-s 0.2 --lift-speed-m-s 0.12 "
     "--snapshot-interval-s 0.1 --quiet";
 
 void check_twice(const std::string& command, const std::string& name, int threads) {

@@ -21,7 +21,7 @@ namespace {
 // The settings of the checkpoint and determinism tests (a 0.3-scale cone, a soft material, a short
 // flow), for two mixes: A2 settles longer than B1, so it runs more steps.
 const std::string kBatch =
-    "dem slump --mix B1,A2 --cone-scale 0.3 --shear-modulus-scale 0.001 --max-flow-time-s 0.2 "
+    "dem slump --mix B1,A2 --fills 1 --cone-scale 0.3 --shear-modulus-scale 0.001 --max-flow-time-s 0.2 "
     "--lift-speed-m-s 0.12 --snapshot-interval-s 0.1 --quiet --threads 1";
 
 std::int64_t steps_of(const std::string& mix_dir) {
@@ -81,6 +81,50 @@ TEST_CASE("Slump batch resume: stopped in the second mix and resumed, the batch 
   // Each mix's outputs (summary, history, profile, VTK, plot data): the uninterrupted batch's bytes.
   CHECK(difference(straight + "/B1", stopped + "/B1") == "");
   CHECK(difference(straight + "/A2", stopped + "/A2") == "");
+  std::filesystem::remove_all(straight);
+  std::filesystem::remove_all(stopped);
+}
+
+TEST_CASE("Slump fills resume: stopped in a mix's second fill and resumed, the fills and their mean are the "
+          "uninterrupted run's", "[dem_slump][checkpoint]") {
+  const std::string fills_run =
+      "dem slump --mix B1 --fills 2 --cone-scale 0.3 --shear-modulus-scale 0.001 --max-flow-time-s 0.2 "
+      "--lift-speed-m-s 0.12 --snapshot-interval-s 0.1 --quiet --threads 1";
+  const std::string straight = fresh("fills-straight"), stopped = fresh("fills-stopped");
+  REQUIRE(run_pumpsim(fills_run + " --out " + straight).exit_code == 0);
+  const auto straight_rows = table_rows(straight);
+  REQUIRE(straight_rows.size() == 2);
+  // Seed 2's fill settles longer than seed 1's: a step only the second fill reaches.
+  const std::int64_t first_steps = steps_of(straight + "/seed-1"), second_steps = steps_of(straight + "/seed-2");
+  REQUIRE(second_steps > first_steps + 100);
+  const std::int64_t stop = (first_steps + second_steps) / 2;
+
+  const auto first_session = run_pumpsim(fills_run + " --out " + stopped + " --stop-at-step " + std::to_string(stop));
+  REQUIRE(first_session.exit_code == pumpsim::kExitInterrupted);
+  CHECK_THAT(first_session.output, Catch::Contains("B1 seed 1: slump"));
+  CHECK(std::filesystem::exists(stopped + "/seed-1/summary.json"));
+  CHECK_FALSE(std::filesystem::exists(stopped + "/seed-2/summary.json"));
+  CHECK_FALSE(std::filesystem::exists(stopped + "/slump_table.csv"));  // the mix is not finished
+  CHECK(pumpsim::dem::read_checkpoint_manifest(pumpsim::dem::checkpoint_folder(stopped)).label == "B1/seed-2");
+
+  const auto resumed = run_pumpsim("dem resume " + stopped);
+  REQUIRE(resumed.exit_code == 0);
+  CHECK_THAT(resumed.output, Catch::Contains("resuming from step " + std::to_string(stop)));
+  CHECK_THAT(resumed.output, Catch::Contains("B1 seed 2: slump"));
+  CHECK_THAT(resumed.output, !Catch::Contains("B1 seed 1: slump"));  // read back from its summary.json
+  // The mean and range (the table, fills.json) and each fill's outputs: the uninterrupted run's.
+  const auto rows = table_rows(stopped);
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0] == straight_rows[0]);
+  CHECK(rows[1] == straight_rows[1]);
+  CHECK(difference(straight + "/seed-1", stopped + "/seed-1") == "");
+  CHECK(difference(straight + "/seed-2", stopped + "/seed-2") == "");
+  // fills.json: the first fill's figures read back from its summary.json (mm, to 17 digits).
+  const auto fills_of = [](const std::string& dir) { return nlohmann::json::parse(read_file(dir + "/fills.json")); };
+  const auto a = fills_of(straight), b = fills_of(stopped);
+  for (const char* key : {"slump_mm", "slump_flow_mm", "slump_range_mm", "slump_flow_range_mm"})
+    CHECK(b[key].get<double>() == Approx(a[key].get<double>()).epsilon(1e-12));
+  CHECK(b["fills"][0]["folder"] == "seed-1");
   std::filesystem::remove_all(straight);
   std::filesystem::remove_all(stopped);
 }

@@ -56,7 +56,7 @@ const std::vector<GoldenCase>& golden_cases() {
        {1e-9, 0},
        kDemWhy},
       {"slump",
-       {"dem", "slump", "--mix", "B1", "--cone-scale", "0.3", "--shear-modulus-scale", "0.001", "--lift-speed-m-s",
+       {"dem", "slump", "--mix", "B1", "--fills", "1", "--cone-scale", "0.3", "--shear-modulus-scale", "0.001", "--lift-speed-m-s",
         "0.15", "--max-flow-time-s", "2", "--threads", "1", "--checkpoint-minutes", "0", "--quiet", "--out", "{out}"},
        {"summary.json", "history.csv", "slump_table.csv"},
        {1e-9, 0},

@@ -129,6 +129,10 @@ ColumnSpec blank_allowed(ColumnSpec c) {
   c.blank_ok = true;
   return c;
 }
+ColumnSpec absent_allowed(ColumnSpec c) {
+  c.required = false;
+  return c;
+}
 
 // A stored error must be the one the row's rounded values give: (DEM - measured) / measured, within
 // the rounding of the file (values to 0.1 mm, errors to 0.01 %).
@@ -163,8 +167,10 @@ std::vector<SlumpComparisonRow> load_slump_comparison(const std::string& path) {
       number_column("mp_diameter_mm", "mortar particle diameter, mm", 0, true, 100),
       number_column("shear_modulus_scale", "factor on the shear moduli", 0, true, 1),
       number_column("seed", "random seed (of the first fill)", 0, false, 1e15),
-      number_column("fills", "fills of the cone averaged (a whole number)", 1, false, 1000),
-      number_column("fill_range_mm", "largest - smallest of the fills' values, mm (0 for one fill)", 0, false, 2000),
+      // Absent in a table written before fills (one fill each); present, never blank.
+      absent_allowed(number_column("fills", "fills of the cone averaged (a whole number)", 1, false, 1000)),
+      absent_allowed(
+          number_column("fill_range_mm", "largest - smallest of the fills' values, mm (0 for one fill)", 0, false, 2000)),
       number_column("cone_scale", "geometric scale of the cone (1 = GB/T 50080)", 0, true, 3),
       number_column("flow_stopped", "1 when the flow stopped before the time limit, else 0", 0, false, 1),
       number_column("coarse_aggregate_kg_m3", "coarse aggregate, kg/m3", 0, false, 5000),
@@ -192,12 +198,12 @@ std::vector<SlumpComparisonRow> load_slump_comparison(const std::string& path) {
     r.mp_diameter_m = units::mm_to_m(t.required_number(row, "mp_diameter_mm"));
     r.shear_modulus_scale = t.required_number(row, "shear_modulus_scale");
     r.seed = std::lround(t.required_number(row, "seed"));
-    const double fills = t.required_number(row, "fills");
+    const double fills = t.number(row, "fills").value_or(1);
     if (fills != std::floor(fills))
       throw InputError(t.file(), row.line, t.column_of(row, "fills"),
                        fmt::format("fills must be a whole number of fills, got {:g}", fills));
     r.fills = static_cast<int>(fills);
-    r.fill_range_m = units::mm_to_m(t.required_number(row, "fill_range_mm"));
+    r.fill_range_m = units::mm_to_m(t.number(row, "fill_range_mm").value_or(0));
     if (r.fills == 1 && r.fill_range_m != 0)
       throw InputError(t.file(), row.line, t.column_of(row, "fill_range_mm"),
                        "fill_range_mm must be 0 for a row of one fill");

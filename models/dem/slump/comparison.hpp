@@ -9,7 +9,8 @@
 //   shear_modulus_scale, seed, fills, fill_range_mm, cone_scale, flow_stopped (0/1), coarse_aggregate_kg_m3,
 //   binder_kg_m3, water_kg_m3, w_c, surface_energy_J_m2, source
 // A row of several fills (`fills` > 1: packings drawn at seeds seed, seed + 1, ...) holds their mean,
-// and fill_range_mm the largest minus the smallest of the fills' values (0 for one fill).
+// and fill_range_mm the largest minus the smallest of the fills' values (0 for one fill); a table
+// without the two columns (written before fills) is of one fill a row.
 // paper_dem_mm, paper_dem_error_percent and surface_energy_J_m2 may be blank (a mix the paper has
 // no DEM result or surface energy for). The loader checks the schema, that each stored error is
 // the one its row's values give, and that the cone is the standard one (cone_scale 1) or says
