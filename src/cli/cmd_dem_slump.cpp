@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "models/dem/slump/comparison.hpp"
+#include "models/dem/slump/measure.hpp"
 #include "models/dem/slump/slump_case.hpp"
 #include "models/dem/slump/slump_outputs.hpp"
 #include "src/cli/cli.hpp"
@@ -52,6 +53,8 @@ SlumpFill fill_from_summary(const std::string& folder) {
     f.slump_flow_m = units::mm_to_m(j.at("slump_flow_mm").get<double>());
     f.particles = j.at("particles").get<long>();
     f.flow_stopped = j.at("flow_stopped").get<bool>();
+    f.largest_diameter_m = units::mm_to_m(j.at("largest_diameter_mm").get<double>());
+    f.perpendicular_diameter_m = units::mm_to_m(j.at("perpendicular_diameter_mm").get<double>());
     return f;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path, 0, 0, fmt::format("not the summary.json of a finished slump fill ({})", e.what()));
@@ -69,6 +72,10 @@ nlohmann::json fills_json(const std::string& mix_id, const std::vector<SlumpFill
                           {"folder", fill_folder_name(fills[k].seed)},
                           {"slump_mm", mm(fills[k].slump_m)},
                           {"slump_flow_mm", mm(fills[k].slump_flow_m)},
+                          {"largest_diameter_mm", mm(fills[k].largest_diameter_m)},
+                          {"perpendicular_diameter_mm", mm(fills[k].perpendicular_diameter_m)},
+                          {"diameters_within_50_mm",
+                           diameters_agree_gbt(fills[k].largest_diameter_m, fills[k].perpendicular_diameter_m)},
                           {"particles", fills[k].particles},
                           {"flow_stopped", fills[k].flow_stopped}});
   j["slump_mm"] = mm(mean.slump_m);
@@ -266,7 +273,8 @@ int cmd_dem_slump(const Args& args) {
       figures.flow_stopped = r.flow_stopped;
       const auto rows = comparison_rows(figures, find_mix(mixes, id), tables->mixes_table.file, paper);
       write_slump_outputs(r, s, rows, fill_folder);
-      done.push_back({seed, r.slump_m, r.flow.mean_m, r.particles, r.flow_stopped});
+      done.push_back({seed, r.slump_m, r.flow.mean_m, r.particles, r.flow_stopped, r.flow.largest_m,
+                      r.flow.perpendicular_m});
       fmt::print("{}: slump {:.0f} mm (measured {:.0f}), slump-flow {:.0f} mm (measured {:.0f}; diameters {:.0f} "
                  "and {:.0f}), {} particles, {:.0f} s wall, {:.0f} s CPU (packing {:.0f} s, settle {:.0f} s, flow "
                  "{:.0f} s){}\n",

@@ -1,10 +1,9 @@
 // A batch of slump runs (`pumpsim dem slump --mix B1,A2`) stopped in its second mix and continued by
 // `pumpsim dem resume`: the finished first mix is read back from slump_table.csv, not run again,
 // the second continues from its checkpoint, and the batch's outputs (the rows of slump_table.csv,
-// each mix's folder) are the uninterrupted batch's bit for bit, but for one figure: a row read back
-// from the table writes its pumpsim_error_percent again from pumpsim_dem_mm as the table rounds it
-// (0.1 mm; models/dem/slump/comparison.cpp), so the first mix's error may differ in its last
-// digit (B1's slump-flow: -83.33 % resumed, -83.32 % straight). The smallest cone the slump tests use.
+// each mix's folder) are the uninterrupted batch's bit for bit (a row read back keeps the errors
+// the table stored). And a mix of two fills stopped in its second: the first fill is read back
+// from its summary.json. The smallest cone the slump tests use.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>

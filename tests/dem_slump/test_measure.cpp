@@ -141,3 +141,10 @@ TEST_CASE("Slump measure: the bulk of a heap, against closed forms for a sphere,
   CHECK(heap_bulk(x, radii, 0.001, 0.05).core_solid_fraction > 1.2 * cube.core_solid_fraction);
   CHECK(heap_bulk({}, {}, 0.002, 0.05).core_points == 0);
 }
+
+TEST_CASE("Slump measure: GB/T 50080 takes the mean of two diameters that differ by less than 50 mm", "[dem_slump]") {
+  CHECK(diameters_agree_gbt(0.560, 0.5101));
+  CHECK(diameters_agree_gbt(0.5101, 0.560));
+  CHECK_FALSE(diameters_agree_gbt(0.560, 0.510));  // 50 mm: not less than 50
+  CHECK_FALSE(diameters_agree_gbt(0.436, 0.541));
+}

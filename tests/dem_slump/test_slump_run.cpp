@@ -172,6 +172,8 @@ TEST_CASE("Slump CLI: a tiny cone's two fills write their outputs in seed-1 and 
   const auto fills = nlohmann::json::parse(fills_in);
   REQUIRE(fills["fills"].size() == 2);
   CHECK(fills["fills"][1]["slump_mm"].get<double>() == summaries[1]["slump_mm"].get<double>());
+  for (const char* key : {"largest_diameter_mm", "perpendicular_diameter_mm", "diameters_within_50_mm"})
+    CHECK(fills["fills"][0][key] == summaries[0][key]);
   CHECK(fills["slump_mm"].get<double>() == Approx(0.5 * (summaries[0]["slump_mm"].get<double>() +
                                                          summaries[1]["slump_mm"].get<double>())));
   CHECK_THAT(rows[0].source, Catch::Contains("the mean of 2 fills, seeds 1-2"));

@@ -73,6 +73,9 @@ struct SlumpFill {
   double slump_m = 0, slump_flow_m = 0;
   long particles = 0;
   bool flow_stopped = false;
+  // The slump-flow's two diameters (GB/T 50080 takes their mean when they differ by less than
+  // 50 mm), for the fills' record (fills.json); the figures over fills do not use them.
+  double largest_diameter_m = 0, perpendicular_diameter_m = 0;
 };
 
 // A mix's figures over its fills, in the order run: the mean slump and slump-flow, the range

@@ -46,6 +46,12 @@ struct SlumpFlow {
 };
 SlumpFlow slump_flow(const std::vector<Vec3>& positions, const std::vector<double>& radii, const SlumpGauge& g);
 
+// GB/T 50080-2016: the slump-flow is the mean of the two diameters when they differ by less than
+// 50 mm (else the test is not valid).
+inline bool diameters_agree_gbt(double largest_m, double perpendicular_m) {
+  return largest_m - perpendicular_m < 0.050 && perpendicular_m - largest_m < 0.050;
+}
+
 // The surface of the heap along a line through the axis: for bins of width `bin_m` of the signed
 // distance s along the line, the highest particle top among the particles in the strip
 // (NaN where the bin is empty). s_m holds the bin centres.

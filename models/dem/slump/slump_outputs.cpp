@@ -23,8 +23,7 @@ nlohmann::json slump_summary_json(const SlumpResult& r, const SlumpSpec& spec, c
   j["largest_diameter_mm"] = mm(r.flow.largest_m);
   j["perpendicular_diameter_mm"] = mm(r.flow.perpendicular_m);
   j["largest_diameter_angle_deg"] = units::rad_to_deg(r.flow.largest_angle_rad);
-  // GB/T 50080: the result is valid when the two diameters differ by less than 50 mm.
-  j["diameters_within_50_mm"] = std::fabs(r.flow.largest_m - r.flow.perpendicular_m) < 0.050;
+  j["diameters_within_50_mm"] = diameters_agree_gbt(r.flow.largest_m, r.flow.perpendicular_m);
   j["fill_height_mm"] = mm(r.fill_height_m);
   j["final_top_height_mm"] = mm(r.top_height_m);
   j["particles"] = r.particles;
