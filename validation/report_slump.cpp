@@ -60,6 +60,8 @@ nlohmann::json slump_section_json(const SlumpSection& s) {
                           {"paper_dem_mm", r.paper_dem_m ? nlohmann::json(units::m_to_mm(*r.paper_dem_m)) : nlohmann::json(nullptr)},
                           {"paper_dem_error_percent",
                            r.paper_dem_m ? nlohmann::json(*r.paper_dem_error_percent()) : nlohmann::json(nullptr)},
+                          {"fills", r.fills},
+                          {"fill_range_mm", units::m_to_mm(r.fill_range_m)},
                           {"flow_stopped", r.flow_stopped},
                           {"cone_scale", r.cone_scale}};
     j["rows"].push_back(row);

@@ -91,6 +91,8 @@ TEST_CASE("Slump report: the section shows measured, the paper's DEM and pumpsim
   CHECK_THAT(md, Contains("computed by pumpsim: test rows"));
   const auto j = slump_section_json(s);
   CHECK(j["rows"].size() == 18);
+  CHECK(j["rows"][0]["fills"] == 1);  // one fill a row: no range
+  CHECK(j["rows"][0]["fill_range_mm"] == 0.0);
   CHECK(j["metrics"]["slump"]["pumpsim_dem"]["mape_percent"].get<double>() == Approx(10.0).margin(0.01));
   std::remove(path.c_str());
 }
