@@ -27,6 +27,21 @@ std::int64_t steps_of(const std::string& mix_dir) {
   return nlohmann::json::parse(read_file(mix_dir + "/summary.json")).at("steps").get<std::int64_t>();
 }
 
+// A step the run in `first_dir` never reaches (it ends before) and the one in `second_dir` does:
+// half-way between their last steps.
+std::int64_t step_only_second_reaches(const std::string& first_dir, const std::string& second_dir) {
+  const std::int64_t first = steps_of(first_dir), second = steps_of(second_dir);
+  REQUIRE(second > first + 100);
+  return (first + second) / 2;
+}
+
+// The first session: `command` into `dir`, stopped at `step` (exit: interrupted).
+PumpsimRun stopped_at(const std::string& command, const std::string& dir, std::int64_t step) {
+  auto r = run_pumpsim(command + " --out " + dir + " --stop-at-step " + std::to_string(step));
+  REQUIRE(r.exit_code == pumpsim::kExitInterrupted);
+  return r;
+}
+
 // The rows of a slump table (comment and header lines left out), the output folder's name replaced.
 std::vector<std::string> table_rows(const std::string& dir) {
   std::vector<std::string> rows;
@@ -48,12 +63,8 @@ TEST_CASE("Slump batch resume: stopped in the second mix and resumed, the batch 
   const auto straight_rows = table_rows(straight);
   REQUIRE(straight_rows.size() == 4);  // slump and slump-flow of each mix
   // A step the first mix never reaches (its run ends before it) and the second does.
-  const std::int64_t first_steps = steps_of(straight + "/B1"), second_steps = steps_of(straight + "/A2");
-  REQUIRE(second_steps > first_steps + 100);
-  const std::int64_t stop = (first_steps + second_steps) / 2;
-
-  const auto first_session = run_pumpsim(kBatch + " --out " + stopped + " --stop-at-step " + std::to_string(stop));
-  REQUIRE(first_session.exit_code == pumpsim::kExitInterrupted);
+  const std::int64_t stop = step_only_second_reaches(straight + "/B1", straight + "/A2");
+  const auto first_session = stopped_at(kBatch, stopped, stop);
   CHECK_THAT(first_session.output, Catch::Contains("B1: slump"));
   // The first mix is in the table (written after every mix), the second is not finished.
   const auto rows_after_stop = table_rows(stopped);
@@ -94,12 +105,8 @@ TEST_CASE("Slump fills resume: stopped in a mix's second fill and resumed, the f
   const auto straight_rows = table_rows(straight);
   REQUIRE(straight_rows.size() == 2);
   // Seed 2's fill settles longer than seed 1's: a step only the second fill reaches.
-  const std::int64_t first_steps = steps_of(straight + "/seed-1"), second_steps = steps_of(straight + "/seed-2");
-  REQUIRE(second_steps > first_steps + 100);
-  const std::int64_t stop = (first_steps + second_steps) / 2;
-
-  const auto first_session = run_pumpsim(fills_run + " --out " + stopped + " --stop-at-step " + std::to_string(stop));
-  REQUIRE(first_session.exit_code == pumpsim::kExitInterrupted);
+  const std::int64_t stop = step_only_second_reaches(straight + "/seed-1", straight + "/seed-2");
+  const auto first_session = stopped_at(fills_run, stopped, stop);
   CHECK_THAT(first_session.output, Catch::Contains("B1 seed 1: slump"));
   CHECK(std::filesystem::exists(stopped + "/seed-1/summary.json"));
   CHECK_FALSE(std::filesystem::exists(stopped + "/seed-2/summary.json"));
