@@ -222,7 +222,7 @@ int cmd_dem_slump(const Args& args) {
   std::size_t first = 0;
   int first_fill = 0;
   if (control.resuming()) {
-    const std::string label = control.resumed_label();
+    const std::string& label = control.resumed_label();
     const std::string mix_of_label = label.substr(0, label.find('/'));
     const auto at = std::find(ids.begin(), ids.end(), mix_of_label);
     const auto bad_label = [&](const std::string& why) {

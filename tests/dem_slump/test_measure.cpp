@@ -1,5 +1,6 @@
 // Slump and slump-flow read from particle positions (measure.hpp), on layouts with known answers.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 
 #include "models/dem/slump/measure.hpp"
@@ -70,6 +71,18 @@ TEST_CASE("Slump measure: an elliptic spread gives its axes, the standard's mean
   CHECK(f.perpendicular_m == Approx(2 * (b + r)).margin(2 * r));
   CHECK(f.mean_m == Approx(0.5 * (f.largest_m + f.perpendicular_m)).epsilon(1e-15));
   CHECK(f.mean_m == Approx(a + b + 2 * r).margin(2 * r));
+  // The diameter by direction (1 degree steps): the one read along each direction, the largest
+  // among them, the ellipse's 2 (r(theta) + r) at 0, 45 and 90 degrees, r(theta) = a b /
+  // sqrt(b^2 cos^2 + a^2 sin^2).
+  REQUIRE(f.diameter_by_angle_m.size() == 180);
+  CHECK(f.diameter_by_angle_m[0] == along_x);
+  CHECK(f.diameter_by_angle_m[90] == spread_diameter_m(l.x, l.r, g, 0.5 * M_PI));
+  CHECK(*std::max_element(f.diameter_by_angle_m.begin(), f.diameter_by_angle_m.end()) == f.largest_m);
+  for (int deg : {0, 45, 90}) {
+    const double t = deg * M_PI / 180;
+    const double radius = a * b / std::sqrt(b * b * std::cos(t) * std::cos(t) + a * a * std::sin(t) * std::sin(t));
+    CHECK(f.diameter_by_angle_m[deg] == Approx(2 * (radius + r)).margin(2 * 2 * r));
+  }
   // A sphere that rolled 10 cm beyond the edge along x is not part of the mass.
   l.add(a + 0.1, 0, r, r);
   CHECK(spread_diameter_m(l.x, l.r, g, 0) == Approx(along_x).epsilon(1e-12));

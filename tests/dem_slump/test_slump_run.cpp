@@ -146,7 +146,7 @@ TEST_CASE("Slump CLI: a tiny cone's two fills write their outputs in seed-1 and 
   std::vector<nlohmann::json> summaries;
   for (const char* fill : {"/seed-1/", "/seed-2/"}) {
     for (const char* f : {"summary.json", "history.csv", "profile.csv", "profile.svg", "history.svg", "energy.svg",
-                          "vtk/slump_final.vtk"})
+                          "spread.csv", "spread.svg", "vtk/slump_final.vtk"})
       CHECK(exists(out + fill + f));
     std::ifstream in(out + fill + "summary.json");
     summaries.push_back(nlohmann::json::parse(in));

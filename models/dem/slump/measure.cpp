@@ -157,9 +157,11 @@ double spread_diameter_m(const std::vector<Vec3>& positions, const std::vector<d
 SlumpFlow slump_flow(const std::vector<Vec3>& positions, const std::vector<double>& radii, const SlumpGauge& g) {
   SlumpFlow f;
   const int n = std::max(1, static_cast<int>(std::lround(180.0 / g.angle_step_deg)));
+  f.diameter_by_angle_m.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     const double theta = units::pi * i / n;
     const double d = spread_diameter_m(positions, radii, g, theta);
+    f.diameter_by_angle_m.push_back(d);
     if (d > f.largest_m) {
       f.largest_m = d;
       f.largest_angle_rad = theta;

@@ -43,6 +43,9 @@ struct SlumpFlow {
   double largest_angle_rad = 0;
   double perpendicular_m = 0;  // the diameter at right angles to it
   double mean_m = 0;           // slump-flow = (largest + perpendicular) / 2
+  // The diameter along each direction scanned, at pi * i / n for i = 0 ... n - 1 (n = 180 /
+  // angle_step_deg): how round the heap is.
+  std::vector<double> diameter_by_angle_m;
 };
 SlumpFlow slump_flow(const std::vector<Vec3>& positions, const std::vector<double>& radii, const SlumpGauge& g);
 

@@ -134,6 +134,15 @@ std::string slump_profile_csv(const SlumpResult& r) {
   return out;
 }
 
+// The spread's diameter along each direction scanned (the final heap).
+std::string slump_spread_csv(const SlumpResult& r) {
+  std::string out = "direction_deg,diameter_mm\n";
+  const auto& d = r.flow.diameter_by_angle_m;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    out += fmt::format("{:.2f},{:.2f}\n", 180.0 * static_cast<double>(i) / static_cast<double>(d.size()), mm(d[i]));
+  return out;
+}
+
 PlotSeries profile_series(const std::string& title, const HeightProfile& p, int point_type) {
   PlotSeries s;
   s.title = title;
@@ -147,7 +156,7 @@ PlotSeries profile_series(const std::string& title, const HeightProfile& p, int 
   return s;
 }
 
-void write_slump_plots(const SlumpResult& r, const std::string& folder) {
+void write_slump_plots(const SlumpResult& r, const std::vector<SlumpComparisonRow>& rows, const std::string& folder) {
   PlotSpec profile;
   profile.title = fmt::format("Slump test {}: surface of the concrete, slump {:.0f} mm, slump-flow {:.0f} mm", r.mix_id,
                               mm(r.slump_m), mm(r.flow.mean_m));
@@ -168,6 +177,39 @@ void write_slump_plots(const SlumpResult& r, const std::string& folder) {
   profile.y_max = std::max(h, mm(r.fill_height_m)) * 1.15;
   profile.key_position = "top right";
   render_plot(profile, join_path(folder, "profile"));
+
+  // How round the heap is: its diameter along every direction, beside the slump-flow (the mean
+  // of the largest and the one perpendicular to it) and the measured one.
+  PlotSpec spread;
+  spread.title = fmt::format("Slump test {}: the spread's diameter by direction (largest {:.0f} mm at {:.0f} deg)",
+                             r.mix_id, mm(r.flow.largest_m), units::rad_to_deg(r.flow.largest_angle_rad));
+  spread.x_label = "direction in the plate's plane (degrees from x)";
+  spread.y_label = "diameter of the continuous mass (mm)";
+  PlotSeries by_angle;
+  by_angle.title = "final heap";
+  by_angle.style = "lines";
+  const auto& d = r.flow.diameter_by_angle_m;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    by_angle.x.push_back(180.0 * static_cast<double>(i) / static_cast<double>(d.size()));
+    by_angle.y.push_back(mm(d[i]));
+  }
+  spread.series = {by_angle};
+  const auto level = [&](const std::string& title, double value_mm) {
+    PlotSeries s;
+    s.title = title;
+    s.style = "lines";
+    s.x = {0, 180};
+    s.y = {value_mm, value_mm};
+    spread.series.push_back(s);
+  };
+  level(fmt::format("slump-flow {:.0f} mm", mm(r.flow.mean_m)), mm(r.flow.mean_m));
+  for (const auto& row : rows)  // a scaled cone's is not comparable with the measured
+    if (row.quantity == "slump_flow" && row.is_standard_cone()) level(fmt::format("measured {:.0f} mm", mm(row.measured_m)), mm(row.measured_m));
+  spread.x_min = 0;
+  spread.x_max = 180;
+  spread.y_min = 0;
+  spread.key_position = "bottom right";
+  render_plot(spread, join_path(folder, "spread"));
 
   PlotSpec history;
   history.title = fmt::format("Slump test {}: time history (stages from the kinetic energy)", r.mix_id);
@@ -226,7 +268,8 @@ void write_slump_outputs(const SlumpResult& r, const SlumpSpec& spec, const std:
   write_file_atomic(join_path(folder, "summary.json"), slump_summary_json(r, spec, rows).dump(2) + "\n");
   write_file_atomic(join_path(folder, "history.csv"), slump_history_csv(r));
   write_file_atomic(join_path(folder, "profile.csv"), slump_profile_csv(r));
-  write_slump_plots(r, folder);
+  write_file_atomic(join_path(folder, "spread.csv"), slump_spread_csv(r));
+  write_slump_plots(r, rows, folder);
 }
 
 }  // namespace pumpsim::dem

@@ -16,7 +16,11 @@ namespace pumpsim::dem {
 
 nlohmann::json slump_summary_json(const SlumpResult& r, const SlumpSpec& spec, const std::vector<SlumpComparisonRow>& rows);
 std::string slump_profile_csv(const SlumpResult& r);
-void write_slump_plots(const SlumpResult& r, const std::string& folder);
+// The final spread's diameter along each direction scanned: direction_deg, diameter_mm.
+std::string slump_spread_csv(const SlumpResult& r);
+// profile, spread (the diameter by direction, with the slump-flow and the measured one of `rows`),
+// history and energy plots.
+void write_slump_plots(const SlumpResult& r, const std::vector<SlumpComparisonRow>& rows, const std::string& folder);
 // All of the above into folder (made if missing; each file written atomically).
 void write_slump_outputs(const SlumpResult& r, const SlumpSpec& spec, const std::vector<SlumpComparisonRow>& rows,
                          const std::string& folder);
