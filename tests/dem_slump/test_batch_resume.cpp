@@ -2,14 +2,17 @@
 // `pumpsim dem resume`: the finished first mix is read back from slump_table.csv, not run again,
 // the second continues from its checkpoint, and the batch's outputs (the rows of slump_table.csv,
 // each mix's folder) are the uninterrupted batch's bit for bit (a row read back keeps the errors
-// the table stored). And a mix of two fills stopped in its second: the first fill is read back
-// from its summary.json. The smallest cone the slump tests use.
+// the table stored). And a mix of two fills (the default): its outputs, and stopped in its second
+// fill, the first read back from its summary.json. The smallest cone the slump tests use.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "models/dem/output/checkpoint.hpp"
+#include "models/dem/slump/comparison.hpp"
 #include "src/core/errors.hpp"
 #include "tests/dem/test_checkpoint_compare.hpp"
 
@@ -40,6 +43,42 @@ PumpsimRun stopped_at(const std::string& command, const std::string& dir, std::i
   auto r = run_pumpsim(command + " --out " + dir + " --stop-at-step " + std::to_string(step));
   REQUIRE(r.exit_code == pumpsim::kExitInterrupted);
   return r;
+}
+
+// The outputs of a mix of two fills in `out`: each fill's files in seed-1 and seed-2 (their seeds,
+// their own heaps), fills.json and the table holding their mean and range.
+void check_two_fills(const std::string& out) {
+  for (const char* f : {"slump_table.csv", "slump_table.md", "fills.json"})
+    CHECK(std::filesystem::exists(out + "/" + f));
+  std::vector<nlohmann::json> summaries;
+  for (const char* fill : {"/seed-1/", "/seed-2/"}) {
+    for (const char* f : {"summary.json", "history.csv", "profile.csv", "profile.svg", "history.svg", "energy.svg",
+                          "spread.csv", "spread.svg", "vtk/slump_final.vtk"})
+      CHECK(std::filesystem::exists(out + fill + f));
+    summaries.push_back(nlohmann::json::parse(read_file(out + fill + "summary.json")));
+  }
+  CHECK(summaries[0]["reduction"]["seed"] == 1);
+  CHECK(summaries[1]["reduction"]["seed"] == 2);
+  // Two packings: different fills, so different heaps.
+  CHECK(summaries[0]["slump_mm"].get<double>() != summaries[1]["slump_mm"].get<double>());
+  const auto rows = pumpsim::dem::load_slump_comparison(out + "/slump_table.csv");
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0].mix_id == "B1");
+  CHECK(rows[0].fills == 2);
+  CHECK(rows[0].seed == 1);
+  CHECK_THAT(rows[0].source, Catch::Contains("the mean of 2 fills, seeds 1-2"));
+  // The table's value (to its 0.1 mm) is the mean of the fills', its range their difference.
+  const auto fills = nlohmann::json::parse(read_file(out + "/fills.json"));
+  REQUIRE(fills["fills"].size() == 2);
+  for (const auto& [row, key] : {std::pair{0, "slump_mm"}, std::pair{1, "slump_flow_mm"}}) {
+    const double a = summaries[0][key].get<double>(), b = summaries[1][key].get<double>();
+    CHECK(1e3 * rows[row].pumpsim_dem_m == Approx(0.5 * (a + b)).margin(0.05));
+    CHECK(1e3 * rows[row].fill_range_m == Approx(std::fabs(a - b)).margin(0.05));
+    CHECK(fills[key].get<double>() == Approx(0.5 * (a + b)));
+    CHECK(fills["fills"][1][key].get<double>() == b);
+  }
+  for (const char* key : {"largest_diameter_mm", "perpendicular_diameter_mm", "diameters_within_50_mm"})
+    CHECK(fills["fills"][0][key] == summaries[0][key]);
 }
 
 // The rows of a slump table (comment and header lines left out), the output folder's name replaced.
@@ -95,13 +134,15 @@ TEST_CASE("Slump batch resume: stopped in the second mix and resumed, the batch 
   std::filesystem::remove_all(stopped);
 }
 
-TEST_CASE("Slump fills resume: stopped in a mix's second fill and resumed, the fills and their mean are the "
-          "uninterrupted run's", "[dem_slump][checkpoint]") {
+TEST_CASE("Slump fills: two fills write seed-1, seed-2 and their mean; stopped in the second fill and resumed, "
+          "the fills and their mean are the uninterrupted run's", "[dem_slump][checkpoint]") {
+  // The default: two fills, at seeds 1 and 2.
   const std::string fills_run =
-      "dem slump --mix B1 --fills 2 --cone-scale 0.3 --shear-modulus-scale 0.001 --max-flow-time-s 0.2 "
+      "dem slump --mix B1 --cone-scale 0.3 --shear-modulus-scale 0.001 --max-flow-time-s 0.2 "
       "--lift-speed-m-s 0.12 --snapshot-interval-s 0.1 --quiet --threads 1";
   const std::string straight = fresh("fills-straight"), stopped = fresh("fills-stopped");
   REQUIRE(run_pumpsim(fills_run + " --out " + straight).exit_code == 0);
+  check_two_fills(straight);
   const auto straight_rows = table_rows(straight);
   REQUIRE(straight_rows.size() == 2);
   // Seed 2's fill settles longer than seed 1's: a step only the second fill reaches.

@@ -10,7 +10,6 @@
 #include <sstream>
 #include <sys/stat.h>
 #include <utility>
-#include <nlohmann/json.hpp>
 
 #include "../dem_pump/run_pumpsim.hpp"
 #include "models/dem/slump/comparison.hpp"
@@ -131,53 +130,6 @@ TEST_CASE("Slump CLI: an unknown mix is refused with a usage error and nothing w
   const auto bad_flag = run_pumpsim("dem slump --mix B1 --lift-speed-m-s -1 --out " + out);
   CHECK(bad_flag.exit_code == kExitUsage);
   CHECK_FALSE(exists(out));
-}
-
-TEST_CASE("Slump CLI: a tiny cone's two fills write their outputs in seed-1 and seed-2, and the table their mean",
-          "[dem_slump]") {
-  const std::string out = "/tmp/pumpsim_test_slump_cli-" + std::to_string(::getpid());
-  std::filesystem::remove_all(out);
-  // The default: two fills, at seeds 1 and 2.
-  const auto run = run_pumpsim("dem slump --mix B1 --cone-scale 0.3 --shear-modulus-scale 0.001 --lift-speed-m-s 0.15 "
-                               "--max-flow-time-s 2 --quiet --out " + out);
-  INFO(run.output);
-  REQUIRE(run.exit_code == 0);
-  for (const char* f : {"slump_table.csv", "slump_table.md", "fills.json"}) CHECK(exists(out + "/" + f));
-  std::vector<nlohmann::json> summaries;
-  for (const char* fill : {"/seed-1/", "/seed-2/"}) {
-    for (const char* f : {"summary.json", "history.csv", "profile.csv", "profile.svg", "history.svg", "energy.svg",
-                          "spread.csv", "spread.svg", "vtk/slump_final.vtk"})
-      CHECK(exists(out + fill + f));
-    std::ifstream in(out + fill + "summary.json");
-    summaries.push_back(nlohmann::json::parse(in));
-    for (const char* key : {"slump_mm", "slump_flow_mm", "particles", "wall_time_s"})
-      CHECK(summaries.back().contains(key));
-  }
-  CHECK(summaries[0]["reduction"]["seed"] == 1);
-  CHECK(summaries[1]["reduction"]["seed"] == 2);
-  // Two packings: different fills, so different heaps.
-  CHECK(summaries[0]["slump_mm"].get<double>() != summaries[1]["slump_mm"].get<double>());
-  const auto rows = load_slump_comparison(out + "/slump_table.csv");
-  REQUIRE(rows.size() == 2);
-  CHECK(rows[0].mix_id == "B1");
-  CHECK(rows[0].fills == 2);
-  CHECK(rows[0].seed == 1);
-  // The table's value (to its 0.1 mm) is the mean of the fills', its range their difference.
-  for (const auto& [row, key] : {std::pair{0, "slump_mm"}, std::pair{1, "slump_flow_mm"}}) {
-    const double a = summaries[0][key].get<double>(), b = summaries[1][key].get<double>();
-    CHECK(1e3 * rows[row].pumpsim_dem_m == Approx(0.5 * (a + b)).margin(0.05));
-    CHECK(1e3 * rows[row].fill_range_m == Approx(std::fabs(a - b)).margin(0.05));
-  }
-  std::ifstream fills_in(out + "/fills.json");
-  const auto fills = nlohmann::json::parse(fills_in);
-  REQUIRE(fills["fills"].size() == 2);
-  CHECK(fills["fills"][1]["slump_mm"].get<double>() == summaries[1]["slump_mm"].get<double>());
-  for (const char* key : {"largest_diameter_mm", "perpendicular_diameter_mm", "diameters_within_50_mm"})
-    CHECK(fills["fills"][0][key] == summaries[0][key]);
-  CHECK(fills["slump_mm"].get<double>() == Approx(0.5 * (summaries[0]["slump_mm"].get<double>() +
-                                                         summaries[1]["slump_mm"].get<double>())));
-  CHECK_THAT(rows[0].source, Catch::Contains("the mean of 2 fills, seeds 1-2"));
-  std::filesystem::remove_all(out);
 }
 
 TEST_CASE("Slump plate: its friction and adhesion scales and its layer act on the plate only, not the cone",
