@@ -112,15 +112,15 @@ std::string comparison_csv(const std::vector<SlumpComparisonRow>& rows) {
       "# Slump test: measured (Table 5), the paper's DEM (Table 8) and pumpsim's DEM (pumpsim dem slump), one row per\n"
       "# mix and quantity; errors are (DEM - measured) / measured. Schema: docs/dem-slump.md.\n"
       "mix_id,quantity,measured_mm,paper_dem_mm,pumpsim_dem_mm,pumpsim_error_percent,paper_dem_error_percent,"
-      "particles,mp_diameter_mm,shear_modulus_scale,seed,fills,fill_range_mm,cone_scale,flow_stopped,coarse_aggregate_kg_m3,binder_kg_m3,"
-      "water_kg_m3,w_c,surface_energy_J_m2,source\n";
+      "particles,mp_diameter_mm,shear_modulus_scale,seed,fills,fill_range_mm,cone_scale,flow_stopped,"
+      "coarse_aggregate_kg_m3,binder_kg_m3,water_kg_m3,w_c,surface_energy_J_m2,source\n";
   for (const auto& r : rows)
     out += fmt::format("{},{},{:.1f},{},{:.1f},{:.2f},{},{},{:g},{:g},{},{},{:.1f},{:g},{},{:g},{:g},{:g},{:g},{},\"{}\"\n",
                        r.mix_id, r.quantity, units::m_to_mm(r.measured_m), optional_mm(r.paper_dem_m, 1),
                        units::m_to_mm(r.pumpsim_dem_m), r.pumpsim_error_percent(),
                        optional_number(r.paper_dem_error_percent(), 2), r.particles, units::m_to_mm(r.mp_diameter_m),
-                       r.shear_modulus_scale, r.seed, r.fills, units::m_to_mm(r.fill_range_m), r.cone_scale, r.flow_stopped ? 1 : 0, r.coarse_aggregate_kg_m3,
-                       r.binder_kg_m3, r.water_kg_m3, r.w_c, optional_number(r.surface_energy_J_m2, 3), r.source);
+                       r.shear_modulus_scale, r.seed, r.fills, units::m_to_mm(r.fill_range_m), r.cone_scale,
+                       r.flow_stopped ? 1 : 0, r.coarse_aggregate_kg_m3, r.binder_kg_m3, r.water_kg_m3, r.w_c, optional_number(r.surface_energy_J_m2, 3), r.source);
   return out;
 }
 
