@@ -169,7 +169,7 @@ int cmd_dem_slump(const Args& args) {
                   "DIR[/MIX]/seed-N (in DIR[/MIX] itself with --fills 1); per mix fills.json (each fill's figures, their\n"
                   "mean and range); and DIR/slump_table.csv (the comparison, schema in docs/dem-slump.md) and slump_table.md.",
                   "  pumpsim dem slump --mix B1 --out out/slump-B1\n"
-                  "  pumpsim dem slump --mix all --out out/slump --threads 2\n"
+                  "  pumpsim dem slump --mix all --out out/slump          # one thread: a bonded fill gains little from two\n"
                   "  pumpsim dem slump --mix B1 --fills 1 --cone-scale 0.4 --out /tmp/slump-small"))
     return kExitOk;
   if (!vm.count("mix")) throw UsageError("--mix is required (a mix id, a comma-separated list, or 'all')");
