@@ -35,14 +35,15 @@ double mm(double m) { return units::m_to_mm(m); }
 // protocol, not a table of the paper's: at 8 mm MP a heap of about 9,000 spheres fails in a few
 // blocks, and one fill's slump-flow moves by up to 6 % with its packing (two seeds of the nine
 // mixes, docs/dem-slump.md); the mean of two halves the variance and stays within 10 minutes a
-// mix on one core (2 x 202-261 CPU-s).
+// mix on one core (two fills 418-541 CPU-s).
 constexpr int kDefaultFills = 2;
 
 // A fill's folder within its mix's, when a mix has several.
 std::string fill_folder_name(long seed) { return fmt::format("seed-{}", seed); }
 
-// A fill's figures as its summary.json gives them (a fill finished before a resumed one).
-SlumpFill fill_from_summary(const std::string& folder) {
+// A fill's figures as its summary.json gives them (a fill finished before a resumed one); InputError
+// when it is not the summary of the fill at `seed`.
+SlumpFill fill_from_summary(const std::string& folder, long seed) {
   const std::string path = join_path(folder, "summary.json");
   nlohmann::json j;
   try {
@@ -55,6 +56,8 @@ SlumpFill fill_from_summary(const std::string& folder) {
     f.flow_stopped = j.at("flow_stopped").get<bool>();
     f.largest_diameter_m = units::mm_to_m(j.at("largest_diameter_mm").get<double>());
     f.perpendicular_diameter_m = units::mm_to_m(j.at("perpendicular_diameter_mm").get<double>());
+    if (f.seed != seed)
+      throw InputError(path, 0, 0, fmt::format("the summary of the fill at seed {}, expected seed {}", f.seed, seed));
     return f;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path, 0, 0, fmt::format("not the summary.json of a finished slump fill ({})", e.what()));
@@ -89,7 +92,7 @@ nlohmann::json fills_json(const std::string& mix_id, const std::vector<SlumpFill
 // The run control's label of a fill: the mix id alone for a single fill (as before fills), else
 // MIX/seed-N.
 std::string fill_label(const std::string& id, int fills, long seed) {
-  return fills == 1 ? id : fmt::format("{}/seed-{}", id, seed);
+  return fills == 1 ? id : id + "/" + fill_folder_name(seed);
 }
 
 std::vector<std::string> mix_ids(const std::string& text, const std::vector<Mix>& mixes) {
@@ -230,8 +233,9 @@ int cmd_dem_slump(const Args& args) {
                         fmt::format("the checkpoint is of '{}', {}", label, why));
     };
     if (at == ids.end()) throw bad_label("whose mix is not in --mix");
-    for (int f = 0; f < fills && fills > 1; ++f)
-      if (label == fill_label(mix_of_label, fills, first_seed + f)) first_fill = f;
+    if (fills > 1)
+      for (int f = 0; f < fills; ++f)
+        if (label == fill_label(mix_of_label, fills, first_seed + f)) first_fill = f;
     if (label != fill_label(mix_of_label, fills, first_seed + first_fill))
       throw bad_label(fmt::format("not a fill of {} fills from seed {}", fills, first_seed));
     first = static_cast<std::size_t>(at - ids.begin());
@@ -249,7 +253,7 @@ int cmd_dem_slump(const Args& args) {
       const long seed = first_seed + f;
       const std::string fill_folder = fills == 1 ? folder : join_path(folder, fill_folder_name(seed));
       if (k == first && f < first_fill) {  // finished before the resumed fill
-        done.push_back(fill_from_summary(fill_folder));
+        done.push_back(fill_from_summary(fill_folder, seed));
         continue;
       }
       control.set_label(fill_label(id, fills, seed));

@@ -120,7 +120,8 @@ std::string comparison_csv(const std::vector<SlumpComparisonRow>& rows) {
                        units::m_to_mm(r.pumpsim_dem_m), r.pumpsim_error_percent(),
                        optional_number(r.paper_dem_error_percent(), 2), r.particles, units::m_to_mm(r.mp_diameter_m),
                        r.shear_modulus_scale, r.seed, r.fills, units::m_to_mm(r.fill_range_m), r.cone_scale,
-                       r.flow_stopped ? 1 : 0, r.coarse_aggregate_kg_m3, r.binder_kg_m3, r.water_kg_m3, r.w_c, optional_number(r.surface_energy_J_m2, 3), r.source);
+                       r.flow_stopped ? 1 : 0, r.coarse_aggregate_kg_m3, r.binder_kg_m3, r.water_kg_m3, r.w_c,
+                       optional_number(r.surface_energy_J_m2, 3), r.source);
   return out;
 }
 

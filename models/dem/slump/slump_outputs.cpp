@@ -204,7 +204,8 @@ void write_slump_plots(const SlumpResult& r, const std::vector<SlumpComparisonRo
   };
   level(fmt::format("slump-flow {:.0f} mm", mm(r.flow.mean_m)), mm(r.flow.mean_m));
   for (const auto& row : rows)  // a scaled cone's is not comparable with the measured
-    if (row.quantity == "slump_flow" && row.is_standard_cone()) level(fmt::format("measured {:.0f} mm", mm(row.measured_m)), mm(row.measured_m));
+    if (row.quantity == "slump_flow" && row.is_standard_cone())
+      level(fmt::format("measured {:.0f} mm", mm(row.measured_m)), mm(row.measured_m));
   spread.x_min = 0;
   spread.x_max = 180;
   spread.y_min = 0;
