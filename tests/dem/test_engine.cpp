@@ -131,6 +131,129 @@ TEST_CASE("Walls: the torus's quick test never skips a sphere the bend can reach
   CHECK(skipped > 10000);    // and the quick test does skip spheres far from the wall
 }
 
+TEST_CASE("Walls: a sphere off a wall's list cannot reach it after the sphere and the wall move by the margin",
+          "[dem][walls]") {
+  // The engine tests a wall only against its listed spheres (wall_may_touch_within at the margin,
+  // the skin) until a sphere has moved half the skin or the wall's pose has changed by half of it
+  // (wall_pose_change). So every sphere within reach (a candidate with overlap > -range) after such
+  // moves must have been listed before them: checked on random spheres around each shape, moved by
+  // up to half the margin, each wall shifted and turned by up to the other half.
+  const double m = 0.002;  // the margin (m), an assumed skin of the order of the cases'
+  // Each wall with the half-width of the cube about its origin the spheres are drawn in (m).
+  const std::vector<std::pair<Wall, double>> walls = {
+      {make_plane("floor", 0, {0, 0, 0}, {0, 0, 1}), 0.2},
+      {make_disc("piston", 0, {0, 0, 0}, {1, 0, 0}, 0.05), 0.08},
+      {make_cylinder("pipe", 0, {0, 0, 0}, {1, 0, 0}, 0.05, 0.2), 0.25},
+      {make_cylinder("tube", 0, {0, 0, 0}, {0, 0, 1}, 0.05, 0.0), 0.08},
+      {make_cylinder("post", 0, {0, 0, 0}, {0, 0, 1}, 0.02, 0.1, false), 0.12},
+      {make_torus("bend", 0, {0, 0, 0}, {0, -1, 0}, {0, 0, -1}, 0.35, 0.05, pi / 2), 0.45},
+      {make_cone("cone", 0, {0, 0, 0}, {0, 0, 1}, 0.1, 0.05, 0.3), 0.35},
+  };
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const auto random_unit = [&] {
+    for (;;) {
+      const Vec3 a{u(rng), u(rng), u(rng)};
+      if (norm2(a) > 0.01 && norm2(a) <= 1) return a * (1 / norm(a));
+    }
+  };
+  for (const auto& [w, half_width] : walls) {
+    INFO("wall " << w.name);
+    int reachable = 0, skipped = 0, missed = 0, turned = 0;
+    for (int k = 0; k < 100000; ++k) {
+      const double r = 0.003 + 0.003 * (u(rng) + 1), range = 0.001 * (u(rng) + 1);
+      // Around the wall, near its surface in one case of two.
+      Vec3 c = Vec3{u(rng), u(rng), u(rng)} * half_width;
+      const WallContactGeometry near = wall_contact_geometry(w, c, r);
+      if (k % 2 == 0 && near.candidate) c = near.contact_point + near.normal * (r + 0.01 * u(rng));
+      // The moves: the sphere by up to m / 2; the wall shifted and (one case in two) turned about
+      // a random line through its origin, by up to m / 2 in all as wall_pose_change bounds it.
+      const Vec3 sphere_move = random_unit() * (0.5 * m * 0.5 * (u(rng) + 1));
+      Wall moved = w;
+      moved.origin += random_unit() * (0.5 * m * 0.5 * (u(rng) + 1));
+      if (k % 2 == 1) {
+        const Vec3 about = random_unit();
+        const double angle = 0.01 * u(rng);
+        moved.axis = rotate(w.axis, about, angle);
+        moved.reference = rotate(w.reference, about, angle);
+      }
+      if (wall_pose_change(w, moved, 0.009 + 0.002 + m) > 0.5 * m) continue;  // reach: largest r + range + m
+      turned += k % 2;
+      const WallContactGeometry g = wall_contact_geometry(moved, c + sphere_move, r);
+      const bool reach = g.candidate && g.overlap > -range;
+      const bool listed = wall_may_touch_within(w, c, r, range, m);
+      reachable += reach;
+      skipped += !listed;
+      missed += reach && !listed;
+    }
+    CHECK(missed == 0);
+    CHECK(reachable > 1000);  // the check had spheres to look at
+    CHECK(skipped > 10000);   // and the list leaves out spheres far from the wall
+    if (w.name != "floor" && w.name != "tube") CHECK(turned > 1000);  // turns tried where they are bounded
+  }
+}
+
+TEST_CASE("Walls: the pose change is the shift of a translated wall, unbounded for a turned plane or a new size",
+          "[dem][walls]") {
+  const Wall disc = make_disc("piston", 0, {0, 0, 0}, {1, 0, 0}, 0.05);
+  Wall shifted = disc;
+  shifted.origin = {3e-4, 4e-4, 0};
+  CHECK(wall_pose_change(disc, shifted, 0.01) == Approx(5e-4));
+  CHECK(wall_pose_change(disc, disc, 0.01) == 0);
+  // Turned by 1 mrad about z: the disc's rim (50 mm) and a sphere's reach (10 mm) move by 60 um;
+  // the bound, 2 x 60 mm x (|d axis| + |d reference|), is a few times that, and finite.
+  Wall turned = disc;
+  turned.axis = rotate(disc.axis, {0, 0, 1}, 1e-3);
+  turned.reference = rotate(disc.reference, {0, 0, 1}, 1e-3);
+  const double bound = wall_pose_change(disc, turned, 0.01);
+  CHECK(bound >= 0.06 * 1e-3);
+  CHECK(bound < 1e-3);
+  Wall plane = make_plane("floor", 0, {0, 0, 0}, {0, 0, 1});
+  Wall tilted = plane;
+  tilted.axis = rotate(plane.axis, {1, 0, 0}, 1e-6);
+  CHECK(std::isinf(wall_pose_change(plane, tilted, 0.01)));
+  Wall wider = disc;
+  wider.radius = 0.051;
+  CHECK(std::isinf(wall_pose_change(disc, wider, 0.01)));
+}
+
+TEST_CASE("Engine: a wall that moves or turns towards a resting sphere from beyond the skin touches it on time",
+          "[dem][walls]") {
+  // No gravity, one sphere at rest (r 4 mm), so the neighbour list is never built again: the wall's
+  // list must follow the wall. A disc (normal +x, radius 50 mm) either moves at 1 m/s along +x
+  // towards a sphere 20 mm ahead of it on its axis (contact when 20 mm - t x 1 m/s = r: t = 16 ms),
+  // or turns clockwise at 10 rad/s about z, its face sweeping towards a sphere at (10, 30, 0) mm
+  // (the face's distance to the centre, 10 cos(wt) - 30 sin(wt) mm, reaches r at wt = acos(r / R) -
+  // atan2(30, 10), R = 31.6 mm the centre's distance from the line of the turn: t = 19.5 ms).
+  const double r = 0.004, dt = 1e-5;
+  const auto first_contact_step = [&](const Vec3& centre, const Vec3& velocity, const Vec3& spin) {
+    SimulationConfig cfg;
+    cfg.gravity_m_s2 = {0, 0, 0};
+    cfg.time_step_s = dt;
+    Simulation sim(engine_bed_materials(), ContactModel{}, cfg);
+    Wall disc = make_disc("piston", 0, {0, 0, 0}, {1, 0, 0}, 0.05);
+    disc.velocity = velocity;
+    disc.angular_velocity = spin;
+    sim.add_wall(disc);
+    sim.add_particle(centre, {}, r, 0);
+    sim.initialize();
+    for (int s = 1; s <= 5000; ++s) {
+      sim.step();
+      if (norm(sim.walls()[0].force) > 0) return s;
+    }
+    return -1;
+  };
+  // Moved: the face at x = t x 1 m/s touches when 0.02 - t = r.
+  const int moved = first_contact_step({0.02, 0, 0}, {1, 0, 0}, {});
+  CHECK(moved == Approx((0.02 - r) / 1.0 / dt).margin(1.01));
+  // Turned clockwise about z: the face's distance to (10, 30, 0) mm is 10 cos(wt) - 30 sin(wt) mm.
+  const double big_r = std::hypot(0.01, 0.03), contact_angle = std::acos(r / big_r) - std::atan2(0.03, 0.01);
+  const int turned = first_contact_step({0.01, 0.03, 0}, {}, {0, 0, -10});
+  CHECK(turned == Approx(contact_angle / 10 / dt).margin(1.01));
+  CHECK(moved > 1000);  // both started well beyond the skin
+  CHECK(turned > 1000);
+}
+
 TEST_CASE("Contact registry: unknown keywords and jkr with sjkr are refused, naming the laws", "[dem]") {
   CHECK_NOTHROW(make_contact_model("hertz", "viscous", "mindlin", "cdt", "sjkr"));
   CHECK_NOTHROW(make_contact_model("jkr", "viscous", "mindlin", "epsd", "none"));

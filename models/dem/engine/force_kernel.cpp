@@ -78,8 +78,12 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
   constexpr bool kBatched = laws_batched(N, D, T, R, C);  // batched_laws()
   // Springs only for the laws that keep them (law_table.hpp): no history traffic otherwise.
   constexpr bool kShearSpring = law_keeps_spring(T), kRollingSpring = law_keeps_spring(R);
-  if (im.wall_listed.size() != im.wall_shear.size()) im.wall_listed.assign(im.wall_shear.size(), 1);
+  if (im.wall_listed.size() != im.wall_shear.size()) {
+    im.wall_listed.assign(im.wall_shear.size(), 1);
+    im.wall_lists_valid = false;
+  }
   std::uint8_t* __restrict wall_listed = im.wall_listed.data();
+  im.list_walls(sim);
   const bool audit = im.audit;
   double contact_power = 0;
 #pragma omp parallel num_threads(threads) reduction(max : max_overlap) reduction(+ : contacts, contact_power)
@@ -249,26 +253,38 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       }
     }
     if (nw > 0) {
-      // The thread's spheres wall by wall (a sphere's wall forces added in wall order), in chunks:
-      // the chunk's spheres that may touch are flagged and listed without a branch per sphere (the
-      // others' histories zeroed), then their contacts computed.
+      // The thread's spheres wall by wall (a sphere's wall forces added in wall order), only those
+      // of the wall's list (list_walls: the others cannot touch it, and their histories with it are
+      // zero), in chunks: the chunk's spheres that may touch are flagged and listed without a branch
+      // per sphere (the others' histories zeroed), then their contacts computed. A chunk is the
+      // listed spheres among kChunk consecutive spheres of the block, so that a batch holds the
+      // contacts it would hold were every sphere tested (the vectorised laws' last bits depend on
+      // where a contact sits in the batch).
       constexpr int kChunk = kContactBatchSize;  // a chunk's contacts fit one wall batch
       std::uint8_t may[kChunk];
       std::int32_t listed[kChunk];
       for (std::size_t iw = 0; iw < nw; ++iw) {
         const Wall& wall = sim.walls_[iw];
-        for (std::size_t begin = block_begin; begin < block_end; begin += kChunk) {
-          const int size = static_cast<int>(std::min<std::size_t>(kChunk, block_end - begin));
-          wall_may_touch_all(wall, x + begin, rad + begin, size, range, may);
+        const std::vector<std::int32_t>& spheres = im.wall_lists[iw].spheres;
+        const auto first = std::lower_bound(spheres.begin(), spheres.end(), static_cast<std::int32_t>(block_begin));
+        const auto last = std::lower_bound(first, spheres.end(), static_cast<std::int32_t>(block_end));
+        for (auto chunk = first; chunk < last;) {
+          const std::size_t begin = block_begin + (static_cast<std::size_t>(*chunk) - block_begin) / kChunk * kChunk;
+          const auto chunk_end = std::lower_bound(chunk, chunk + std::min<std::ptrdiff_t>(kChunk, last - chunk),
+                                                  static_cast<std::int32_t>(std::min(begin + kChunk, block_end)));
+          const int size = static_cast<int>(chunk_end - chunk);
+          const std::int32_t* index = &*chunk;
+          chunk = chunk_end;
+          wall_may_touch_indexed(wall, x, rad, index, size, range, may);
           int count = 0;
           for (int e = 0; e < size; ++e) {
-            const std::size_t slot = (begin + e) * nw + iw;
+            const std::size_t slot = static_cast<std::size_t>(index[e]) * nw + iw;
             if (wall_listed[slot] > may[e]) {  // left the wall: rare, so predicted
               if constexpr (kShearSpring) im.wall_shear[slot] = {};
               if constexpr (kRollingSpring) im.wall_rolling[slot] = {};
             }
             wall_listed[slot] = may[e];
-            listed[count] = static_cast<std::int32_t>(begin + e);
+            listed[count] = index[e];
             count += may[e];
           }
           // The contacts: each candidate's geometry here (it depends on the shape); the laws in
@@ -381,6 +397,41 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
   im.contacts = contacts;
   im.bond_now = false;
   im.contact_power = contact_power;
+}
+
+void Simulation::Impl::list_walls(Simulation& sim) {
+  const auto& p = sim.particles_;
+  const std::size_t n = p.size(), nw = sim.walls_.size();
+  if (wall_lists.size() != nw) {
+    wall_lists.assign(nw, WallList{});
+    wall_lists_valid = false;
+  }
+  // From the positions at the neighbour list's build, from which no sphere is more than half the
+  // skin away at a force evaluation (else the list is built again, and this with it); without
+  // them (no list yet), from the current positions, and listed again at the next evaluation.
+  const bool at_build = list.valid && list.position_at_build.size() == n;
+  const Vec3* x0 = at_build ? list.position_at_build.data() : p.position.data();
+  const double margin = skin, reach = max_radius + range + margin;
+  for (std::size_t iw = 0; iw < nw; ++iw) {
+    const Wall& wall = sim.walls_[iw];
+    WallList& wl = wall_lists[iw];
+    if (wall_lists_valid && wall_pose_change(wl.pose, wall, reach) <= 0.5 * skin) continue;
+    wl.spheres.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (wall_may_touch_within(wall, x0[i], p.radius[i], range, margin)) {
+        wl.spheres.push_back(static_cast<std::int32_t>(i));
+        continue;
+      }
+      const std::size_t slot = i * nw + iw;
+      if (wall_listed[slot]) {  // off the list, so never tested: its histories zeroed now
+        wall_shear[slot] = {};
+        wall_rolling[slot] = {};
+        wall_listed[slot] = 0;
+      }
+    }
+    wl.pose = wall;
+  }
+  wall_lists_valid = at_build;
 }
 
 Simulation::Impl::Kernel Simulation::Impl::select_kernel(const ContactModel& m) {

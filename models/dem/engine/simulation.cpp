@@ -70,6 +70,7 @@ void Simulation::rebuild_neighbours() {
   auto& im = *impl_;
   ++builds_;
   im.list.build(particles_, im.skin + im.range, config_.threads, model_.normal == NormalLaw::Jkr, im.max_radius);
+  im.wall_lists_valid = false;  // listed again from the new build positions (force_kernel.cpp)
 }
 
 void Simulation::integrate_first_half() {

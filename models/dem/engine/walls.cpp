@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "src/core/units.hpp"
 
@@ -85,6 +86,72 @@ WallContactGeometry wall_contact_geometry(const Wall& w, const Vec3& c, double r
     }
   }
   return g;
+}
+
+bool wall_may_touch_within(const Wall& w, const Vec3& c, double r, double range, double margin) {
+  // The radial test of wall_may_touch_shape at range + margin (every distance it takes is
+  // 1-Lipschitz in the sphere's centre), then each shape's extent widened by the margin.
+  if (!wall_may_touch(w, c, r, range + margin)) return false;
+  const Vec3 rel = c - w.origin;
+  switch (w.shape) {
+    case WallShape::Plane: return dot(rel, w.axis) > -margin;  // behind the face: no contact
+    case WallShape::Disc: {
+      const double d = dot(rel, w.axis);
+      const double rim = w.radius + margin;
+      return d > -margin && norm2(rel - w.axis * d) <= rim * rim;
+    }
+    case WallShape::Cylinder: {
+      const double s = dot(rel, w.axis);
+      return w.length <= 0 || (s >= -margin && s <= w.length + margin);
+    }
+    case WallShape::Torus: {
+      if (w.sweep_rad > units::pi) return true;  // the sector is then no intersection of two half-planes
+      // The sector [0, sweep] about the axis: the half-plane past its start (across >= 0) and the
+      // one before its end, each within the margin.
+      const Vec3 side = cross(w.axis, w.reference);
+      const Vec3 in_plane = rel - w.axis * dot(rel, w.axis);
+      const double across = dot(in_plane, side);
+      const double beyond_end = dot(in_plane, side * std::cos(w.sweep_rad) - w.reference * std::sin(w.sweep_rad));
+      return across >= -margin && beyond_end <= margin;
+    }
+    case WallShape::Cone: {
+      const double z = dot(rel, w.axis);
+      if (z < -r - margin || z > w.length + r + margin) return false;
+      const double rho = std::sqrt(std::max(0.0, norm2(rel) - z * z));
+      const double dz = w.length, dr = w.top_radius - w.radius;
+      const double t = std::clamp((z * dz + (rho - w.radius) * dr) / (dz * dz + dr * dr), 0.0, 1.0);
+      const double ez = z - t * dz, er = rho - (w.radius + t * dr);
+      const double reach = r + range + margin;  // the distance to the generatrix, as in wall_contact_geometry
+      return ez * ez + er * er < reach * reach;
+    }
+  }
+  return true;
+}
+
+double wall_pose_change(const Wall& before, const Wall& now, double reach) {
+  constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+  if (before.shape != now.shape || before.inside != now.inside || before.radius != now.radius ||
+      before.tube_radius != now.tube_radius || before.top_radius != now.top_radius || before.length != now.length ||
+      before.sweep_rad != now.sweep_rad)
+    return kUnbounded;
+  const double shift = norm(now.origin - before.origin);
+  const double turn = norm(now.axis - before.axis) + norm(now.reference - before.reference);
+  if (turn == 0) return shift;
+  // The largest distance from the origin of a centre that may touch: a point's coordinates along
+  // the axis, the reference and their cross product each move by at most its distance times the
+  // turn of their vector (the cross product's by the sum of both), in all by less than 2 x distance
+  // x (|d axis| + |d reference|).
+  double extent = kUnbounded;
+  switch (now.shape) {
+    case WallShape::Plane: break;
+    case WallShape::Disc: extent = now.radius + reach; break;
+    case WallShape::Cylinder:
+      if (now.length > 0) extent = now.radius + now.length + 2 * reach;
+      break;
+    case WallShape::Torus: extent = now.radius + now.tube_radius + reach; break;
+    case WallShape::Cone: extent = std::max(now.radius, now.top_radius) + now.length + 2 * reach; break;
+  }
+  return shift + 2 * extent * turn;
 }
 
 Wall make_plane(std::string name, int material, Vec3 point, Vec3 normal) {

@@ -109,6 +109,42 @@ inline void wall_may_touch_all(const Wall& w, const Vec3* centres, const double*
   }
 }
 
+// The test for the spheres listed in `index` (count of them), one flag each, like
+// wall_may_touch_all.
+template <WallShape kShape>
+inline void wall_may_touch_indexed_shape(const Wall& w, const Vec3* __restrict centres, const double* __restrict radii,
+                                         const std::int32_t* __restrict index, int count, double range,
+                                         std::uint8_t* __restrict may) {
+  for (int e = 0; e < count; ++e)
+    may[e] = wall_may_touch_shape<kShape>(w, centres[index[e]], radii[index[e]], range) ? 1 : 0;
+}
+inline void wall_may_touch_indexed(const Wall& w, const Vec3* centres, const double* radii, const std::int32_t* index,
+                                   int count, double range, std::uint8_t* may) {
+  switch (w.shape) {
+    case WallShape::Plane: wall_may_touch_indexed_shape<WallShape::Plane>(w, centres, radii, index, count, range, may); break;
+    case WallShape::Disc: wall_may_touch_indexed_shape<WallShape::Disc>(w, centres, radii, index, count, range, may); break;
+    case WallShape::Cylinder:
+      wall_may_touch_indexed_shape<WallShape::Cylinder>(w, centres, radii, index, count, range, may);
+      break;
+    case WallShape::Torus: wall_may_touch_indexed_shape<WallShape::Torus>(w, centres, radii, index, count, range, may); break;
+    default: wall_may_touch_indexed_shape<WallShape::Cone>(w, centres, radii, index, count, range, may); break;
+  }
+}
+
+// Whether a sphere (centre c, radius r) may come within `range` of contact with the wall (a
+// candidate of wall_contact_geometry with overlap > -range) once the sphere and the wall have moved
+// apart by up to `margin` (the engine's wall lists: the spheres it tests against a wall between two
+// listings). Conservative: false only where no such motion brings a contact; each shape's extent
+// (a cylinder's length, a bend's sweep of at most half a turn, a disc's rim, a cone's height)
+// widened by the margin.
+bool wall_may_touch_within(const Wall& w, const Vec3& c, double r, double range, double margin);
+
+// How far (m) the wall's surface may have moved between two poses (`before` and `now`), for the
+// spheres that may touch it, those within `reach` of its surface: the shift of its origin plus
+// what the turn of its axis and reference vector moves a point at its largest distance from the
+// origin (a bound; infinite for a change of shape or size, or a turn of an unbounded wall).
+double wall_pose_change(const Wall& before, const Wall& now, double reach);
+
 // Velocity of the wall's material point at p.
 inline Vec3 wall_point_velocity(const Wall& w, const Vec3& p) {
   return w.velocity + cross(w.angular_velocity, p - w.origin);
