@@ -108,27 +108,43 @@ TEST_CASE("Walls: closest points of plane, disc, cylinder, torus segment and con
   CHECK(dot(g.normal, inward) == Approx(1));
 }
 
-TEST_CASE("Walls: the torus's quick test never skips a sphere the bend can reach", "[dem][walls]") {
-  // wall_may_touch's torus test (distance from the ring) must be true wherever the full geometry
-  // puts the sphere within reach (overlap > -range); checked on random spheres in and around the
-  // bend of the pump case, up to 20 mm beyond the tube and 0.3 m past both ends of the sweep.
-  auto bend = make_torus("t", 0, {3.2, 0, 0.35}, {0, -1, 0}, {0, 0, -1}, 0.35, 0.05, pi / 2);
+TEST_CASE("Walls: the quick test never skips a sphere a wall can reach, for every shape", "[dem][walls]") {
+  // wall_may_touch (the distance to the surface, and the cheap limits: a plane's and a disc's back,
+  // a disc's rim, a pipe's ends, a bend's start) must be true wherever the full geometry puts the
+  // sphere within reach (overlap > -range); checked on random spheres in and around each wall, the
+  // pump case's bend among them, up to 20 mm beyond the tube and 0.3 m past both ends of its sweep.
+  struct Case {
+    Wall wall;
+    Vec3 low, size;  // the box the centres are drawn in (m)
+  };
+  const std::vector<Case> cases = {
+      {make_torus("bend", 0, {3.2, 0, 0.35}, {0, -1, 0}, {0, 0, -1}, 0.35, 0.05, pi / 2), {2.9, -0.07, -0.07},
+       {0.95, 0.14, 0.77}},
+      {make_plane("floor", 0, {0, 0, 0}, {0, 0, 1}), {-0.1, -0.1, -0.02}, {0.2, 0.2, 0.04}},
+      {make_disc("piston", 0, {0, 0, 0}, {1, 0, 0}, 0.05), {-0.02, -0.07, -0.07}, {0.04, 0.14, 0.14}},
+      {make_cylinder("pipe", 0, {0, 0, 0}, {1, 0, 0}, 0.05, 0.2), {-0.05, -0.07, -0.07}, {0.3, 0.14, 0.14}},
+      {make_cylinder("post", 0, {0, 0, 0}, {0, 0, 1}, 0.02, 0.1, false), {-0.04, -0.04, -0.03}, {0.08, 0.08, 0.16}},
+      {make_cone("cone", 0, {0, 0, 0}, {0, 0, 1}, 0.1, 0.05, 0.3), {-0.12, -0.12, -0.02}, {0.24, 0.24, 0.34}},
+  };
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(0, 1);
-  int reachable = 0, skipped = 0, missed = 0;
-  for (int k = 0; k < 200000; ++k) {
-    const double r = 0.003 + 0.006 * u(rng), range = 0.002 * u(rng);
-    const Vec3 c{2.9 + 0.95 * u(rng), -0.07 + 0.14 * u(rng), -0.07 + 0.77 * u(rng)};
-    const WallContactGeometry g = wall_contact_geometry(bend, c, r);
-    const bool reach = g.candidate && g.overlap > -range;
-    const bool may = wall_may_touch(bend, c, r, range);
-    if (reach) ++reachable;
-    if (reach && !may) ++missed;
-    if (!may) ++skipped;
+  for (const Case& w : cases) {
+    INFO("wall " << w.wall.name);
+    int reachable = 0, skipped = 0, missed = 0;
+    for (int k = 0; k < 200000; ++k) {
+      const double r = 0.003 + 0.006 * u(rng), range = 0.002 * u(rng);
+      const Vec3 c{w.low.x + w.size.x * u(rng), w.low.y + w.size.y * u(rng), w.low.z + w.size.z * u(rng)};
+      const WallContactGeometry g = wall_contact_geometry(w.wall, c, r);
+      const bool reach = g.candidate && g.overlap > -range;
+      const bool may = wall_may_touch(w.wall, c, r, range);
+      if (reach) ++reachable;
+      if (reach && !may) ++missed;
+      if (!may) ++skipped;
+    }
+    CHECK(missed == 0);
+    CHECK(reachable > 1000);  // the check had spheres to look at
+    if (w.wall.name != "cone") CHECK(skipped > 10000);  // and the quick test does skip spheres far from the wall
   }
-  CHECK(missed == 0);
-  CHECK(reachable > 1000);   // the check had spheres to look at
-  CHECK(skipped > 10000);    // and the quick test does skip spheres far from the wall
 }
 
 TEST_CASE("Walls: a sphere off a wall's list cannot reach it after the sphere and the wall move by the margin",

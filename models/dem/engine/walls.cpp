@@ -89,30 +89,22 @@ WallContactGeometry wall_contact_geometry(const Wall& w, const Vec3& c, double r
 }
 
 bool wall_may_touch_within(const Wall& w, const Vec3& c, double r, double range, double margin) {
-  // The radial test of wall_may_touch_shape at range + margin (every distance it takes is
-  // 1-Lipschitz in the sphere's centre), then each shape's extent widened by the margin.
+  // The quick test at range + margin (every distance and limit it takes moves by no more than
+  // the sphere's centre, and is widened by its range), then the limits it leaves out.
   if (!wall_may_touch(w, c, r, range + margin)) return false;
   const Vec3 rel = c - w.origin;
   switch (w.shape) {
-    case WallShape::Plane: return dot(rel, w.axis) > -margin;  // behind the face: no contact
-    case WallShape::Disc: {
-      const double d = dot(rel, w.axis);
-      const double rim = w.radius + margin;
-      return d > -margin && norm2(rel - w.axis * d) <= rim * rim;
-    }
-    case WallShape::Cylinder: {
-      const double s = dot(rel, w.axis);
-      return w.length <= 0 || (s >= -margin && s <= w.length + margin);
-    }
+    case WallShape::Plane:
+    case WallShape::Disc:
+    case WallShape::Cylinder: return true;
     case WallShape::Torus: {
       if (w.sweep_rad > units::pi) return true;  // the sector is then no intersection of two half-planes
-      // The sector [0, sweep] about the axis: the half-plane past its start (across >= 0) and the
-      // one before its end, each within the margin.
+      // The sector [0, sweep] about the axis: the quick test took the half-plane past its start;
+      // here the one before its end, within the margin.
       const Vec3 side = cross(w.axis, w.reference);
       const Vec3 in_plane = rel - w.axis * dot(rel, w.axis);
-      const double across = dot(in_plane, side);
       const double beyond_end = dot(in_plane, side * std::cos(w.sweep_rad) - w.reference * std::sin(w.sweep_rad));
-      return across >= -margin && beyond_end <= margin;
+      return beyond_end <= margin;
     }
     case WallShape::Cone: {
       const double z = dot(rel, w.axis);

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "models/dem/engine/vec3.hpp"
+#include "src/core/units.hpp"
 
 namespace pumpsim::dem {
 
@@ -55,14 +56,23 @@ struct WallContactGeometry {
 WallContactGeometry wall_contact_geometry(const Wall& wall, const Vec3& centre, double radius);
 
 // A cheap test (no square root but for the torus) that a sphere cannot touch the wall within
-// `range` beyond contact; false means "skip", true means "compute wall_contact_geometry".
+// `range` beyond contact; false means "skip", true means "compute wall_contact_geometry". Besides
+// the distance to the surface it takes the shape's cheap limits, each widened by `range` (so that
+// wall_may_touch_within can widen them by its margin): a plane's or disc's back (and a disc's rim),
+// a pipe's ends, a bend's start.
 template <WallShape kShape>
 inline bool wall_may_touch_shape(const Wall& w, const Vec3& c, double r, double range) {
   const Vec3 rel = c - w.origin;
-  if constexpr (kShape == WallShape::Plane || kShape == WallShape::Disc) {
-    return dot(rel, w.axis) < r + range;
+  if constexpr (kShape == WallShape::Plane) {
+    const double d = dot(rel, w.axis);
+    return d < r + range && d > -range;
+  } else if constexpr (kShape == WallShape::Disc) {
+    const double d = dot(rel, w.axis);
+    const double rim = w.radius + range;
+    return d < r + range && d > -range && norm2(rel) - d * d <= rim * rim;
   } else if constexpr (kShape == WallShape::Cylinder) {
     const double s = dot(rel, w.axis);
+    if (w.length > 0 && (s < -range || s > w.length + range)) return false;
     const double rho2 = norm2(rel) - s * s;
     if (w.inside) {
       const double free = w.radius - r - range;  // the sphere touches when rho > free
@@ -71,6 +81,7 @@ inline bool wall_may_touch_shape(const Wall& w, const Vec3& c, double r, double 
     const double reach = w.radius + r + range;
     return rho2 < reach * reach;
   } else if constexpr (kShape == WallShape::Torus) {  // spheres well inside the tube (all along the ring) cannot touch
+    if (w.sweep_rad <= units::pi && dot(rel, cross(w.axis, w.reference)) < -range) return false;  // before the start
     const double z = dot(rel, w.axis);
     const double rho = std::sqrt(std::max(0.0, norm2(rel) - z * z));
     const double free = w.tube_radius - r - range;
@@ -134,9 +145,9 @@ inline void wall_may_touch_indexed(const Wall& w, const Vec3* centres, const dou
 // Whether a sphere (centre c, radius r) may come within `range` of contact with the wall (a
 // candidate of wall_contact_geometry with overlap > -range) once the sphere and the wall have moved
 // apart by up to `margin` (the engine's wall lists: the spheres it tests against a wall between two
-// listings). Conservative: false only where no such motion brings a contact; each shape's extent
-// (a cylinder's length, a bend's sweep of at most half a turn, a disc's rim, a cone's height)
-// widened by the margin.
+// listings). Conservative: false only where no such motion brings a contact; the quick test at
+// range + margin, and the limits it leaves out (a bend's end, of a sweep of at most half a turn; a
+// cone's height and slant) widened by the margin.
 bool wall_may_touch_within(const Wall& w, const Vec3& c, double r, double range, double margin);
 
 // How far (m) the wall's surface may have moved between two poses (`before` and `now`), for the
