@@ -161,6 +161,12 @@ void Simulation::set_energy_audit(bool on) {
 double Simulation::contact_power_W() const { return impl_->contact_power; }
 double Simulation::layer_power_W() const { return impl_->layer_power; }
 std::int64_t Simulation::contact_count() const { return impl_->contacts; }
+Simulation::NeighbourPairs Simulation::neighbour_pairs() const {
+  const auto& list = impl_->list;
+  const std::size_t n = particles_.size();
+  if (!list.valid || list.row_start.size() != n + 1) return {};
+  return {list.row_start.data(), list.neighbours.data(), n};
+}
 std::int64_t Simulation::neighbour_count() const {
   return static_cast<std::int64_t>(impl_->list.pairs());
 }

@@ -164,6 +164,14 @@ class Simulation {
   std::int64_t contact_count() const;   // particle-particle contacts with force, last step
   std::int64_t neighbour_builds() const { return builds_; }
   std::int64_t neighbour_count() const;  // pairs (j > i) in the current Verlet list
+  // The Verlet list's pairs (j > i), row i holding its j's: between steps every pair of spheres
+  // within r_i + r_j (plus the laws' reach) of each other is among them. Empty before the first step.
+  struct NeighbourPairs {
+    const std::int32_t* row_start = nullptr;  // spheres + 1 entries: row i is [row_start[i], row_start[i + 1])
+    const std::int32_t* neighbours = nullptr;
+    std::size_t spheres = 0;
+  };
+  NeighbourPairs neighbour_pairs() const;
 
   // Full state to / from a binary file (particles, walls' poses and velocities, contact
   // histories, time, step): a run saved and loaded continues bit-identically. Wall motion

@@ -6,9 +6,9 @@
 #include <ctime>
 #include <filesystem>
 #include <limits>
+#include <unordered_map>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
-#include <unordered_map>
 
 #include <omp.h>
 
@@ -91,12 +91,30 @@ void place_piston(const PipePath& path, double s, double speed, Wall& w) {
   w.angular_velocity = in_bend ? Vec3{0, -speed / path.bend_radius_m, 0} : Vec3{};
 }
 
-// Calls touching(i, j, overlap, thread) for every pair of spheres that overlap (i < j), from a cell
-// grid of cell 2 R_max (for the sampled contact numbers and the failure report; the engine's own
-// neighbour list is private to it); the spheres i split between `threads` OpenMP threads (touching
-// must then be safe to call at once from them: `thread` indexes its own accumulators).
+// Calls touching(i, j, overlap, thread) for every pair of spheres that overlap (i < j): after a
+// step from the engine's neighbour list (which then holds every such pair), before the first (the
+// sample at t = 0) from a cell grid of cell 2 R_max; the spheres i split between `threads` OpenMP
+// threads (touching must then be safe to call at once from them: `thread` indexes its own
+// accumulators).
 template <class F>
-void for_each_contact(const Particles& p, F&& touching, int threads = 1) {
+void for_each_contact(const Simulation& sim, F&& touching, int threads = 1) {
+  const Particles& p = sim.particles();
+  const auto n = static_cast<std::int64_t>(p.size());
+  const auto overlap_of = [&](size_t i, size_t j) { return p.radius[i] + p.radius[j] - norm(p.position[i] - p.position[j]); };
+  const Simulation::NeighbourPairs list = sim.neighbour_pairs();
+  if (list.spheres == p.size()) {
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (std::int64_t ii = 0; ii < n; ++ii) {
+      const auto i = static_cast<size_t>(ii);
+      const int thread = omp_get_thread_num();
+      for (std::int32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
+        const auto j = static_cast<size_t>(list.neighbours[k]);
+        const double overlap = overlap_of(i, j);
+        if (overlap > 0) touching(static_cast<int>(i), static_cast<int>(j), overlap, thread);
+      }
+    }
+    return;
+  }
   double r_max = 0;
   for (double r : p.radius) r_max = std::max(r_max, r);
   if (r_max <= 0) return;
@@ -107,7 +125,6 @@ void for_each_contact(const Particles& p, F&& touching, int threads = 1) {
   for (size_t i = 0; i < p.size(); ++i)
     grid[key(cell_of(p.position[i].x), cell_of(p.position[i].y), cell_of(p.position[i].z))].push_back(
         static_cast<int>(i));
-  const auto n = static_cast<std::int64_t>(p.size());
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (std::int64_t ii = 0; ii < n; ++ii) {
     const auto i = static_cast<size_t>(ii);
@@ -120,7 +137,7 @@ void for_each_contact(const Particles& p, F&& touching, int threads = 1) {
           if (it == grid.end()) continue;
           for (int j : it->second) {
             if (j <= static_cast<int>(i)) continue;
-            const double overlap = p.radius[i] + p.radius[j] - norm(p.position[i] - p.position[j]);
+            const double overlap = overlap_of(i, static_cast<size_t>(j));
             if (overlap > 0) touching(static_cast<int>(i), j, overlap, thread);
           }
         }
@@ -139,7 +156,7 @@ struct WorstOverlap {
 WorstOverlap worst_overlap(const Simulation& sim) {
   const Particles& p = sim.particles();
   WorstOverlap worst;
-  for_each_contact(p, [&](int i, int j, double overlap, int) {
+  for_each_contact(sim, [&](int i, int j, double overlap, int) {
     const double f = overlap / std::min(p.radius[i], p.radius[j]);
     if (f <= worst.fraction) return;
     worst.fraction = f;
@@ -287,7 +304,7 @@ class PumpObserver : public Observer {
     // Pair contacts counted per thread (integers: any order gives the same counts).
     std::vector<std::array<long, 5>> by_thread(static_cast<size_t>(std::max(1, threads)), std::array<long, 5>{});
     for_each_contact(
-        p,
+        sim,
         [&](int i, int j, double, int thread) {
           const bool ci = p.phase[i] == kPhaseCap, cj = p.phase[j] == kPhaseCap;
           ++by_thread[static_cast<size_t>(thread)][counted_pair_index(
