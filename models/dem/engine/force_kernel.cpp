@@ -265,7 +265,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       std::int32_t listed[kChunk];
       for (std::size_t iw = 0; iw < nw; ++iw) {
         const Wall& wall = sim.walls_[iw];
-        const std::vector<std::int32_t>& spheres = im.wall_lists[iw].spheres;
+        const std::vector<std::int32_t>& spheres = im.wall_spheres[iw];
         const auto first = std::lower_bound(spheres.begin(), spheres.end(), static_cast<std::int32_t>(block_begin));
         const auto last = std::lower_bound(first, spheres.end(), static_cast<std::int32_t>(block_end));
         for (auto chunk = first; chunk < last;) {
@@ -402,8 +402,9 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
 void Simulation::Impl::list_walls(Simulation& sim) {
   const auto& p = sim.particles_;
   const std::size_t n = p.size(), nw = sim.walls_.size();
-  if (wall_lists.size() != nw) {
-    wall_lists.assign(nw, WallList{});
+  if (wall_spheres.size() != nw) {
+    wall_spheres.assign(nw, {});
+    wall_poses.assign(nw, Wall{});
     wall_lists_valid = false;
   }
   // From the positions at the neighbour list's build, from which no sphere is more than half the
@@ -411,15 +412,16 @@ void Simulation::Impl::list_walls(Simulation& sim) {
   // them (no list yet), from the current positions, and listed again at the next evaluation.
   const bool at_build = list.valid && list.position_at_build.size() == n;
   const Vec3* x0 = at_build ? list.position_at_build.data() : p.position.data();
-  const double margin = skin, reach = max_radius + range + margin;
+  const double margin = skin;
   for (std::size_t iw = 0; iw < nw; ++iw) {
     const Wall& wall = sim.walls_[iw];
-    WallList& wl = wall_lists[iw];
-    if (wall_lists_valid && wall_pose_change(wl.pose, wall, reach) <= 0.5 * skin) continue;
-    wl.spheres.clear();
+    const double reach = std::max(range, layer.band_reach(iw));
+    if (wall_lists_valid && wall_pose_change(wall_poses[iw], wall, max_radius + reach + margin) <= 0.5 * skin) continue;
+    std::vector<std::int32_t>& spheres = wall_spheres[iw];
+    spheres.clear();
     for (std::size_t i = 0; i < n; ++i) {
-      if (wall_may_touch_within(wall, x0[i], p.radius[i], range, margin)) {
-        wl.spheres.push_back(static_cast<std::int32_t>(i));
+      if (wall_may_touch_within(wall, x0[i], p.radius[i], reach, margin)) {
+        spheres.push_back(static_cast<std::int32_t>(i));
         continue;
       }
       const std::size_t slot = i * nw + iw;
@@ -429,7 +431,7 @@ void Simulation::Impl::list_walls(Simulation& sim) {
         wall_listed[slot] = 0;
       }
     }
-    wl.pose = wall;
+    wall_poses[iw] = wall;
   }
   wall_lists_valid = at_build;
 }
@@ -454,7 +456,7 @@ void Simulation::compute_forces() {
     im.kernel(*this);
     im.kick_after_forces = kick;
     auto& p = particles_;
-    im.layer.apply(p, walls_, p.force.data(), p.torque.data(), dt_, config_.threads);
+    im.layer.apply(p, walls_, p.force.data(), p.torque.data(), dt_, config_.threads, &im.wall_spheres);
     if (im.audit) audit_time_centring();
     if (kick) {
       const double h = 0.5 * dt_;

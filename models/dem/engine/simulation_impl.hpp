@@ -31,17 +31,15 @@ struct Simulation::Impl {
   // where the histories are resized or reordered (then all are taken as possibly non-zero).
   std::vector<Vec3> wall_shear, wall_rolling;
   std::vector<std::uint8_t> wall_listed;
-  // Per wall, the spheres the kernel tests against it (ascending): those that may touch it before
-  // the next listing (wall_may_touch_within, from their positions at the neighbour list's build,
-  // with the skin as the margin: each sphere moves at most half of it, the wall at most the other
-  // half), listed at every neighbour list build and again when the wall has moved more than half
-  // the skin from its pose at the listing (Wall `pose`). Every other sphere's histories with the
-  // wall are zero. `valid` false: list again before the next force evaluation.
-  struct WallList {
-    std::vector<std::int32_t> spheres;
-    Wall pose;
-  };
-  std::vector<WallList> wall_lists;
+  // Per wall, the spheres the kernel and the lubricating layer test against it (ascending): those
+  // that may come within its reach (the laws' range, or the layer's band where that is thicker)
+  // before the next listing (wall_may_touch_within, from their positions at the neighbour list's
+  // build, with the skin as the margin: each sphere moves at most half of it, the wall at most the
+  // other half), listed at every neighbour list build and again when the wall has moved more than
+  // half the skin from its pose at the listing (wall_poses). Every other sphere's histories with
+  // the wall are zero. `wall_lists_valid` false: list again before the next force evaluation.
+  std::vector<std::vector<std::int32_t>> wall_spheres;
+  std::vector<Wall> wall_poses;
   bool wall_lists_valid = false;
   // Per-thread accumulation, reduced in thread order (deterministic for a given thread count).
   // With threads: each thread's block of spheres [begin, end), and its halo [end, top), the
@@ -75,7 +73,7 @@ struct Simulation::Impl {
   template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
   static void force_kernel(Simulation& sim);
   static Kernel select_kernel(const ContactModel& m);
-  // Lists the spheres each wall is tested against (wall_lists), for the walls that need it.
+  // Lists the spheres each wall is tested against (wall_spheres), for the walls that need it.
   void list_walls(Simulation& sim);
   // The batch functions for the model, or none (set_batched_contacts(false) or the energy audit).
   void select_batch(const ContactModel& m, int threads);

@@ -31,6 +31,13 @@ void WallLayer::build(const std::vector<Wall>& walls, const std::vector<Lubricat
   walls_.clear();
   at_centre_ = at_centre;
   patch_area_.clear();
+  band_reach_.assign(walls.size(), 0.0);
+  patch_ring_.clear();
+  ring_area_.clear();
+  occupied_.clear();
+  band_.clear();
+  particle_force_.clear();
+  particle_torque_.clear();
   table_ = table;
   n_wall_materials_ = n_wall_materials;
   if (table.empty()) return;
@@ -52,6 +59,7 @@ void WallLayer::build(const std::vector<Wall>& walls, const std::vector<Lubricat
             "regularisation speed and reach-through fraction >= 0",
             ph, w.name));
       lw.phase_on[ph] = 1;
+      band_reach_[iw] = std::max(band_reach_[iw], law.thickness_m);
       any = true;
     }
     if (!any) continue;
@@ -89,9 +97,23 @@ void WallLayer::build(const std::vector<Wall>& walls, const std::vector<Lubricat
           "a plane with a patched extent (radius > 0: a plate) can carry it",
           w.name));
     }
+    // Each patch's ring (numbered over all walls) and each ring's area, summed in patch order.
+    for (int ring = 0; ring < lw.rings; ++ring) {
+      double area = 0;
+      for (int k = 0; k < lw.around; ++k) {
+        area += patch_area_[static_cast<std::size_t>(lw.first_patch + ring * lw.around + k)];
+        patch_ring_.push_back(static_cast<std::int32_t>(ring_area_.size()));
+      }
+      ring_area_.push_back(area);
+    }
     walls_.push_back(std::move(lw));
   }
+  patch_weight_.assign(patch_area_.size(), 0.0);
+  patch_slip_.assign(patch_area_.size(), Vec3{});
+  patch_area_eff_.assign(patch_area_.size(), 0.0);
 }
+
+double WallLayer::band_reach(std::size_t wall) const { return wall < band_reach_.size() ? band_reach_[wall] : 0.0; }
 
 int WallLayer::patch_index(const LayeredWall& lw, const Wall& w, const Vec3& x) const {
   const Vec3 rel = x - w.origin;
@@ -139,25 +161,52 @@ int WallLayer::patches_per_ring(std::size_t wall) const {
 }
 
 void WallLayer::apply(const Particles& p, std::vector<Wall>& walls, Vec3* force, Vec3* torque, double dt,
-                      int threads) {
-  const std::size_t n = p.size(), np = patch_area_.size();
-  patch_.assign(n, -1);
-  layered_wall_.resize(n);
-  weight_.resize(n);
-  slip_.resize(n);
-  normal_.resize(n);
-  reach_flag_.assign(n, 0);
-  patch_weight_.assign(np, 0.0);
-  patch_slip_.assign(np, Vec3{});
-  patch_area_eff_.assign(np, 0.0);
+                      int threads, const std::vector<std::vector<std::int32_t>>* near_spheres) {
+  const std::size_t n = p.size();
+  // The spheres that may be in a band: those listed near a layered wall (ascending, each once), or
+  // every sphere. Per candidate its patch, wall, weight, slip, normal; the last step's band spheres
+  // and occupied patches zeroed, so that a step costs the band, not every sphere and patch.
+  candidates_.clear();
+  if (near_spheres != nullptr && near_spheres->size() == walls.size()) {
+    for (const auto& lw : walls_) {
+      const auto& listed = (*near_spheres)[lw.wall];
+      const auto middle = static_cast<std::ptrdiff_t>(candidates_.size());
+      candidates_.insert(candidates_.end(), listed.begin(), listed.end());
+      std::inplace_merge(candidates_.begin(), candidates_.begin() + middle, candidates_.end());
+    }
+    candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
+  } else {
+    candidates_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) candidates_[i] = static_cast<std::int32_t>(i);
+  }
+  const std::size_t nc = candidates_.size();
+  patch_.assign(nc, -1);
+  layered_wall_.resize(nc);
+  weight_.resize(nc);
+  slip_.resize(nc);
+  normal_.resize(nc);
+  reach_flag_.assign(nc, 0);
+  for (const std::int32_t k : occupied_) {
+    patch_weight_[static_cast<std::size_t>(k)] = 0;
+    patch_slip_[static_cast<std::size_t>(k)] = {};
+    patch_area_eff_[static_cast<std::size_t>(k)] = 0;
+  }
+  occupied_.clear();
   force_by_wall_.assign(walls.size(), Vec3{});
-  particle_force_.assign(n, Vec3{});
-  particle_torque_.assign(n, Vec3{});
+  if (particle_force_.size() != n) {
+    particle_force_.assign(n, Vec3{});
+    particle_torque_.assign(n, Vec3{});
+  } else {
+    for (const std::int32_t i : band_) particle_force_[static_cast<std::size_t>(i)] = particle_torque_[static_cast<std::size_t>(i)] = {};
+  }
+  band_.clear();
   last_ = LayerStepRecord{};
   const std::size_t nmat = n_wall_materials_;
+  const auto n_candidates = static_cast<std::int64_t>(nc);
   // 1. Each particle's layered wall (the nearest whose band it is in), its patch, weight and slip.
 #pragma omp parallel for num_threads(threads) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::int64_t c = 0; c < n_candidates; ++c) {
+    const auto i = static_cast<std::size_t>(candidates_[static_cast<std::size_t>(c)]);
     const double r = p.radius[i];
     double best_gap = 0;
     int best = -1;
@@ -179,7 +228,7 @@ void WallLayer::apply(const Particles& p, std::vector<Wall>& walls, Vec3* force,
     const Wall& w = walls[lw.wall];
     const auto& law = table_[p.phase[i] * nmat + static_cast<std::size_t>(w.material)];
     if (law.reach_through && best_gap < law.reach_through_gap_fraction * law.thickness_m) {
-      reach_flag_[i] = 1;  // Coulomb friction where it touches; no share of the layer
+      reach_flag_[static_cast<std::size_t>(c)] = 1;  // Coulomb friction where it touches; no share of the layer
       continue;
     }
     const Vec3 nrm = best_g.normal;  // from the wall to the centre
@@ -188,67 +237,73 @@ void WallLayer::apply(const Particles& p, std::vector<Wall>& walls, Vec3* force,
     const Vec3 point = p.position[i] - nrm * r;
     const Vec3 spin_part = at_centre_ ? Vec3{} : cross(p.angular_velocity[i], nrm) * r;
     const Vec3 u = p.velocity[i] - spin_part - wall_point_velocity(w, best_g.contact_point);
-    patch_[i] = patch_index(lw, w, point);
-    layered_wall_[i] = best;
-    weight_[i] = units::pi * r * r;
-    slip_[i] = u - nrm * dot(u, nrm);
-    normal_[i] = nrm;
+    const auto cc = static_cast<std::size_t>(c);
+    patch_[cc] = patch_index(lw, w, point);
+    layered_wall_[cc] = best;
+    weight_[cc] = units::pi * r * r;
+    slip_[cc] = u - nrm * dot(u, nrm);
+    normal_[cc] = nrm;
   }
-  // 2. Patch sums, in particle order (deterministic for any thread count).
-  for (std::size_t i = 0; i < n; ++i) {
-    last_.reach_through += reach_flag_[i];
-    const std::int32_t k = patch_[i];
+  // 2. Patch sums, in particle order (deterministic for any thread count); the occupied patches.
+  for (std::size_t c = 0; c < nc; ++c) {
+    last_.reach_through += reach_flag_[c];
+    const std::int32_t k = patch_[c];
     if (k < 0) continue;
-    patch_weight_[static_cast<std::size_t>(k)] += weight_[i];
-    patch_slip_[static_cast<std::size_t>(k)] += slip_[i] * weight_[i];
+    const auto kk = static_cast<std::size_t>(k);
+    if (patch_weight_[kk] == 0) occupied_.push_back(k);
+    patch_weight_[kk] += weight_[c];
+    patch_slip_[kk] += slip_[c] * weight_[c];
+    band_.push_back(candidates_[c]);
     ++last_.band_particles;
   }
-  // 3. Each ring's area to its occupied patches (in proportion to theirs).
-  for (const auto& lw : walls_)
-    for (int ring = 0; ring < lw.rings; ++ring) {
-      const int begin = lw.first_patch + ring * lw.around;
-      double ring_area = 0, occupied_area = 0;
-      int occupied = 0;
-      for (int k = begin; k < begin + lw.around; ++k) {
-        ring_area += patch_area_[static_cast<std::size_t>(k)];
-        if (patch_weight_[static_cast<std::size_t>(k)] > 0) occupied_area += patch_area_[static_cast<std::size_t>(k)], ++occupied;
-      }
-      if (occupied == 0) continue;
-      ++last_.occupied_rings;
-      last_.occupied_patches += occupied;
-      last_.wetted_area_m2 += ring_area;
-      const double scale = ring_area / occupied_area;
-      for (int k = begin; k < begin + lw.around; ++k)
-        if (patch_weight_[static_cast<std::size_t>(k)] > 0)
-          patch_area_eff_[static_cast<std::size_t>(k)] = patch_area_[static_cast<std::size_t>(k)] * scale;
+  // 3. Each ring's area to its occupied patches (in proportion to theirs), ring by ring, each
+  // ring's patches in order.
+  std::sort(occupied_.begin(), occupied_.end());
+  for (std::size_t first = 0; first < occupied_.size();) {
+    const std::int32_t ring = patch_ring_[static_cast<std::size_t>(occupied_[first])];
+    std::size_t last = first;
+    double occupied_area = 0;
+    for (; last < occupied_.size() && patch_ring_[static_cast<std::size_t>(occupied_[last])] == ring; ++last)
+      occupied_area += patch_area_[static_cast<std::size_t>(occupied_[last])];
+    const double ring_area = ring_area_[static_cast<std::size_t>(ring)];
+    ++last_.occupied_rings;
+    last_.occupied_patches += static_cast<std::int64_t>(last - first);
+    last_.wetted_area_m2 += ring_area;
+    const double scale = ring_area / occupied_area;
+    for (; first < last; ++first) {
+      const auto k = static_cast<std::size_t>(occupied_[first]);
+      patch_area_eff_[k] = patch_area_[k] * scale;
     }
+  }
   // 4. The forces: particle i's share of its patch's A tau_w(|u|) along -u, projected on its own
   // tangent plane, at its point nearest the wall. tau_w(s) / s is finite at s = 0 (regularised).
   // Each particle's on the threads (its own slots), then the sums over particles in their order
   // (the same bits for any thread count).
-  yield_part_.assign(n, 0.0);
-  viscous_part_.assign(n, 0.0);
-  capped_.assign(n, 0);
+  yield_part_.assign(nc, 0.0);
+  viscous_part_.assign(nc, 0.0);
+  capped_.assign(nc, 0);
 #pragma omp parallel for num_threads(threads) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int32_t k = patch_[i];
+  for (std::int64_t c = 0; c < n_candidates; ++c) {
+    const auto cc = static_cast<std::size_t>(c);
+    const std::int32_t k = patch_[cc];
     if (k < 0) continue;
+    const auto i = static_cast<std::size_t>(candidates_[cc]);
     const auto kk = static_cast<std::size_t>(k);
     const Vec3 u_patch = patch_slip_[kk] * (1.0 / patch_weight_[kk]);
     const double s = norm(u_patch);
-    const LayeredWall& lw = walls_[static_cast<std::size_t>(layered_wall_[i])];
+    const LayeredWall& lw = walls_[static_cast<std::size_t>(layered_wall_[cc])];
     const Wall& w = walls[lw.wall];
     const auto& law = table_[p.phase[i] * nmat + static_cast<std::size_t>(w.material)];
     const double ue = law.regularisation_speed_m_s;
     const double yield_per_speed = ue > 0 ? law.yield_stress_Pa / std::sqrt(s * s + ue * ue)
                                           : (s > 0 ? law.yield_stress_Pa / s : 0.0);
-    const double share = patch_area_eff_[kk] * weight_[i] / patch_weight_[kk];  // m^2
-    const Vec3& nrm = normal_[i];
+    const double share = patch_area_eff_[kk] * weight_[cc] / patch_weight_[kk];  // m^2
+    const Vec3& nrm = normal_[cc];
     const Vec3 along = u_patch - nrm * dot(u_patch, nrm);
     const double base = share * (yield_per_speed + law.viscous_constant_Pa_s_m);  // N s/m
     const double cap = 0.5 * p.mass[i] / dt;                                       // c dt / m <= 1/2
     double drag = base;
-    if (drag > cap) drag = cap, capped_[i] = 1;
+    if (drag > cap) drag = cap, capped_[cc] = 1;
     const double scale = base > 0 ? drag / base : 1.0;
     const Vec3 f = along * (-drag);
     const Vec3 lever = nrm * (-p.radius[i]);
@@ -257,22 +312,23 @@ void WallLayer::apply(const Particles& p, std::vector<Wall>& walls, Vec3* force,
     torque[i] += tq;
     particle_force_[i] = f;
     particle_torque_[i] = tq;
-    yield_part_[i] = scale * share * yield_per_speed * s;
-    viscous_part_[i] = scale * share * law.viscous_constant_Pa_s_m * s;
+    yield_part_[cc] = scale * share * yield_per_speed * s;
+    viscous_part_[cc] = scale * share * law.viscous_constant_Pa_s_m * s;
   }
   double yield_sum = 0, viscous_sum = 0, power = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (patch_[i] < 0) continue;
-    Wall& w = walls[walls_[static_cast<std::size_t>(layered_wall_[i])].wall];
+  for (std::size_t c = 0; c < nc; ++c) {
+    if (patch_[c] < 0) continue;
+    const auto i = static_cast<std::size_t>(candidates_[c]);
+    Wall& w = walls[walls_[static_cast<std::size_t>(layered_wall_[c])].wall];
     const Vec3& f = particle_force_[i];
-    const Vec3 contact = at_centre_ ? p.position[i] : p.position[i] + normal_[i] * (-p.radius[i]);
+    const Vec3 contact = at_centre_ ? p.position[i] : p.position[i] + normal_[c] * (-p.radius[i]);
     w.force -= f;
     w.torque -= cross(contact - w.origin, f);
-    force_by_wall_[walls_[static_cast<std::size_t>(layered_wall_[i])].wall] += f;
-    last_.capped_particles += capped_[i];
-    yield_sum += yield_part_[i];
-    viscous_sum += viscous_part_[i];
-    power -= dot(f, slip_[i]);
+    force_by_wall_[walls_[static_cast<std::size_t>(layered_wall_[c])].wall] += f;
+    last_.capped_particles += capped_[c];
+    yield_sum += yield_part_[c];
+    viscous_sum += viscous_part_[c];
+    power -= dot(f, slip_[c]);
   }
   last_.yield_force_N = yield_sum;
   last_.viscous_force_N = viscous_sum;

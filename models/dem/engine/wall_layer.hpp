@@ -29,8 +29,8 @@
 //   within a step): at pumping speeds in a plug c dt / m is far below the cap; the particles it
 //   caps are counted (LayerStepRecord::capped_particles) and reported.
 //
-// Cost: one pass over the particles (a cheap shape test, the geometry for those near a layered
-// wall), one over the occupied patches; no allocation per step once sized.
+// Cost: one pass over the spheres the engine lists near a layered wall (a cheap shape test, the
+// geometry for those near it), one over the occupied patches; no allocation per step once sized.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -62,9 +62,15 @@ class WallLayer {
   void build(const std::vector<Wall>& walls, const std::vector<LubricatingLayerLaw>& table, std::size_t n_phases,
              std::size_t n_wall_materials, double patch_m, bool at_centre = false);
   bool active() const { return !walls_.empty(); }
+  // How far beyond contact a sphere may be and still be in a band of wall `wall` (m; 0 for a wall
+  // without a layer): the thickest layer of any class there.
+  double band_reach(std::size_t wall) const;
   // Adds the layer's forces and torques to force / torque (one per particle) and its reactions
   // to the walls' recorded force and torque; `threads` OpenMP threads (the same bits for any).
-  void apply(const Particles& p, std::vector<Wall>& walls, Vec3* force, Vec3* torque, double dt, int threads);
+  // near_spheres (one list per wall, ascending; the engine's wall lists): the spheres that may be
+  // within band_reach of each wall, the only ones tested; without it, every sphere.
+  void apply(const Particles& p, std::vector<Wall>& walls, Vec3* force, Vec3* torque, double dt, int threads,
+             const std::vector<std::vector<std::int32_t>>* near_spheres = nullptr);
   const LayerStepRecord& last() const { return last_; }
   // The layer's force on the particles in the last step, by wall (index as in the wall list).
   const std::vector<Vec3>& force_on_particles_by_wall() const { return force_by_wall_; }
@@ -92,8 +98,14 @@ class WallLayer {
   std::size_t n_wall_materials_ = 0;
   bool at_centre_ = false;
   std::vector<double> patch_area_;  // all walls' patches, wall by wall
-  // Per step, sized once: per particle its patch (-1: none), weight, slip, normal, lever arm;
-  // per patch the weight and weighted slip sums and the effective area.
+  std::vector<std::int32_t> patch_ring_;  // per patch its ring, numbered over all walls
+  std::vector<double> ring_area_;         // per ring the sum of its patches' areas
+  std::vector<double> band_reach_;        // per wall (all walls): band_reach
+  // Per step: the spheres tested (candidates_), and per candidate its patch (-1: none), wall,
+  // weight, slip, normal; per patch the weight and weighted slip sums and the effective area (zero
+  // but for the occupied patches, occupied_); the band's spheres (band_: where particle_force_ and
+  // particle_torque_ are not zero).
+  std::vector<std::int32_t> candidates_, occupied_, band_;
   std::vector<std::int32_t> patch_;
   std::vector<std::int32_t> layered_wall_;
   std::vector<double> weight_;
