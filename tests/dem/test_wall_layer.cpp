@@ -5,6 +5,7 @@
 // off changes nothing).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 
 #include "models/dem/engine/simulation.hpp"
 #include "src/core/units.hpp"
@@ -83,6 +84,75 @@ TEST_CASE("Layer patches: the areas sum to the wall's, the torus's extrados larg
   CHECK(layer.patch_area_m2(1, k_out) > layer.patch_area_m2(1, k_in));
   CHECK(layer.patch_area_m2(1, k_out) / layer.patch_area_m2(1, k_in) ==
         Approx((0.35 + 0.05 * std::cos(pi / around_t)) / (0.35 - 0.05 * std::cos(pi / around_t))).epsilon(0.01));
+}
+
+TEST_CASE("Layer: tested on the engine's wall lists, it gives the forces of testing every sphere, to the bit",
+          "[dem][layer]") {
+  // A pipe and a bend with B1's layer, 4000 spheres drawn in and around them with random
+  // velocities and spins. The layer applied with per-wall lists of the spheres that may be within
+  // its band (wall_may_touch_within at band_reach, the engine's test) must give each sphere, each
+  // wall and the step's record what it gives testing every sphere; then, with every sphere moved
+  // to the pipe's axis (out of every band), no force is left on any sphere from the step before.
+  std::vector<Wall> walls = {make_cylinder("pipe", 0, {0, 0, 0}, {1, 0, 0}, 0.05, 0.5),
+                             make_torus("bend", 0, {0.5, 0, 0.35}, {0, -1, 0}, {0, 0, -1}, 0.35, 0.05, 0.5 * pi)};
+  WallLayer listed, every;
+  listed.build(walls, {b1_layer()}, 1, 1, kPatch);
+  every.build(walls, {b1_layer()}, 1, 1, kPatch);
+  REQUIRE(listed.band_reach(0) == 0.003);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Particles p;
+  for (int k = 0; k < 4000; ++k) {
+    const double r = 0.004 + 0.002 * u(rng);
+    Vec3 x{0.45 + 0.5 * u(rng), 0.06 * u(rng), 0.45 + 0.5 * u(rng)};
+    if (k % 2 == 0) x = {0.25 + 0.25 * u(rng), 0.06 * u(rng), 0.06 * u(rng)};  // half of them along the pipe
+    p.position.push_back(x);
+    p.velocity.push_back({u(rng), u(rng), u(rng)});
+    p.angular_velocity.push_back({100 * u(rng), 100 * u(rng), 100 * u(rng)});
+    p.radius.push_back(r);
+    p.mass.push_back(2500 * 4.0 / 3.0 * pi * r * r * r);
+    p.inertia.push_back(0.4 * p.mass.back() * r * r);
+    p.phase.push_back(0);
+  }
+  const auto lists = [&] {
+    std::vector<std::vector<std::int32_t>> near(walls.size());
+    for (std::size_t w = 0; w < walls.size(); ++w)
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (wall_may_touch_within(walls[w], p.position[i], p.radius[i], listed.band_reach(w), 1e-3))
+          near[w].push_back(static_cast<std::int32_t>(i));
+    return near;
+  };
+  const auto apply_both = [&](const std::vector<std::vector<std::int32_t>>& near) {
+    std::vector<Vec3> f_listed(p.size()), t_listed(p.size()), f_every(p.size()), t_every(p.size());
+    std::vector<Wall> w_listed = walls, w_every = walls;
+    listed.apply(p, w_listed, f_listed.data(), t_listed.data(), 1e-5, 2, &near);
+    every.apply(p, w_every, f_every.data(), t_every.data(), 1e-5, 1);
+    int differ = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      differ += !(f_listed[i].x == f_every[i].x && f_listed[i].y == f_every[i].y && f_listed[i].z == f_every[i].z &&
+                  t_listed[i].x == t_every[i].x && t_listed[i].y == t_every[i].y && t_listed[i].z == t_every[i].z &&
+                  listed.particle_force()[i].x == every.particle_force()[i].x);
+    CHECK(differ == 0);
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      CHECK(w_listed[w].force.x == w_every[w].force.x);
+      CHECK(w_listed[w].torque.y == w_every[w].torque.y);
+    }
+    CHECK(listed.last().band_particles == every.last().band_particles);
+    CHECK(listed.last().occupied_patches == every.last().occupied_patches);
+    CHECK(listed.last().wetted_area_m2 == every.last().wetted_area_m2);
+    CHECK(listed.last().power_W == every.last().power_W);
+  };
+  const auto near = lists();
+  CHECK(near[0].size() + near[1].size() < p.size());  // the lists leave spheres out
+  apply_both(near);
+  CHECK(listed.last().band_particles > 300);  // a band to compare
+  CHECK(listed.last().occupied_rings > 20);
+  for (auto& x : p.position) x = {0.25, 0, 0};
+  apply_both(lists());
+  CHECK(listed.last().band_particles == 0);
+  double left = 0;
+  for (const Vec3& f : listed.particle_force()) left += norm(f);
+  CHECK(left == 0);
 }
 
 TEST_CASE("Layer: a sphere sliding along a pipe wall feels its ring's area times tau_w(u)", "[dem][layer]") {
