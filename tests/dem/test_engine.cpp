@@ -209,7 +209,8 @@ TEST_CASE("Walls: a sphere off a wall's list cannot reach it after the sphere an
   }
 }
 
-TEST_CASE("Walls: the pose change is the shift of a translated wall, unbounded for a turned plane or a new size",
+TEST_CASE("Walls: the pose change is the shift of a translated wall, unbounded for a turned plane, "
+          "a new size or material",
           "[dem][walls]") {
   const Wall disc = make_disc("piston", 0, {0, 0, 0}, {1, 0, 0}, 0.05);
   Wall shifted = disc;
@@ -231,6 +232,9 @@ TEST_CASE("Walls: the pose change is the shift of a translated wall, unbounded f
   Wall wider = disc;
   wider.radius = 0.051;
   CHECK(std::isinf(wall_pose_change(disc, wider, 0.01)));
+  Wall other = disc;  // another material may carry another layer's band
+  other.material = 1;
+  CHECK(std::isinf(wall_pose_change(disc, other, 0.01)));
 }
 
 TEST_CASE("Engine: a wall that moves or turns towards a resting sphere from beyond the skin touches it on time",

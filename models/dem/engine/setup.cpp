@@ -184,6 +184,7 @@ void Simulation::initialize() {
   im.energy_scale = kinetic_energy_J() + mass * norm(config_.gravity_m_s2) * span + 0.5 * mass * vmax * vmax +
                     0.5 * mass * config_.energy_reference_speed_m_s * config_.energy_reference_speed_m_s;
   im.list.valid = false;
+  im.wall_lists_valid = false;  // the walls, the range or the layer's bands may have changed
   im.initialized = true;
   const int t = config_.threads;
   im.halo_force.assign(t, {});

@@ -197,7 +197,10 @@ void WallLayer::apply(const Particles& p, std::vector<Wall>& walls, Vec3* force,
     particle_force_.assign(n, Vec3{});
     particle_torque_.assign(n, Vec3{});
   } else {
-    for (const std::int32_t i : band_) particle_force_[static_cast<std::size_t>(i)] = particle_torque_[static_cast<std::size_t>(i)] = {};
+    for (const std::int32_t i : band_) {
+      particle_force_[static_cast<std::size_t>(i)] = {};
+      particle_torque_[static_cast<std::size_t>(i)] = {};
+    }
   }
   band_.clear();
   last_ = LayerStepRecord{};

@@ -122,9 +122,9 @@ bool wall_may_touch_within(const Wall& w, const Vec3& c, double r, double range,
 
 double wall_pose_change(const Wall& before, const Wall& now, double reach) {
   constexpr double kUnbounded = std::numeric_limits<double>::infinity();
-  if (before.shape != now.shape || before.inside != now.inside || before.radius != now.radius ||
-      before.tube_radius != now.tube_radius || before.top_radius != now.top_radius || before.length != now.length ||
-      before.sweep_rad != now.sweep_rad)
+  if (before.shape != now.shape || before.material != now.material || before.inside != now.inside ||
+      before.radius != now.radius || before.tube_radius != now.tube_radius || before.top_radius != now.top_radius ||
+      before.length != now.length || before.sweep_rad != now.sweep_rad)
     return kUnbounded;
   const double shift = norm(now.origin - before.origin);
   const double turn = norm(now.axis - before.axis) + norm(now.reference - before.reference);

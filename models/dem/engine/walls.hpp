@@ -153,7 +153,7 @@ bool wall_may_touch_within(const Wall& w, const Vec3& c, double r, double range,
 // How far (m) the wall's surface may have moved between two poses (`before` and `now`), for the
 // spheres that may touch it, those within `reach` of its surface: the shift of its origin plus
 // what the turn of its axis and reference vector moves a point at its largest distance from the
-// origin (a bound; infinite for a change of shape or size, or a turn of an unbounded wall).
+// origin (a bound; infinite for a change of shape, size or material, or a turn of an unbounded wall).
 double wall_pose_change(const Wall& before, const Wall& now, double reach);
 
 // Velocity of the wall's material point at p.

@@ -100,7 +100,9 @@ template <class F>
 void for_each_contact(const Simulation& sim, F&& touching, int threads = 1) {
   const Particles& p = sim.particles();
   const auto n = static_cast<std::int64_t>(p.size());
-  const auto overlap_of = [&](size_t i, size_t j) { return p.radius[i] + p.radius[j] - norm(p.position[i] - p.position[j]); };
+  const auto overlap_of = [&](size_t i, size_t j) {
+    return p.radius[i] + p.radius[j] - norm(p.position[i] - p.position[j]);
+  };
   const Simulation::NeighbourPairs list = sim.neighbour_pairs();
   if (list.spheres == p.size()) {
 #pragma omp parallel for num_threads(threads) schedule(static)
