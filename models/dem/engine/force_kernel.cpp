@@ -168,7 +168,9 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       };
       // Without branches on the distance (which no predictor guesses): every pair is written at
       // the batch's end, which moves on only for the pairs in reach; every spring is moved into the
-      // batch and zeroed in the list, and the flush writes back those of the pairs in reach.
+      // batch and zeroed in the list, and the flush writes back those of the pairs in reach. The
+      // gather fills one batch, from sphere gi's list slot gk on, and returns where it stopped:
+      // no call inside its loops, so that they keep their values in registers.
       const Vec3* __restrict xs = x;
       const double* __restrict radii = rad;
       const std::uint8_t* __restrict phases = phase;
@@ -176,37 +178,48 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       const std::int32_t* __restrict list = nb;
       Vec3* __restrict springs = shear;
       const double reach_beyond = range;
-      int size = 0;  // b.size, in a register
-      for (std::size_t i = block_begin; i < block_end; ++i) {
-        const Vec3 xi = xs[i];
-        const double ri = radii[i];
-        const auto param_row = static_cast<std::int32_t>(phases[i] * np);
-        const std::int32_t k_end = row_start[i + 1];
-        for (std::int32_t k = row_start[i]; k < k_end; ++k) {
-          const std::int32_t j = list[k];
-          const Vec3 d = xi - xs[j];
-          const double dist2 = norm2(d);
-          const double reach = ri + radii[j] + reach_beyond;
-          const int e = size;
-          b.slot[e] = k;
-          b.i[e] = static_cast<std::int32_t>(i);
-          b.j[e] = j;
-          b.params[e] = param_row + phases[j];
-          b.dx[e] = d.x, b.dy[e] = d.y, b.dz[e] = d.z, b.dist2[e] = dist2;
-          if constexpr (kShearSpring) {
-            b.sx[e] = springs[k].x, b.sy[e] = springs[k].y, b.sz[e] = springs[k].z;
-            springs[k] = {};
-          }
-          size = e + (dist2 < reach * reach);
-          if (size == kContactBatchSize) {
-            b.size = size;
-            flush();
-            size = 0;
+      const auto gather = [&](std::size_t& gi, std::int32_t& gk) {
+        int size = 0;
+        std::size_t i = gi;
+        std::int32_t k = gk;
+        for (; i < block_end; ++i) {
+          const Vec3 xi = xs[i];
+          const double ri = radii[i];
+          const auto param_row = static_cast<std::int32_t>(phases[i] * np);
+          const std::int32_t k_end = row_start[i + 1];
+          for (; k < k_end; ++k) {
+            const std::int32_t j = list[k];
+            const Vec3 d = xi - xs[j];
+            const double dist2 = norm2(d);
+            const double reach = ri + radii[j] + reach_beyond;
+            const int e = size;
+            b.slot[e] = k;
+            b.i[e] = static_cast<std::int32_t>(i);
+            b.j[e] = j;
+            b.params[e] = param_row + phases[j];
+            b.dx[e] = d.x, b.dy[e] = d.y, b.dz[e] = d.z, b.dist2[e] = dist2;
+            if constexpr (kShearSpring) {
+              b.sx[e] = springs[k].x, b.sy[e] = springs[k].y, b.sz[e] = springs[k].z;
+              springs[k] = {};
+            }
+            size = e + (dist2 < reach * reach);
+            if (size == kContactBatchSize) {
+              gi = i;
+              gk = k + 1;
+              return size;
+            }
           }
         }
-      }
-      b.size = size;
-      flush();
+        gi = i;
+        gk = k;
+        return size;
+      };
+      std::size_t gi = block_begin;
+      std::int32_t gk = block_begin < block_end ? row_start[block_begin] : 0;
+      do {
+        b.size = gather(gi, gk);
+        flush();
+      } while (gi < block_end);
     } else {
       for (std::size_t i = block_begin; i < block_end; ++i) {
         const Vec3 xi = x[i], vi = v[i], wi = w[i];

@@ -99,9 +99,10 @@ void WallLayer::build(const std::vector<Wall>& walls, const std::vector<Lubricat
     }
     // Each patch's ring (numbered over all walls) and each ring's area, summed in patch order.
     for (int ring = 0; ring < lw.rings; ++ring) {
+      const int begin = lw.first_patch + ring * lw.around;
       double area = 0;
-      for (int k = 0; k < lw.around; ++k) {
-        area += patch_area_[static_cast<std::size_t>(lw.first_patch + ring * lw.around + k)];
+      for (int k = begin; k < begin + lw.around; ++k) {
+        area += patch_area_[static_cast<std::size_t>(k)];
         patch_ring_.push_back(static_cast<std::int32_t>(ring_area_.size()));
       }
       ring_area_.push_back(area);
