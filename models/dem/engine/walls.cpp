@@ -8,6 +8,86 @@
 
 namespace pumpsim::dem {
 
+WallContactGeometry wall_contact_geometry(const Wall& w, const Vec3& c, double r) {
+  WallContactGeometry g;
+  const Vec3 rel = c - w.origin;
+  switch (w.shape) {
+    case WallShape::Plane:
+    case WallShape::Disc: {
+      const double d = dot(rel, w.axis);
+      if (d < 0) return g;  // behind the face: no contact (one-sided)
+      if (w.shape == WallShape::Disc && norm2(rel - w.axis * d) > w.radius * w.radius) return g;
+      g.candidate = true;
+      g.overlap = r - d;
+      g.normal = w.axis;
+      g.contact_point = c - w.axis * d;
+      return g;
+    }
+    case WallShape::Cylinder: {
+      const double s = dot(rel, w.axis);
+      if (w.length > 0 && (s < 0 || s > w.length)) return g;
+      const Vec3 radial = rel - w.axis * s;
+      const double rho = norm(radial);
+      if (rho <= 0) return g;
+      const Vec3 out = radial * (1.0 / rho);
+      g.candidate = true;
+      if (w.inside) {
+        g.overlap = r - (w.radius - rho);
+        g.normal = -out;
+      } else {
+        g.overlap = r - (rho - w.radius);
+        g.normal = out;
+      }
+      g.contact_point = w.origin + w.axis * s + out * w.radius;
+      return g;
+    }
+    case WallShape::Torus: {
+      const Vec3 in_plane = rel - w.axis * dot(rel, w.axis);
+      const double rho = norm(in_plane);
+      if (rho <= 0) return g;
+      const Vec3 side = cross(w.axis, w.reference);
+      const double across = dot(in_plane, side);
+      if (across < 0 && w.sweep_rad <= units::pi) return g;  // before the start: no atan2
+      double phi = std::atan2(across, dot(in_plane, w.reference));
+      if (phi < 0) phi += 2 * units::pi;
+      if (phi > w.sweep_rad) return g;
+      const Vec3 tube_centre = w.origin + in_plane * (w.radius / rho);
+      const Vec3 off = c - tube_centre;
+      const double d = norm(off);
+      if (d <= 0) return g;
+      const Vec3 out = off * (1.0 / d);
+      g.candidate = true;
+      g.overlap = r - (w.tube_radius - d);
+      g.normal = -out;
+      g.contact_point = tube_centre + out * w.tube_radius;
+      return g;
+    }
+    case WallShape::Cone: {
+      const double z = dot(rel, w.axis);
+      const Vec3 radial = rel - w.axis * z;
+      const double rho = norm(radial);
+      const Vec3 out = rho > 0 ? radial * (1.0 / rho) : w.reference;
+      // Closest point of the generatrix segment (z, rho) from (0, r0) to (h, r1).
+      const double dz = w.length, dr = w.top_radius - w.radius;
+      const double len2 = dz * dz + dr * dr;
+      const double t = std::clamp(((z - 0) * dz + (rho - w.radius) * dr) / len2, 0.0, 1.0);
+      const double zc = t * dz, rc = w.radius + t * dr;
+      if (z < -r || z > w.length + r) return g;
+      const double ez = z - zc, er = rho - rc;
+      const double d = std::sqrt(ez * ez + er * er);
+      // A thin shell touched from either side (the slump cone lifts away from spheres that have
+      // flowed out below its rim, so those must not be pushed back inside).
+      if (d <= 0) return g;
+      g.candidate = true;
+      g.overlap = r - d;
+      g.normal = (w.axis * ez + out * er) * (1.0 / d);  // from the surface to the centre
+      g.contact_point = w.origin + w.axis * zc + out * rc;
+      return g;
+    }
+  }
+  return g;
+}
+
 bool wall_may_touch_within(const Wall& w, const Vec3& c, double r, double range, double margin) {
   // The quick test at range + margin (every distance and limit it takes moves by no more than
   // the sphere's centre, and is widened by its range), then the limits it leaves out.
