@@ -169,13 +169,13 @@ void WallLayer::apply(const Particles& p, std::vector<Wall>& walls, Vec3* force,
   // and occupied patches zeroed, so that a step costs the band, not every sphere and patch.
   candidates_.clear();
   if (near_spheres != nullptr && near_spheres->size() == walls.size()) {
-    for (const auto& lw : walls_) {
+    for (const auto& lw : walls_) {  // merged into the scratch and swapped back: no allocation once sized
       const auto& listed = (*near_spheres)[lw.wall];
-      const auto middle = static_cast<std::ptrdiff_t>(candidates_.size());
-      candidates_.insert(candidates_.end(), listed.begin(), listed.end());
-      std::inplace_merge(candidates_.begin(), candidates_.begin() + middle, candidates_.end());
+      merged_.resize(candidates_.size() + listed.size());
+      merged_.erase(std::set_union(candidates_.begin(), candidates_.end(), listed.begin(), listed.end(), merged_.begin()),
+                    merged_.end());
+      candidates_.swap(merged_);
     }
-    candidates_.erase(std::unique(candidates_.begin(), candidates_.end()), candidates_.end());
   } else {
     candidates_.resize(n);
     for (std::size_t i = 0; i < n; ++i) candidates_[i] = static_cast<std::int32_t>(i);

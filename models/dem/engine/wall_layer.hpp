@@ -105,7 +105,7 @@ class WallLayer {
   // weight, slip, normal; per patch the weight and weighted slip sums and the effective area (zero
   // but for the occupied patches, occupied_); the band's spheres (band_: where particle_force_ and
   // particle_torque_ are not zero).
-  std::vector<std::int32_t> candidates_, occupied_, band_;
+  std::vector<std::int32_t> candidates_, occupied_, band_, merged_;  // merged_: scratch of the candidates' union
   std::vector<std::int32_t> patch_;
   std::vector<std::int32_t> layered_wall_;
   std::vector<double> weight_;
