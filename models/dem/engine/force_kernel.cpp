@@ -84,6 +84,10 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
   }
   std::uint8_t* __restrict wall_listed = im.wall_listed.data();
   im.list_walls(sim);
+  if (kBatched && im.batch != nullptr) {
+    if (im.list.owner.size() != im.list.neighbours.size() || im.list.phase32.size() != n) im.list.index_slots(p);
+    im.sphere_rows.resize(n);
+  }
   const bool audit = im.audit;
   double contact_power = 0;
 #pragma omp parallel num_threads(threads) reduction(max : max_overlap) reduction(+ : contacts, contact_power)
@@ -131,6 +135,11 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
                          im.halo_torque[t].data(),
                          im.halo_count[t].data(),
                          block_end};
+    if (kBatched && im.batch != nullptr) {
+      // The gather's rows of the block's spheres (position and radius), read by every thread's pairs.
+      for (std::size_t i = block_begin; i < block_end; ++i) im.sphere_rows[i] = {x[i].x, x[i].y, x[i].z, rad[i]};
+#pragma omp barrier
+    }
     Vec3* wf = im.thread_wall_force[t].data();
     Vec3* wt = im.thread_wall_torque[t].data();
     std::fill(wf, wf + nw, Vec3{});
@@ -166,60 +175,16 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
         max_overlap = batch_max_overlap;
         b.size = 0;
       };
-      // Without branches on the distance (which no predictor guesses): every pair is written at
-      // the batch's end, which moves on only for the pairs in reach; every spring is moved into the
-      // batch and zeroed in the list, and the flush writes back those of the pairs in reach. The
-      // gather fills one batch, from sphere gi's list slot gk on, and returns where it stopped:
-      // no call inside its loops, so that they keep their values in registers.
-      const Vec3* __restrict xs = x;
-      const double* __restrict radii = rad;
-      const std::uint8_t* __restrict phases = phase;
-      const std::int32_t* __restrict row_start = rows;
-      const std::int32_t* __restrict list = nb;
-      Vec3* __restrict springs = shear;
-      const double reach_beyond = range;
-      const auto gather = [&](std::size_t& gi, std::int32_t& gk) {
-        int size = 0;
-        std::size_t i = gi;
-        std::int32_t k = gk;
-        for (; i < block_end; ++i) {
-          const Vec3 xi = xs[i];
-          const double ri = radii[i];
-          const auto param_row = static_cast<std::int32_t>(phases[i] * np);
-          const std::int32_t k_end = row_start[i + 1];
-          for (; k < k_end; ++k) {
-            const std::int32_t j = list[k];
-            const Vec3 d = xi - xs[j];
-            const double dist2 = norm2(d);
-            const double reach = ri + radii[j] + reach_beyond;
-            const int e = size;
-            b.slot[e] = k;
-            b.i[e] = static_cast<std::int32_t>(i);
-            b.j[e] = j;
-            b.params[e] = param_row + phases[j];
-            b.dx[e] = d.x, b.dy[e] = d.y, b.dz[e] = d.z, b.dist2[e] = dist2;
-            if constexpr (kShearSpring) {
-              b.sx[e] = springs[k].x, b.sy[e] = springs[k].y, b.sz[e] = springs[k].z;
-              springs[k] = {};
-            }
-            size = e + (dist2 < reach * reach);
-            if (size == kContactBatchSize) {
-              gi = i;
-              gk = k + 1;
-              return size;
-            }
-          }
-        }
-        gi = i;
-        gk = k;
-        return size;
-      };
-      std::size_t gi = block_begin;
-      std::int32_t gk = block_begin < block_end ? row_start[block_begin] : 0;
+      // The gather (engine/pair_gather.hpp) over the block's list slots, rows one after the other,
+      // into the batch until it is full, then the flush.
+      const PairGatherSources gather_sources{im.sphere_rows.data(), im.list.phase32.data(), im.list.owner.data(), nb,
+                                             kShearSpring ? shear : nullptr, static_cast<std::int32_t>(np), range};
+      const std::int32_t k_end = rows[block_end];
+      std::int32_t k = rows[block_begin];
       do {
-        b.size = gather(gi, gk);
+        k = im.gather(b, gather_sources, k, k_end);
         flush();
-      } while (gi < block_end);
+      } while (k < k_end);
     } else {
       for (std::size_t i = block_begin; i < block_end; ++i) {
         const Vec3 xi = x[i], vi = v[i], wi = w[i];

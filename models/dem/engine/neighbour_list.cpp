@@ -22,8 +22,10 @@ void NeighbourList::build(const Particles& p, double reach, int threads_wanted, 
   shear.clear();
   rolling.clear();
   bonded.clear();
+  owner.clear();
   size_cube_roots(false, 0);
   position_at_build = p.position;
+  phase32.assign(p.phase.begin(), p.phase.end());
   if (n == 0) {
     valid = true;
     return;
@@ -105,6 +107,7 @@ void NeighbourList::build(const Particles& p, double reach, int threads_wanted, 
   for (std::size_t i = 0; i < n; ++i) row_start[i + 1] = row_start[i] + row_length[i];
   const auto total = static_cast<std::size_t>(row_start[n]);
   neighbours.resize(total);
+  owner.resize(total);
   shear.assign(total, Vec3{});
   rolling.assign(total, Vec3{});
   if (bonds) bonded.assign(total, 0);
@@ -116,6 +119,8 @@ void NeighbourList::build(const Particles& p, double reach, int threads_wanted, 
     const auto [begin, end] = block_of(t, used_threads);
     const auto& block = block_neighbours[static_cast<std::size_t>(t)];
     std::copy(block.begin(), block.end(), neighbours.begin() + row_start[begin]);
+    for (std::size_t i = begin; i < end; ++i)
+      std::fill(owner.begin() + row_start[i], owner.begin() + row_start[i + 1], static_cast<std::int32_t>(i));
     fill_cube_roots(p, begin, end);
     for (std::size_t i = begin; i < end && had_list && i < old_n; ++i) {
       auto ko = static_cast<std::size_t>(old_rows[i]);
@@ -162,6 +167,15 @@ void NeighbourList::compact(const std::vector<std::int32_t>& new_index) {
   if (carry_bonds) bonded = std::move(bo);
   neighbour_cbrt_r_star = std::move(cb);
   position_at_build = std::move(xb);
+  owner.clear();  // index_slots, once the spheres are compacted too
+  phase32.clear();
+}
+
+void NeighbourList::index_slots(const Particles& p) {
+  phase32.assign(p.phase.begin(), p.phase.end());
+  owner.resize(neighbours.size());
+  for (std::size_t i = 0; i + 1 < row_start.size(); ++i)
+    std::fill(owner.begin() + row_start[i], owner.begin() + row_start[i + 1], static_cast<std::int32_t>(i));
 }
 
 void NeighbourList::size_cube_roots(bool jkr, std::size_t n) {

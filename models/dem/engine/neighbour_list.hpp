@@ -23,6 +23,10 @@ struct NeighbourList {
   // with the list: the radii do not change, so the kernel needs no cube root.
   std::vector<double> neighbour_cbrt_r_star, cbrt_radius;
   std::vector<Vec3> position_at_build;
+  // For the kernel's gather (engine/pair_gather.hpp): the sphere i of each listed pair (its row),
+  // and each sphere's phase as a 32-bit integer (a vector gathers 32-bit lanes), both as at the
+  // build (phases do not change within a run; a change of the spheres rebuilds or compacts).
+  std::vector<std::int32_t> owner, phase32;
   bool valid = false;
 
   // Builds the list of the pairs closer than r_i + r_j + reach (reach: the skin plus the laws'
@@ -36,6 +40,9 @@ struct NeighbourList {
   void size_cube_roots(bool jkr, std::size_t n);
   // ... and fills those of spheres [begin, end) and of their rows.
   void fill_cube_roots(const Particles& p, std::size_t begin, std::size_t end);
+  // Fills owner and phase32 from the rows and the spheres (build and compact keep them; the kernel
+  // calls it where their sizes disagree with the list's, as after a state file is read).
+  void index_slots(const Particles& p);
   std::size_t pairs() const { return valid ? neighbours.size() : 0; }
 };
 

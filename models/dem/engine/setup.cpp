@@ -207,6 +207,7 @@ void Simulation::Impl::mix_rest_bonds() {
 void Simulation::Impl::select_batch(const ContactModel& m, int threads) {
   const bool on = batched_contacts && !audit && rest_bond_scale <= 0;
   batch = on ? contact_batch_function(m) : nullptr;
+  gather = pair_gather_function();
   wall_batch = on ? wall_batch_function(m) : nullptr;
   thread_batch.assign(batch ? threads : 0, ContactBatch{});
   thread_wall_batch.assign(wall_batch ? threads : 0, WallBatch{});

@@ -1,0 +1,157 @@
+// The two gathers of engine/pair_gather.hpp. This file is compiled with -ffp-contract=off
+// (models/dem/CMakeLists.txt): |d|^2 rounded as (dx dx + dy dy) + dz dz in both.
+#include "models/dem/engine/pair_gather.hpp"
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#include <immintrin.h>
+#define PUMPSIM_PAIR_GATHER_AVX512 1
+#else
+#define PUMPSIM_PAIR_GATHER_AVX512 0
+#endif
+
+namespace pumpsim::dem {
+
+namespace {
+
+// Slot by slot.
+std::int32_t gather_portable(ContactBatch& b, const PairGatherSources& s, std::int32_t k, std::int32_t k_end) {
+  const SphereRow* __restrict spheres = s.spheres;
+  const std::int32_t* __restrict owner = s.owner;
+  const std::int32_t* __restrict list = s.neighbours;
+  const std::int32_t* __restrict phase = s.phase;
+  Vec3* __restrict springs = s.springs;
+  int size = b.size;
+  for (; k < k_end && size < kContactBatchSize; ++k) {
+    const std::int32_t i = owner[k], j = list[k];
+    const SphereRow& a = spheres[i];
+    const SphereRow& c = spheres[j];
+    const double dx = a.x - c.x, dy = a.y - c.y, dz = a.z - c.z;
+    const double dist2 = (dx * dx + dy * dy) + dz * dz;
+    const double reach = (a.r + c.r) + s.range;
+    const int e = size;
+    b.slot[e] = k;
+    b.i[e] = i;
+    b.j[e] = j;
+    b.params[e] = phase[i] * s.phases + phase[j];
+    b.dx[e] = dx, b.dy[e] = dy, b.dz[e] = dz, b.dist2[e] = dist2;
+    if (springs != nullptr) {
+      b.sx[e] = springs[k].x, b.sy[e] = springs[k].y, b.sz[e] = springs[k].z;
+      springs[k] = {};
+    }
+    size = e + (dist2 < reach * reach);
+  }
+  b.size = size;
+  return k;
+}
+
+#if PUMPSIM_PAIR_GATHER_AVX512
+// GCC 12's AVX-512 headers pass an undefined vector as the unused source of the masked builtins
+// behind _mm512_insertf64x4 and _mm512_unpack*_pd, which -Wmaybe-uninitialized then reports
+// (GCC bug 105593, fixed in GCC 13): no value of it is used.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// Eight rows of four doubles (a0..a7) as four vectors of eight: their first, second, third and
+// fourth elements, in row order.
+__attribute__((target("arch=x86-64-v4"), always_inline)) inline void transpose_rows(const SphereRow* const* row,
+                                                                                  __m512d& x, __m512d& y,
+                                                                                  __m512d& z, __m512d& r) {
+  const __m512d t0 = _mm512_insertf64x4(_mm512_zextpd256_pd512(_mm256_load_pd(&row[0]->x)), _mm256_load_pd(&row[4]->x), 1);
+  const __m512d t1 = _mm512_insertf64x4(_mm512_zextpd256_pd512(_mm256_load_pd(&row[1]->x)), _mm256_load_pd(&row[5]->x), 1);
+  const __m512d t2 = _mm512_insertf64x4(_mm512_zextpd256_pd512(_mm256_load_pd(&row[2]->x)), _mm256_load_pd(&row[6]->x), 1);
+  const __m512d t3 = _mm512_insertf64x4(_mm512_zextpd256_pd512(_mm256_load_pd(&row[3]->x)), _mm256_load_pd(&row[7]->x), 1);
+  const __m512d u0 = _mm512_unpacklo_pd(t0, t1);  // x0 x1 z0 z1 | x4 x5 z4 z5
+  const __m512d u1 = _mm512_unpackhi_pd(t0, t1);  // y0 y1 r0 r1 | y4 y5 r4 r5
+  const __m512d u2 = _mm512_unpacklo_pd(t2, t3);  // x2 x3 z2 z3 | x6 x7 z6 z7
+  const __m512d u3 = _mm512_unpackhi_pd(t2, t3);
+  const __m512i first = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), second = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  x = _mm512_permutex2var_pd(u0, first, u2);
+  z = _mm512_permutex2var_pd(u0, second, u2);
+  y = _mm512_permutex2var_pd(u1, first, u3);
+  r = _mm512_permutex2var_pd(u1, second, u3);
+}
+
+// Eight slots a time while the batch has room for eight, then slot by slot (so the batches are
+// those of the portable gather).
+__attribute__((target("arch=x86-64-v4"))) std::int32_t gather_avx512(ContactBatch& b, const PairGatherSources& s,
+                                                                     std::int32_t k, std::int32_t k_end) {
+  const SphereRow* spheres = s.spheres;
+  const __m512d range = _mm512_set1_pd(s.range);
+  const __m256i phases = _mm256_set1_epi32(s.phases);
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  // The springs of eight slots (24 doubles from slot k) as x, y and z of each.
+  const __m512i sx01 = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0), sx2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13);
+  const __m512i sy01 = _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0), sy2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 8, 11, 14);
+  const __m512i sz01 = _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0), sz2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15);
+  int size = b.size;
+  while (k + 8 <= k_end && size <= kContactBatchSize - 8) {
+    const __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.owner + k));
+    const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.neighbours + k));
+    alignas(32) std::int32_t is[8], js[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(is), i);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(js), j);
+    const SphereRow* ri[8] = {spheres + is[0], spheres + is[1], spheres + is[2], spheres + is[3],
+                              spheres + is[4], spheres + is[5], spheres + is[6], spheres + is[7]};
+    const SphereRow* rj[8] = {spheres + js[0], spheres + js[1], spheres + js[2], spheres + js[3],
+                              spheres + js[4], spheres + js[5], spheres + js[6], spheres + js[7]};
+    __m512d xi, yi, zi, rad_i, xj, yj, zj, rad_j;
+    transpose_rows(ri, xi, yi, zi, rad_i);
+    transpose_rows(rj, xj, yj, zj, rad_j);
+    const __m512d dx = _mm512_sub_pd(xi, xj), dy = _mm512_sub_pd(yi, yj), dz = _mm512_sub_pd(zi, zj);
+    const __m512d dist2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+    const __m512d reach = _mm512_add_pd(_mm512_add_pd(rad_i, rad_j), range);
+    const __mmask8 in = _mm512_cmp_pd_mask(dist2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
+    const __m256i slot = _mm256_add_epi32(_mm256_set1_epi32(k), lanes);
+    // One phase: every phase is 0, and so every index (no gather needed).
+    const __m256i params = s.phases == 1 ? _mm256_setzero_si256()
+                                         : _mm256_add_epi32(_mm256_mullo_epi32(_mm256_i32gather_epi32(s.phase, i, 4), phases),
+                                                            _mm256_i32gather_epi32(s.phase, j, 4));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.slot + size), _mm256_maskz_compress_epi32(in, slot));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.i + size), _mm256_maskz_compress_epi32(in, i));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.j + size), _mm256_maskz_compress_epi32(in, j));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.params + size), _mm256_maskz_compress_epi32(in, params));
+    _mm512_storeu_pd(b.dx + size, _mm512_maskz_compress_pd(in, dx));
+    _mm512_storeu_pd(b.dy + size, _mm512_maskz_compress_pd(in, dy));
+    _mm512_storeu_pd(b.dz + size, _mm512_maskz_compress_pd(in, dz));
+    _mm512_storeu_pd(b.dist2 + size, _mm512_maskz_compress_pd(in, dist2));
+    if (s.springs != nullptr) {
+      double* sp = &s.springs[k].x;
+      const __m512d s0 = _mm512_loadu_pd(sp), s1 = _mm512_loadu_pd(sp + 8), s2 = _mm512_loadu_pd(sp + 16);
+      const __m512d sx = _mm512_permutex2var_pd(_mm512_permutex2var_pd(s0, sx01, s1), sx2, s2);
+      const __m512d sy = _mm512_permutex2var_pd(_mm512_permutex2var_pd(s0, sy01, s1), sy2, s2);
+      const __m512d sz = _mm512_permutex2var_pd(_mm512_permutex2var_pd(s0, sz01, s1), sz2, s2);
+      _mm512_storeu_pd(b.sx + size, _mm512_maskz_compress_pd(in, sx));
+      _mm512_storeu_pd(b.sy + size, _mm512_maskz_compress_pd(in, sy));
+      _mm512_storeu_pd(b.sz + size, _mm512_maskz_compress_pd(in, sz));
+      const __m512d zero = _mm512_setzero_pd();
+      _mm512_storeu_pd(sp, zero);
+      _mm512_storeu_pd(sp + 8, zero);
+      _mm512_storeu_pd(sp + 16, zero);
+    }
+    size += __builtin_popcount(static_cast<unsigned>(in));
+    k += 8;
+  }
+  b.size = size;
+  return gather_portable(b, s, k, k_end);
+}
+
+#pragma GCC diagnostic pop
+
+bool avx512_available() {
+  __builtin_cpu_init();
+  return __builtin_cpu_supports("x86-64-v4");
+}
+#endif
+
+}  // namespace
+
+PairGather pair_gather_function(bool portable) {
+#if PUMPSIM_PAIR_GATHER_AVX512
+  if (!portable && avx512_available()) return &gather_avx512;
+#endif
+  (void)portable;
+  return &gather_portable;
+}
+
+const char* pair_gather_name() { return pair_gather_function() == &gather_portable ? "portable" : "avx512"; }
+
+}  // namespace pumpsim::dem

@@ -1,0 +1,138 @@
+// The force kernel's pair gather (engine/pair_gather.hpp): the AVX-512 one writes the batches of the
+// portable one to the bit, the portable one keeps exactly the pairs closer than r_i + r_j + range
+// (a pair at that distance is out), and neither fills a batch past its size.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "models/dem/engine/pair_gather.hpp"
+
+using namespace pumpsim::dem;
+
+namespace {
+
+// A random list: n spheres in a box, rows of 0 to 12 partners j > i, radii 3-5 mm, three phases,
+// springs all different.
+struct Case {
+  std::vector<SphereRow> spheres;
+  std::vector<std::int32_t> phase, owner, neighbours;
+  std::vector<Vec3> springs;
+};
+
+Case random_case(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 0.03), rad(0.003, 0.005);
+  std::uniform_int_distribution<int> length(0, 12), ph(0, 2);
+  Case c;
+  for (std::size_t i = 0; i < n; ++i) {
+    c.spheres.push_back({u(rng), u(rng), u(rng), rad(rng)});
+    c.phase.push_back(ph(rng));
+  }
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const int m = length(rng);
+    std::uniform_int_distribution<std::size_t> partner(i + 1, n - 1);
+    for (int q = 0; q < m; ++q) {
+      c.owner.push_back(static_cast<std::int32_t>(i));
+      c.neighbours.push_back(static_cast<std::int32_t>(partner(rng)));
+    }
+  }
+  for (std::size_t k = 0; k < c.owner.size(); ++k)
+    c.springs.push_back({1e-6 * static_cast<double>(k), -2e-6 * static_cast<double>(k), 3e-7});
+  return c;
+}
+
+// Every batch a gather fills from slot 0 to the end (flushed when full), its input rows as bytes,
+// and the springs left in the list.
+struct Run {
+  std::vector<std::string> batches;
+  std::vector<Vec3> springs;
+};
+
+Run gather_all(PairGather gather, Case c, bool springs, std::int32_t phases, double range) {
+  const PairGatherSources s{c.spheres.data(), c.phase.data(), c.owner.data(), c.neighbours.data(),
+                            springs ? c.springs.data() : nullptr, phases, range};
+  Run run;
+  ContactBatch b;
+  const auto k_end = static_cast<std::int32_t>(c.owner.size());
+  std::int32_t k = 0;
+  do {
+    b.size = 0;
+    k = gather(b, s, k, k_end);
+    REQUIRE(b.size <= kContactBatchSize);
+    if (k < k_end) REQUIRE(b.size == kContactBatchSize);
+    std::string rows;
+    const auto add = [&](const void* p, std::size_t bytes) { rows.append(static_cast<const char*>(p), bytes); };
+    const auto e = static_cast<std::size_t>(b.size);
+    add(b.slot, 4 * e), add(b.i, 4 * e), add(b.j, 4 * e), add(b.params, 4 * e);
+    add(b.dx, 8 * e), add(b.dy, 8 * e), add(b.dz, 8 * e), add(b.dist2, 8 * e);
+    if (springs) add(b.sx, 8 * e), add(b.sy, 8 * e), add(b.sz, 8 * e);
+    run.batches.push_back(rows);
+  } while (k < k_end);
+  run.springs = c.springs;
+  return run;
+}
+
+}  // namespace
+
+TEST_CASE("pair gather: the AVX-512 gather writes the portable gather's batches to the bit", "[dem][gather]") {
+  const PairGather fast = pair_gather_function(), portable = pair_gather_function(true);
+  if (std::string(pair_gather_name()) != "avx512")
+    WARN("this CPU or build has no AVX-512 gather: the portable one is compared with itself");
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const Case c = random_case(2000 + 37 * seed, seed);
+    for (const bool springs : {true, false})
+      for (const std::int32_t phases : {3, 1}) {
+        Case cs = c;
+        if (phases == 1) std::fill(cs.phase.begin(), cs.phase.end(), 0);
+        const Run a = gather_all(fast, cs, springs, phases, 2e-4), b = gather_all(portable, cs, springs, phases, 2e-4);
+        CAPTURE(seed, springs, phases);
+        REQUIRE(a.batches.size() > 3);  // several full batches and a part-filled last one
+        CHECK(a.batches == b.batches);
+        for (std::size_t k = 0; k < cs.springs.size(); ++k) {
+          CHECK(a.springs[k].x == b.springs[k].x);
+          if (springs) CHECK(a.springs[k].x == 0.0);  // every listed spring moved out of the list
+        }
+      }
+  }
+}
+
+TEST_CASE("pair gather: a pair is in reach only closer than r_i + r_j + range", "[dem][gather]") {
+  // Sphere 0 at the origin (r = 1 mm), partners along x at gaps around the reach of 2 mm + range.
+  const double range = 1e-4, reach = 0.002 + range;
+  Case c;
+  c.spheres.push_back({0, 0, 0, 0.001});
+  const std::vector<double> at = {0.0015, reach * (1 - 1e-12), reach, reach * (1 + 1e-12), 0.003,
+                                  0.0019, 0.00205, reach * 0.5, 0.004, 0.0020};
+  for (std::size_t q = 0; q < at.size(); ++q) {
+    c.spheres.push_back({at[q], 0, 0, 0.001});
+    c.phase.push_back(0);
+    c.owner.push_back(0);
+    c.neighbours.push_back(static_cast<std::int32_t>(q + 1));
+  }
+  c.phase.push_back(0);
+  c.springs.assign(at.size(), Vec3{1, 2, 3});
+  for (const bool fast : {true, false}) {
+    Case cs = c;
+    const PairGatherSources s{cs.spheres.data(), cs.phase.data(), cs.owner.data(), cs.neighbours.data(),
+                              cs.springs.data(), 1, range};
+    ContactBatch b;
+    b.size = 0;
+    const std::int32_t k = pair_gather_function(!fast)(b, s, 0, static_cast<std::int32_t>(at.size()));
+    CHECK(k == static_cast<std::int32_t>(at.size()));
+    std::vector<std::int32_t> kept(b.slot, b.slot + b.size);
+    // Closer than the reach: 0.0015, just inside, 0.0019, 0.00205, half, 0.0020.
+    CHECK(kept == std::vector<std::int32_t>{0, 1, 5, 6, 7, 9});
+    for (int e = 0; e < b.size; ++e) {
+      CHECK(b.i[e] == 0);
+      CHECK(b.j[e] == b.slot[e] + 1);
+      CHECK(b.dx[e] == -at[static_cast<std::size_t>(b.slot[e])]);
+      CHECK(b.dist2[e] == at[static_cast<std::size_t>(b.slot[e])] * at[static_cast<std::size_t>(b.slot[e])]);
+      CHECK(b.sx[e] == 1.0);
+      CHECK(b.sz[e] == 3.0);
+    }
+    for (const Vec3& spring : cs.springs) CHECK(spring.y == 0.0);
+  }
+}
