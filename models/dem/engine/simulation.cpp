@@ -88,19 +88,17 @@ void Simulation::integrate_first_half() {
   const int threads = config_.threads;
   const bool kernel_blocks = threads > 0 && im.thread_end.size() == static_cast<std::size_t>(threads) &&
                              im.thread_end.back() == n;
+  const HalfKickArrays arrays{p.position.data(), p.velocity.data(), p.angular_velocity.data(), p.force.data(),
+                              p.torque.data(),   p.mass.data(),     p.inertia.data(),          p.clump.data(),
+                              check ? x0 : nullptr};
+  const FirstHalfKick kick = im.first_half_kick;
 #pragma omp parallel num_threads(threads) reduction(| : moved)
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num()), nt = static_cast<std::size_t>(omp_get_num_threads());
     const bool own = kernel_blocks && nt == static_cast<std::size_t>(threads);
     const std::size_t begin = own ? (t == 0 ? 0 : im.thread_end[t - 1]) : n * t / nt;
     const std::size_t end = own ? im.thread_end[t] : n * (t + 1) / nt;
-    for (std::size_t i = begin; i < end; ++i) {
-      if (p.clump[i] >= 0) continue;
-      p.velocity[i] += p.force[i] * (h / p.mass[i]);
-      p.angular_velocity[i] += p.torque[i] * (h / p.inertia[i]);
-      p.position[i] += p.velocity[i] * dt_;
-      if (check && norm2(p.position[i] - x0[i]) > limit2) moved = 1;
-    }
+    if (kick(arrays, begin, end, dt_, limit2)) moved = 1;  // engine/half_kick.hpp
   }
   for (auto& c : im.clumps)
     if (clump_first_half(c, p, dt_, check ? x0 : nullptr, limit2)) moved = 1;

@@ -8,6 +8,7 @@
 #include "models/dem/engine/clumps.hpp"
 #include "models/dem/engine/neighbour_list.hpp"
 #include "models/dem/engine/contact_batch.hpp"
+#include "models/dem/engine/half_kick.hpp"
 #include "models/dem/engine/pair_gather.hpp"
 #include "models/dem/engine/simulation.hpp"
 #include "models/dem/engine/wall_layer.hpp"
@@ -65,6 +66,7 @@ struct Simulation::Impl {
   Kernel kernel = nullptr;
   ContactBatchFunction batch = nullptr;       // the contact laws over a batch, when batched_laws()
   PairGather gather = nullptr;                // and the gather that fills it (pair_gather.hpp)
+  FirstHalfKick first_half_kick = first_half_kick_function();  // half_kick.hpp
   std::vector<SphereRow> sphere_rows;         // the gather's position and radius of each sphere
   WallBatchFunction wall_batch = nullptr;  // and the wall laws
   PairParameterColumns pair_columns;       // pair_params as columns, for the batch

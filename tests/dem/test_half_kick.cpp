@@ -1,0 +1,106 @@
+// The first half-kick and drift (engine/half_kick.hpp): the AVX-512 version gives the portable
+// one's bits, leaves a clump's spheres alone, and flags a sphere that has moved farther than the
+// limit from its position at the build (and none within it); free spheres under a constant force
+// move as velocity Verlet's closed form says.
+#include <catch2/catch.hpp>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "models/dem/engine/half_kick.hpp"
+
+using namespace pumpsim::dem;
+
+namespace {
+
+struct State {
+  std::vector<Vec3> x, v, w, f, t, x0;
+  std::vector<double> m, inertia;
+  std::vector<std::int32_t> clump;
+  HalfKickArrays arrays(bool check) {
+    return {x.data(), v.data(), w.data(), f.data(), t.data(), m.data(), inertia.data(), clump.data(),
+            check ? x0.data() : nullptr};
+  }
+  std::string bytes() const {
+    std::string s;
+    for (const auto* a : {&x, &v, &w}) s.append(reinterpret_cast<const char*>(a->data()), a->size() * sizeof(Vec3));
+    return s;
+  }
+};
+
+State random_state(std::size_t n, unsigned seed, bool clumps) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 0.1);
+  State s;
+  for (std::size_t i = 0; i < n; ++i) {
+    s.x.push_back({pos(rng), pos(rng), pos(rng)});
+    s.x0.push_back(s.x.back());
+    s.v.push_back({u(rng), u(rng), u(rng)});
+    s.w.push_back({100 * u(rng), 100 * u(rng), 100 * u(rng)});
+    s.f.push_back({u(rng), u(rng), u(rng) - 3});
+    s.t.push_back({1e-4 * u(rng), 1e-4 * u(rng), 1e-4 * u(rng)});
+    s.m.push_back(1e-3 * (1.5 + u(rng)));
+    s.inertia.push_back(1e-9 * (1.5 + u(rng)));
+    s.clump.push_back(clumps && u(rng) > 0.9 ? 3 : -1);
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("half kick: the AVX-512 version gives the portable one's bits and leaves clumps alone", "[dem][kick]") {
+  const FirstHalfKick fast = first_half_kick_function(), portable = first_half_kick_function(true);
+  for (unsigned seed = 1; seed <= 3; ++seed)
+    for (const bool clumps : {false, true})
+      for (const bool check : {true, false}) {
+        const State start = random_state(203 + seed, seed, clumps);  // groups of 8 and a tail
+        State a = start, b = start;
+        bool moved_a = false, moved_b = false;
+        for (int step = 0; step < 50; ++step) {
+          // Blocks that do not start at a multiple of 8 (threads' blocks start anywhere).
+          moved_a = fast(a.arrays(check), 3, a.x.size(), 1e-3, 1e-6) || moved_a;
+          moved_b = portable(b.arrays(check), 3, b.x.size(), 1e-3, 1e-6) || moved_b;
+        }
+        CAPTURE(seed, clumps, check);
+        CHECK(a.bytes() == b.bytes());
+        CHECK(moved_a == moved_b);
+        if (check) CHECK(moved_a);  // 50 steps of 1 ms at ~1 m/s move ~5 cm: beyond 1 mm
+        for (std::size_t i = 0; i < start.x.size(); ++i)
+          if (start.clump[i] >= 0 || i < 3) {
+            CHECK(a.x[i].x == start.x[i].x);
+            CHECK(a.v[i].y == start.v[i].y);
+            CHECK(a.w[i].z == start.w[i].z);
+          }
+      }
+}
+
+TEST_CASE("half kick: velocity Verlet's first half under a constant force, and the skin check's limit",
+          "[dem][kick]") {
+  for (const bool fast : {true, false}) {
+    const FirstHalfKick kick = first_half_kick_function(!fast);
+    // Sixteen spheres at rest, force F = m g on each: after the half-kick v = g dt / 2, x = g dt^2 / 2.
+    State s = random_state(16, 7, false);
+    const double dt = 1e-3, g = -9.81;
+    for (std::size_t i = 0; i < 16; ++i) {
+      s.v[i] = {}, s.w[i] = {}, s.t[i] = {};
+      s.x[i] = {0.5, 0.25, 0.125};
+      s.x0[i] = s.x[i];
+      s.f[i] = {0, 0, s.m[i] * g};
+    }
+    // Sphere 5 sits 1 mm from its build position along x, sphere 9 1.001 mm; the limit is 1.00005 mm
+    // (the drift in z adds 5e-6 m, 2.4e-11 m^2 to the squared distance).
+    s.x0[5].x -= 1e-3;
+    s.x0[9].x -= 1.001e-3;
+    const double limit2 = 1.0001e-6;
+    State only5 = s;
+    only5.x0[9] = only5.x[9];
+    CHECK_FALSE(kick(only5.arrays(true), 0, 16, dt, limit2));
+    CHECK(kick(s.arrays(true), 0, 16, dt, limit2));  // sphere 9
+    for (std::size_t i = 0; i < 16; ++i) {
+      CHECK(s.v[i].z == Approx(0.5 * g * dt).epsilon(1e-12));
+      CHECK(s.x[i].z == Approx(0.125 + 0.5 * g * dt * dt).epsilon(1e-12));
+      CHECK(s.x[i].x == 0.5);
+    }
+  }
+}
