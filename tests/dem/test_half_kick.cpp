@@ -104,3 +104,36 @@ TEST_CASE("half kick: velocity Verlet's first half under a constant force, and t
     }
   }
 }
+
+TEST_CASE("half kick: the second half-kick adds m g, then kicks the free spheres; AVX-512 gives the portable bits",
+          "[dem][kick]") {
+  const SecondHalfKick fast = second_half_kick_function(), portable = second_half_kick_function(true);
+  const Vec3 g{0.1, -0.2, -9.81};
+  for (unsigned seed = 1; seed <= 3; ++seed)
+    for (const bool clumps : {false, true})
+      for (const bool gravity : {true, false})
+        for (const bool kick : {true, false}) {
+          const State start = random_state(203 + seed, seed, clumps);
+          State a = start, b = start;
+          for (int step = 0; step < 20; ++step) {
+            fast(a.arrays(false), 3, a.x.size(), 1e-3, gravity ? &g : nullptr, kick);
+            portable(b.arrays(false), 3, b.x.size(), 1e-3, gravity ? &g : nullptr, kick);
+          }
+          CAPTURE(seed, clumps, gravity, kick);
+          CHECK(a.bytes() == b.bytes());
+          CHECK(std::memcmp(a.f.data(), b.f.data(), a.f.size() * sizeof(Vec3)) == 0);
+          for (std::size_t i = 0; i < start.x.size(); ++i)
+            if ((start.clump[i] >= 0 && kick) || i < 3) CHECK(a.v[i].z == start.v[i].z);
+        }
+  // Closed form: spheres at rest with no contact force get F = m g and v = g dt / 2.
+  for (const bool use_fast : {true, false}) {
+    State s = random_state(19, 5, false);
+    for (std::size_t i = 0; i < s.x.size(); ++i) s.v[i] = {}, s.f[i] = {};
+    (use_fast ? fast : portable)(s.arrays(false), 0, s.x.size(), 1e-3, &g, true);
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+      CHECK(s.f[i].z == s.m[i] * g.z);
+      CHECK(s.v[i].z == Approx(0.5e-3 * g.z).epsilon(1e-12));
+      CHECK(s.v[i].x == Approx(0.5e-3 * g.x).epsilon(1e-12));
+    }
+  }
+}

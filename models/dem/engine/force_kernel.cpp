@@ -344,23 +344,18 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
     // Each thread its block: the halos of the blocks before it that reach a sphere added in
     // thread order, gravity added, and (during a step) the free spheres given the second half-kick
     // of velocity Verlet (clumps follow in integrate_clumps_second_half, after their sums).
-    const Vec3 gravity = sim.config_.gravity_m_s2;
-    const bool kick = im.kick_after_forces;
-    const double h = 0.5 * dt;
-    for (std::size_t i = block_begin; i < block_end; ++i) {
-      for (int k = 0; k < t; ++k) {
-        if (i >= im.thread_top[k]) continue;
+    // (Halo by halo, then sphere by sphere: each sphere's sums in the same order.)
+    for (int k = 0; k < t; ++k) {
+      const std::size_t end = std::min(block_end, im.thread_top[k]);
+      for (std::size_t i = block_begin; i < end; ++i) {
         const std::size_t slot = i - im.thread_end[k];
         p.force[i] += im.halo_force[k][slot];
         p.torque[i] += im.halo_torque[k][slot];
         p.contact_count[i] += im.halo_count[k][slot];
       }
-      p.force[i] += gravity * mass[i];
-      if (kick && p.clump[i] < 0) {
-        p.velocity[i] += p.force[i] * (h / mass[i]);
-        p.angular_velocity[i] += p.torque[i] * (h / p.inertia[i]);
-      }
     }
+    const Vec3 gravity = sim.config_.gravity_m_s2;
+    im.second_half_kick(half_kick_arrays(p, nullptr), block_begin, block_end, dt, &gravity, im.kick_after_forces);
   }
   for (std::size_t iw = 0; iw < nw; ++iw) {
     Vec3 fs, ts;
@@ -437,13 +432,12 @@ void Simulation::compute_forces() {
     im.layer.apply(p, walls_, p.force.data(), p.torque.data(), dt_, config_.threads, &im.wall_spheres);
     if (im.audit) audit_time_centring();
     if (kick) {
-      const double h = 0.5 * dt_;
       const std::size_t n = p.size();
-#pragma omp parallel for num_threads(config_.threads) schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
-        if (p.clump[i] >= 0) continue;
-        p.velocity[i] += p.force[i] * (h / p.mass[i]);
-        p.angular_velocity[i] += p.torque[i] * (h / p.inertia[i]);
+      const HalfKickArrays arrays = half_kick_arrays(p, nullptr);
+#pragma omp parallel num_threads(config_.threads)
+      {
+        const auto t = static_cast<std::size_t>(omp_get_thread_num()), nt = static_cast<std::size_t>(omp_get_num_threads());
+        im.second_half_kick(arrays, n * t / nt, n * (t + 1) / nt, dt_, nullptr, true);
       }
     }
   } else {

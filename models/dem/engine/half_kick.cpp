@@ -27,6 +27,18 @@ bool kick_portable(const HalfKickArrays& a, std::size_t begin, std::size_t end, 
   return moved;
 }
 
+void second_kick_portable(const HalfKickArrays& a, std::size_t begin, std::size_t end, double dt, const Vec3* gravity,
+                          bool kick) {
+  const double h = 0.5 * dt;
+  for (std::size_t i = begin; i < end; ++i) {
+    if (gravity != nullptr) a.force[i] += *gravity * a.mass[i];
+    if (kick && a.clump[i] < 0) {
+      a.velocity[i] += a.force[i] * (h / a.mass[i]);
+      a.angular_velocity[i] += a.torque[i] * (h / a.inertia[i]);
+    }
+  }
+}
+
 #if PUMPSIM_HALF_KICK_AVX512
 // GCC 12's AVX-512 headers pass an undefined vector as the unused source of the masked builtin
 // behind _mm512_permutexvar_pd, which -Wmaybe-uninitialized then reports (GCC bug 105593, fixed in
@@ -95,6 +107,52 @@ __attribute__((target("arch=x86-64-v4"))) bool kick_avx512(const HalfKickArrays&
   return kick_portable(a, i, end, dt, limit2) || moved;
 }
 
+__attribute__((target("arch=x86-64-v4"))) void second_kick_avx512(const HalfKickArrays& a, std::size_t begin,
+                                                                   std::size_t end, double dt, const Vec3* gravity,
+                                                                   bool kick) {
+  const double h = 0.5 * dt;
+  const __m512d half = _mm512_set1_pd(h);
+  const __m512i spread0 = _mm512_setr_epi64(0, 0, 0, 1, 1, 1, 2, 2), spread1 = _mm512_setr_epi64(2, 3, 3, 3, 4, 4, 4, 5),
+                spread2 = _mm512_setr_epi64(5, 5, 6, 6, 6, 7, 7, 7);
+  const Vec3 g = gravity != nullptr ? *gravity : Vec3{};
+  const __m512d g0 = _mm512_setr_pd(g.x, g.y, g.z, g.x, g.y, g.z, g.x, g.y),
+                g1 = _mm512_setr_pd(g.z, g.x, g.y, g.z, g.x, g.y, g.z, g.x),
+                g2 = _mm512_setr_pd(g.y, g.z, g.x, g.y, g.z, g.x, g.y, g.z);
+  std::size_t i = begin;
+  for (; i + 8 <= end; i += 8) {
+    const __m256i clump = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a.clump + i));
+    if (kick && _mm256_movemask_epi8(_mm256_cmpgt_epi32(_mm256_setzero_si256(), clump)) != -1) {
+      second_kick_portable(a, i, i + 8, dt, gravity, kick);
+      continue;
+    }
+    const __m512d m = _mm512_loadu_pd(a.mass + i);
+    double* f = &a.force[i].x;
+    __m512d f0 = _mm512_loadu_pd(f), f1 = _mm512_loadu_pd(f + 8), f2 = _mm512_loadu_pd(f + 16);
+    if (gravity != nullptr) {
+      f0 = _mm512_add_pd(f0, _mm512_mul_pd(g0, _mm512_permutexvar_pd(spread0, m)));
+      f1 = _mm512_add_pd(f1, _mm512_mul_pd(g1, _mm512_permutexvar_pd(spread1, m)));
+      f2 = _mm512_add_pd(f2, _mm512_mul_pd(g2, _mm512_permutexvar_pd(spread2, m)));
+      _mm512_storeu_pd(f, f0);
+      _mm512_storeu_pd(f + 8, f1);
+      _mm512_storeu_pd(f + 16, f2);
+    }
+    if (!kick) continue;
+    const __m512d fm = _mm512_div_pd(half, m);
+    double* v = &a.velocity[i].x;
+    _mm512_storeu_pd(v, _mm512_add_pd(_mm512_loadu_pd(v), _mm512_mul_pd(f0, _mm512_permutexvar_pd(spread0, fm))));
+    _mm512_storeu_pd(v + 8, _mm512_add_pd(_mm512_loadu_pd(v + 8), _mm512_mul_pd(f1, _mm512_permutexvar_pd(spread1, fm))));
+    _mm512_storeu_pd(v + 16, _mm512_add_pd(_mm512_loadu_pd(v + 16), _mm512_mul_pd(f2, _mm512_permutexvar_pd(spread2, fm))));
+    const __m512d fi = _mm512_div_pd(half, _mm512_loadu_pd(a.inertia + i));
+    double* w = &a.angular_velocity[i].x;
+    const double* t = &a.torque[i].x;
+    _mm512_storeu_pd(w, _mm512_add_pd(_mm512_loadu_pd(w), _mm512_mul_pd(_mm512_loadu_pd(t), _mm512_permutexvar_pd(spread0, fi))));
+    _mm512_storeu_pd(w + 8, _mm512_add_pd(_mm512_loadu_pd(w + 8),
+                                          _mm512_mul_pd(_mm512_loadu_pd(t + 8), _mm512_permutexvar_pd(spread1, fi))));
+    _mm512_storeu_pd(w + 16, _mm512_add_pd(_mm512_loadu_pd(w + 16),
+                                           _mm512_mul_pd(_mm512_loadu_pd(t + 16), _mm512_permutexvar_pd(spread2, fi))));
+  }
+  second_kick_portable(a, i, end, dt, gravity, kick);
+}
 #pragma GCC diagnostic pop
 
 bool avx512_available() {
@@ -104,6 +162,14 @@ bool avx512_available() {
 #endif
 
 }  // namespace
+
+SecondHalfKick second_half_kick_function(bool portable) {
+#if PUMPSIM_HALF_KICK_AVX512
+  if (!portable && avx512_available()) return &second_kick_avx512;
+#endif
+  (void)portable;
+  return &second_kick_portable;
+}
 
 FirstHalfKick first_half_kick_function(bool portable) {
 #if PUMPSIM_HALF_KICK_AVX512

@@ -76,7 +76,6 @@ void Simulation::rebuild_neighbours() {
 void Simulation::integrate_first_half() {
   auto& p = particles_;
   auto& im = *impl_;
-  const double h = 0.5 * dt_;
   const std::size_t n = p.size();
   // The Verlet-skin check rides along: has a sphere moved more than half the skin since the build?
   const bool check = im.list.valid && im.list.position_at_build.size() == n;
@@ -88,9 +87,7 @@ void Simulation::integrate_first_half() {
   const int threads = config_.threads;
   const bool kernel_blocks = threads > 0 && im.thread_end.size() == static_cast<std::size_t>(threads) &&
                              im.thread_end.back() == n;
-  const HalfKickArrays arrays{p.position.data(), p.velocity.data(), p.angular_velocity.data(), p.force.data(),
-                              p.torque.data(),   p.mass.data(),     p.inertia.data(),          p.clump.data(),
-                              check ? x0 : nullptr};
+  const HalfKickArrays arrays = half_kick_arrays(p, check ? x0 : nullptr);
   const FirstHalfKick kick = im.first_half_kick;
 #pragma omp parallel num_threads(threads) reduction(| : moved)
   {

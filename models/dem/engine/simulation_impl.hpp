@@ -66,7 +66,8 @@ struct Simulation::Impl {
   Kernel kernel = nullptr;
   ContactBatchFunction batch = nullptr;       // the contact laws over a batch, when batched_laws()
   PairGather gather = nullptr;                // and the gather that fills it (pair_gather.hpp)
-  FirstHalfKick first_half_kick = first_half_kick_function();  // half_kick.hpp
+  FirstHalfKick first_half_kick = first_half_kick_function();     // half_kick.hpp
+  SecondHalfKick second_half_kick = second_half_kick_function();  // the kernel's last loop, the layer's kick
   std::vector<SphereRow> sphere_rows;         // the gather's position and radius of each sphere
   WallBatchFunction wall_batch = nullptr;  // and the wall laws
   PairParameterColumns pair_columns;       // pair_params as columns, for the batch
