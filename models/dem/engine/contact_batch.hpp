@@ -16,6 +16,9 @@
 namespace pumpsim::dem {
 
 inline constexpr int kContactBatchSize = 128;  // 128 pairs x 160 bytes: the batch stays in L1
+// The input arrays' length: room for a gather that writes eight rows at a time from a row below the
+// batch's size (engine/pair_gather.hpp; 16, so that every array stays a multiple of 64 bytes).
+inline constexpr int kContactBatchRows = kContactBatchSize + 16;
 
 // The arrays start on cache lines (alignas(64): every array is a multiple of 64 bytes long, so
 // the first of each kind aligns the rest): the laws' 64-byte vector loads and the gather's stores
@@ -25,13 +28,13 @@ struct ContactBatch {
   int size = 0;
   // In: which pair (list slot k, spheres i and j, index of the pair parameters) and x_i - x_j
   // (found by the gather, which keeps the pairs in reach); the rest is read by index (ContactSources).
-  alignas(64) std::int32_t slot[kContactBatchSize];
-  std::int32_t i[kContactBatchSize], j[kContactBatchSize], params[kContactBatchSize];
-  alignas(64) double dx[kContactBatchSize];
-  double dy[kContactBatchSize], dz[kContactBatchSize], dist2[kContactBatchSize];
+  alignas(64) std::int32_t slot[kContactBatchRows];
+  std::int32_t i[kContactBatchRows], j[kContactBatchRows], params[kContactBatchRows];
+  alignas(64) double dx[kContactBatchRows];
+  double dy[kContactBatchRows], dz[kContactBatchRows], dist2[kContactBatchRows];
   // In and out: the tangential spring (copied in by the gather, a row read where a gather by slot
   // would be three).
-  double sx[kContactBatchSize], sy[kContactBatchSize], sz[kContactBatchSize];
+  double sx[kContactBatchRows], sy[kContactBatchRows], sz[kContactBatchRows];
   // Out: force on i (j gets minus it), torques on i and on j, overlap and smaller radius, whether in
   // contact (the rest of the row is to be ignored when not).
   double fx[kContactBatchSize], fy[kContactBatchSize], fz[kContactBatchSize];

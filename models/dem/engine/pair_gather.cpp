@@ -70,8 +70,9 @@ __attribute__((target("arch=x86-64-v4"), always_inline)) inline void transpose_r
   r = _mm512_permutex2var_pd(u1, second, u3);
 }
 
-// Eight slots a time while the batch has room for eight, then slot by slot (so the batches are
-// those of the portable gather).
+// Eight slots a time while the batch has room for their pairs in reach (the rows are written eight
+// at a time from the batch's size: ContactBatch's input arrays have room past a full batch), then
+// slot by slot (so the batches are those of the portable gather).
 __attribute__((target("arch=x86-64-v4"))) std::int32_t gather_avx512(ContactBatch& b, const PairGatherSources& s,
                                                                      std::int32_t k, std::int32_t k_end) {
   const SphereRow* spheres = s.spheres;
@@ -83,7 +84,7 @@ __attribute__((target("arch=x86-64-v4"))) std::int32_t gather_avx512(ContactBatc
   const __m512i sy01 = _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0), sy2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 8, 11, 14);
   const __m512i sz01 = _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0), sz2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15);
   int size = b.size;
-  while (k + 8 <= k_end && size <= kContactBatchSize - 8) {
+  while (k + 8 <= k_end && size < kContactBatchSize) {
     const __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.owner + k));
     const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.neighbours + k));
     alignas(32) std::int32_t is[8], js[8];
@@ -100,6 +101,7 @@ __attribute__((target("arch=x86-64-v4"))) std::int32_t gather_avx512(ContactBatc
     const __m512d dist2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
     const __m512d reach = _mm512_add_pd(_mm512_add_pd(rad_i, rad_j), range);
     const __mmask8 in = _mm512_cmp_pd_mask(dist2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
+    if (size + __builtin_popcount(static_cast<unsigned>(in)) > kContactBatchSize) break;  // the last few: one by one
     const __m256i slot = _mm256_add_epi32(_mm256_set1_epi32(k), lanes);
     // One phase: every phase is 0, and so every index (no gather needed).
     const __m256i params = s.phases == 1 ? _mm256_setzero_si256()
