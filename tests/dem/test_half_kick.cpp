@@ -1,5 +1,5 @@
 // The first half-kick and drift (engine/half_kick.hpp): the AVX-512 version gives the portable
-// one's bits, leaves a clump's spheres alone, and flags a sphere that has moved farther than the
+// one's bits (and the pair gather's rows of position and radius), leaves a clump's spheres alone, and flags a sphere that has moved farther than the
 // limit from its position at the build (and none within it); free spheres under a constant force
 // move as velocity Verlet's closed form says.
 #include <catch2/catch.hpp>
@@ -16,15 +16,17 @@ namespace {
 
 struct State {
   std::vector<Vec3> x, v, w, f, t, x0;
-  std::vector<double> m, inertia;
+  std::vector<double> m, inertia, radius;
   std::vector<std::int32_t> clump;
+  std::vector<SphereRow> rows;
   HalfKickArrays arrays(bool check) {
     return {x.data(), v.data(), w.data(), f.data(), t.data(), m.data(), inertia.data(), clump.data(),
-            check ? x0.data() : nullptr};
+            check ? x0.data() : nullptr, rows.data(), radius.data()};
   }
   std::string bytes() const {
     std::string s;
     for (const auto* a : {&x, &v, &w}) s.append(reinterpret_cast<const char*>(a->data()), a->size() * sizeof(Vec3));
+    s.append(reinterpret_cast<const char*>(rows.data()), rows.size() * sizeof(SphereRow));
     return s;
   }
 };
@@ -43,6 +45,8 @@ State random_state(std::size_t n, unsigned seed, bool clumps) {
     s.m.push_back(1e-3 * (1.5 + u(rng)));
     s.inertia.push_back(1e-9 * (1.5 + u(rng)));
     s.clump.push_back(clumps && u(rng) > 0.9 ? 3 : -1);
+    s.radius.push_back(0.004 + 0.001 * u(rng));
+    s.rows.push_back({-1, -1, -1, -1});
   }
   return s;
 }
@@ -71,6 +75,12 @@ TEST_CASE("half kick: the AVX-512 version gives the portable one's bits and leav
             CHECK(a.x[i].x == start.x[i].x);
             CHECK(a.v[i].y == start.v[i].y);
             CHECK(a.w[i].z == start.w[i].z);
+            CHECK(a.rows[i].r == -1);  // not written
+          } else {  // the gather's row: the new position and the radius
+            CHECK(a.rows[i].x == a.x[i].x);
+            CHECK(a.rows[i].y == a.x[i].y);
+            CHECK(a.rows[i].z == a.x[i].z);
+            CHECK(a.rows[i].r == a.radius[i]);
           }
       }
 }

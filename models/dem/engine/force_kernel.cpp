@@ -84,10 +84,13 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
   }
   std::uint8_t* __restrict wall_listed = im.wall_listed.data();
   im.list_walls(sim);
+  // The gather's rows, unless the first half-kick has just written them (step()).
+  const bool write_rows = kBatched && im.batch != nullptr && !(im.sphere_rows_fresh && im.sphere_rows.size() == n);
   if (kBatched && im.batch != nullptr) {
     if (im.list.owner.size() != im.list.neighbours.size() || im.list.phase32.size() != n) im.list.index_slots(p);
     im.sphere_rows.resize(n);
   }
+  im.sphere_rows_fresh = false;
   const bool audit = im.audit;
   double contact_power = 0;
 #pragma omp parallel num_threads(threads) reduction(max : max_overlap) reduction(+ : contacts, contact_power)
@@ -135,7 +138,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
                          im.halo_torque[t].data(),
                          im.halo_count[t].data(),
                          block_end};
-    if (kBatched && im.batch != nullptr) {
+    if (write_rows) {
       // The gather's rows of the block's spheres (position and radius), read by every thread's pairs.
       for (std::size_t i = block_begin; i < block_end; ++i) im.sphere_rows[i] = {x[i].x, x[i].y, x[i].z, rad[i]};
 #pragma omp barrier

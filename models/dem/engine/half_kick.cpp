@@ -22,6 +22,7 @@ bool kick_portable(const HalfKickArrays& a, std::size_t begin, std::size_t end, 
     a.velocity[i] += a.force[i] * (h / a.mass[i]);
     a.angular_velocity[i] += a.torque[i] * (h / a.inertia[i]);
     a.position[i] += a.velocity[i] * dt;
+    if (a.rows != nullptr) a.rows[i] = {a.position[i].x, a.position[i].y, a.position[i].z, a.radius[i]};
     if (a.position_at_build != nullptr && norm2(a.position[i] - a.position_at_build[i]) > limit2) moved = true;
   }
   return moved;
@@ -57,6 +58,10 @@ __attribute__((target("arch=x86-64-v4"))) bool kick_avx512(const HalfKickArrays&
   const __m512i x01 = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0), x2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13);
   const __m512i y01 = _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0), y2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 8, 11, 14);
   const __m512i z01 = _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0), z2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15);
+  // Rows 0-1 from the first vector, 2-3 and 4-5 across two, 6-7 from the third; r from the radii.
+  const __m512i row01 = _mm512_setr_epi64(0, 1, 2, 8, 3, 4, 5, 9), row67 = _mm512_setr_epi64(2, 3, 4, 14, 5, 6, 7, 15);
+  const __m512i row23 = _mm512_setr_epi64(6, 7, 8, 0, 9, 10, 11, 0), with_r23 = _mm512_setr_epi64(0, 1, 2, 10, 4, 5, 6, 11);
+  const __m512i row45 = _mm512_setr_epi64(4, 5, 6, 0, 7, 8, 9, 0), with_r45 = _mm512_setr_epi64(0, 1, 2, 12, 4, 5, 6, 13);
   bool moved = false;
   std::size_t i = begin;
   for (; i + 8 <= end; i += 8) {
@@ -84,6 +89,14 @@ __attribute__((target("arch=x86-64-v4"))) bool kick_avx512(const HalfKickArrays&
     _mm512_storeu_pd(x, p0);
     _mm512_storeu_pd(x + 8, p1);
     _mm512_storeu_pd(x + 16, p2);
+    if (a.rows != nullptr) {  // eight rows (x, y, z, r), two a vector
+      const __m512d r = _mm512_loadu_pd(a.radius + i);
+      double* row = &a.rows[i].x;
+      _mm512_storeu_pd(row, _mm512_permutex2var_pd(p0, row01, r));
+      _mm512_storeu_pd(row + 8, _mm512_permutex2var_pd(_mm512_permutex2var_pd(p0, row23, p1), with_r23, r));
+      _mm512_storeu_pd(row + 16, _mm512_permutex2var_pd(_mm512_permutex2var_pd(p1, row45, p2), with_r45, r));
+      _mm512_storeu_pd(row + 24, _mm512_permutex2var_pd(p2, row67, r));
+    }
     // Rotation: omega += T (h / I).
     const __m512d fi = _mm512_div_pd(half, _mm512_loadu_pd(a.inertia + i));
     double* w = &a.angular_velocity[i].x;

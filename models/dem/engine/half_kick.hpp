@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "models/dem/engine/pair_gather.hpp"
 #include "models/dem/engine/particles.hpp"
 
 namespace pumpsim::dem {
@@ -22,16 +23,22 @@ struct HalfKickArrays {
   const double* inertia = nullptr;
   const std::int32_t* clump = nullptr;
   const Vec3* position_at_build = nullptr;  // nullptr: no skin check
+  // The first half-kick also writes each free sphere's row of position and radius for the pair
+  // gather (engine/pair_gather.hpp) when given.
+  SphereRow* rows = nullptr;
+  const double* radius = nullptr;
 };
 
-// The particles' arrays; x0: the positions at the list's build (nullptr: no skin check).
-inline HalfKickArrays half_kick_arrays(Particles& p, const Vec3* x0) {
+// The particles' arrays; x0: the positions at the list's build (nullptr: no skin check); rows: the
+// gather's rows to write (nullptr: none).
+inline HalfKickArrays half_kick_arrays(Particles& p, const Vec3* x0, SphereRow* rows = nullptr) {
   return {p.position.data(), p.velocity.data(), p.angular_velocity.data(), p.force.data(), p.torque.data(),
-          p.mass.data(),     p.inertia.data(),  p.clump.data(),            x0};
+          p.mass.data(),     p.inertia.data(),  p.clump.data(),            x0,
+          rows,              p.radius.data()};
 }
 
-// For spheres [begin, end): v += F (dt/2) / m, omega += T (dt/2) / I, x += v dt; returns whether one
-// of them now lies farther than sqrt(limit2) from its position at the build.
+// For spheres [begin, end): v += F (dt/2) / m, omega += T (dt/2) / I, x += v dt (and the rows); returns
+// whether one of them now lies farther than sqrt(limit2) from its position at the build.
 using FirstHalfKick = bool (*)(const HalfKickArrays& a, std::size_t begin, std::size_t end, double dt, double limit2);
 // The AVX-512 version where this build and CPU have it (not in a sanitizer build), else the
 // portable one; portable: always the portable one.

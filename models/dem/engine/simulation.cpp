@@ -87,7 +87,10 @@ void Simulation::integrate_first_half() {
   const int threads = config_.threads;
   const bool kernel_blocks = threads > 0 && im.thread_end.size() == static_cast<std::size_t>(threads) &&
                              im.thread_end.back() == n;
-  const HalfKickArrays arrays = half_kick_arrays(p, check ? x0 : nullptr);
+  // With the batched laws, the pair gather's rows of position and radius are written here too.
+  const bool rows = im.batch != nullptr;
+  if (rows) im.sphere_rows.resize(n);
+  const HalfKickArrays arrays = half_kick_arrays(p, check ? x0 : nullptr, rows ? im.sphere_rows.data() : nullptr);
   const FirstHalfKick kick = im.first_half_kick;
 #pragma omp parallel num_threads(threads) reduction(| : moved)
   {
@@ -97,8 +100,12 @@ void Simulation::integrate_first_half() {
     const std::size_t end = own ? im.thread_end[t] : n * (t + 1) / nt;
     if (kick(arrays, begin, end, dt_, limit2)) moved = 1;  // engine/half_kick.hpp
   }
-  for (auto& c : im.clumps)
+  for (auto& c : im.clumps) {
     if (clump_first_half(c, p, dt_, check ? x0 : nullptr, limit2)) moved = 1;
+    if (rows)
+      for (const std::size_t i : c.members) im.sphere_rows[i] = {p.position[i].x, p.position[i].y, p.position[i].z, p.radius[i]};
+  }
+  im.sphere_rows_fresh = rows;
   im.moved_beyond_skin = !check || moved != 0;
 }
 

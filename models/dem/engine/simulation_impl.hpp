@@ -69,6 +69,7 @@ struct Simulation::Impl {
   FirstHalfKick first_half_kick = first_half_kick_function();     // half_kick.hpp
   SecondHalfKick second_half_kick = second_half_kick_function();  // the kernel's last loop, the layer's kick
   std::vector<SphereRow> sphere_rows;         // the gather's position and radius of each sphere
+  bool sphere_rows_fresh = false;             // written by the first half-kick since the last kernel
   WallBatchFunction wall_batch = nullptr;  // and the wall laws
   PairParameterColumns pair_columns;       // pair_params as columns, for the batch
   PairParameterColumns wall_columns;       // wall_params as columns
