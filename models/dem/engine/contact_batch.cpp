@@ -4,14 +4,14 @@
 // the last bits of a run depend on the variant (identical for a given CPU, thread count and seed).
 #include "models/dem/engine/contact_batch.hpp"
 
+#include "models/dem/engine/x86_variants.hpp"
+
 namespace pumpsim::dem {
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#if PUMPSIM_X86_VARIANTS
 #define PUMPSIM_CPU_VARIANTS __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#define PUMPSIM_HAS_VARIANTS 1
 #else
 #define PUMPSIM_CPU_VARIANTS
-#define PUMPSIM_HAS_VARIANTS 0
 #endif
 
 namespace {
@@ -47,15 +47,6 @@ WallBatchFunction wall_batch_function(const ContactModel& m) {
     if constexpr (has_batch<N, D, T, R, C>()) return &batch_walls<N::value, D::value, T::value, R::value, C::value>;
     else return nullptr;
   });
-}
-
-const char* contact_batch_instruction_set() {
-#if PUMPSIM_HAS_VARIANTS
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("x86-64-v4")) return "x86-64-v4";
-  if (__builtin_cpu_supports("x86-64-v3")) return "x86-64-v3";
-#endif
-  return "baseline";
 }
 
 }  // namespace pumpsim::dem

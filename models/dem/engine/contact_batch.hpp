@@ -240,7 +240,5 @@ using ContactBatchFunction = void (*)(ContactBatch&, const ContactSources&, cons
 ContactBatchFunction contact_batch_function(const ContactModel& m);
 using WallBatchFunction = void (*)(WallBatch&, const Vec3* springs, const PairParameterColumns&, double);
 WallBatchFunction wall_batch_function(const ContactModel& m);
-// "x86-64-v4", "x86-64-v3" or "baseline": which compiled variant this CPU runs (the bench reports it).
-const char* contact_batch_instruction_set();
 
 }  // namespace pumpsim::dem

@@ -2,12 +2,7 @@
 // (models/dem/CMakeLists.txt): |d|^2 rounded as (dx dx + dy dy) + dz dz in both.
 #include "models/dem/engine/pair_gather.hpp"
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-#include <immintrin.h>
-#define PUMPSIM_PAIR_GATHER_AVX512 1
-#else
-#define PUMPSIM_PAIR_GATHER_AVX512 0
-#endif
+#include "models/dem/engine/x86_variants.hpp"
 
 namespace pumpsim::dem {
 
@@ -44,17 +39,12 @@ std::int32_t gather_portable(ContactBatch& b, const PairGatherSources& s, std::i
   return k;
 }
 
-#if PUMPSIM_PAIR_GATHER_AVX512
-// GCC 12's AVX-512 headers pass an undefined vector as the unused source of the masked builtins
-// behind _mm512_insertf64x4 and _mm512_unpack*_pd, which -Wmaybe-uninitialized then reports
-// (GCC bug 105593, fixed in GCC 13): no value of it is used.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#if PUMPSIM_X86_VARIANTS
+PUMPSIM_AVX512_BEGIN
 // Eight rows of four doubles (a0..a7) as four vectors of eight: their first, second, third and
 // fourth elements, in row order.
-__attribute__((target("arch=x86-64-v4"), always_inline)) inline void transpose_rows(const SphereRow* const* row,
-                                                                                  __m512d& x, __m512d& y,
-                                                                                  __m512d& z, __m512d& r) {
+PUMPSIM_AVX512 [[gnu::always_inline]] inline void transpose_rows(const SphereRow* const* row, __m512d& x, __m512d& y,
+                                                                 __m512d& z, __m512d& r) {
   const __m512d t0 = _mm512_insertf64x4(_mm512_zextpd256_pd512(_mm256_load_pd(&row[0]->x)), _mm256_load_pd(&row[4]->x), 1);
   const __m512d t1 = _mm512_insertf64x4(_mm512_zextpd256_pd512(_mm256_load_pd(&row[1]->x)), _mm256_load_pd(&row[5]->x), 1);
   const __m512d t2 = _mm512_insertf64x4(_mm512_zextpd256_pd512(_mm256_load_pd(&row[2]->x)), _mm256_load_pd(&row[6]->x), 1);
@@ -73,16 +63,12 @@ __attribute__((target("arch=x86-64-v4"), always_inline)) inline void transpose_r
 // Eight slots a time while the batch has room for their pairs in reach (the rows are written eight
 // at a time from the batch's size: ContactBatch's input arrays have room past a full batch), then
 // slot by slot (so the batches are those of the portable gather).
-__attribute__((target("arch=x86-64-v4"))) std::int32_t gather_avx512(ContactBatch& b, const PairGatherSources& s,
-                                                                     std::int32_t k, std::int32_t k_end) {
+PUMPSIM_AVX512 std::int32_t gather_avx512(ContactBatch& b, const PairGatherSources& s, std::int32_t k,
+                                          std::int32_t k_end) {
   const SphereRow* spheres = s.spheres;
   const __m512d range = _mm512_set1_pd(s.range);
   const __m256i phases = _mm256_set1_epi32(s.phases);
   const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  // The springs of eight slots (24 doubles from slot k) as x, y and z of each.
-  const __m512i sx01 = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0), sx2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13);
-  const __m512i sy01 = _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0), sy2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 8, 11, 14);
-  const __m512i sz01 = _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0), sz2 = _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15);
   int size = b.size;
   while (k + 8 <= k_end && size < kContactBatchSize) {
     const __m256i i = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.owner + k));
@@ -117,10 +103,8 @@ __attribute__((target("arch=x86-64-v4"))) std::int32_t gather_avx512(ContactBatc
     _mm512_storeu_pd(b.dist2 + size, _mm512_maskz_compress_pd(in, dist2));
     if (s.springs != nullptr) {
       double* sp = &s.springs[k].x;
-      const __m512d s0 = _mm512_loadu_pd(sp), s1 = _mm512_loadu_pd(sp + 8), s2 = _mm512_loadu_pd(sp + 16);
-      const __m512d sx = _mm512_permutex2var_pd(_mm512_permutex2var_pd(s0, sx01, s1), sx2, s2);
-      const __m512d sy = _mm512_permutex2var_pd(_mm512_permutex2var_pd(s0, sy01, s1), sy2, s2);
-      const __m512d sz = _mm512_permutex2var_pd(_mm512_permutex2var_pd(s0, sz01, s1), sz2, s2);
+      __m512d sx, sy, sz;  // the springs of the eight slots
+      avx512::split_xyz(_mm512_loadu_pd(sp), _mm512_loadu_pd(sp + 8), _mm512_loadu_pd(sp + 16), sx, sy, sz);
       _mm512_storeu_pd(b.sx + size, _mm512_maskz_compress_pd(in, sx));
       _mm512_storeu_pd(b.sy + size, _mm512_maskz_compress_pd(in, sy));
       _mm512_storeu_pd(b.sz + size, _mm512_maskz_compress_pd(in, sz));
@@ -133,22 +117,18 @@ __attribute__((target("arch=x86-64-v4"))) std::int32_t gather_avx512(ContactBatc
     k += 8;
   }
   b.size = size;
+  PUMPSIM_AVX512_LEAVE();
   return gather_portable(b, s, k, k_end);
 }
 
-#pragma GCC diagnostic pop
-
-bool avx512_available() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("x86-64-v4");
-}
+PUMPSIM_AVX512_END
 #endif
 
 }  // namespace
 
 PairGather pair_gather_function(bool portable) {
-#if PUMPSIM_PAIR_GATHER_AVX512
-  if (!portable && avx512_available()) return &gather_avx512;
+#if PUMPSIM_X86_VARIANTS
+  if (!portable && x86_64_v4()) return &gather_avx512;
 #endif
   (void)portable;
   return &gather_portable;

@@ -9,6 +9,7 @@
 #include "models/dem/contact/contact_kernel.hpp"
 #include "models/dem/contact/rest_bond.hpp"
 #include "models/dem/engine/simulation_impl.hpp"
+#include "models/dem/engine/x86_variants.hpp"
 #include "src/core/units.hpp"
 
 namespace pumpsim::dem {
@@ -242,7 +243,7 @@ void Simulation::set_batched_contacts(bool on) {
 }
 
 const char* Simulation::kernel_variant() const {
-  return impl_->batch ? contact_batch_instruction_set() : "scalar";
+  return impl_->batch ? x86_level() : "scalar";  // the laws' compiled variant (x86_variants.hpp)
 }
 
 void Simulation::change_model(MaterialSet materials, ContactModel model, SimulationConfig config) {
