@@ -14,7 +14,7 @@ using namespace pumpsim::dem;
 
 namespace {
 
-struct State {
+struct KickState {
   std::vector<Vec3> x, v, w, f, t, x0;
   std::vector<double> m, inertia, radius;
   std::vector<std::int32_t> clump;
@@ -31,10 +31,10 @@ struct State {
   }
 };
 
-State random_state(std::size_t n, unsigned seed, bool clumps) {
+KickState random_kick_state(std::size_t n, unsigned seed, bool clumps) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 0.1);
-  State s;
+  KickState s;
   for (std::size_t i = 0; i < n; ++i) {
     s.x.push_back({pos(rng), pos(rng), pos(rng)});
     s.x0.push_back(s.x.back());
@@ -58,8 +58,8 @@ TEST_CASE("half kick: the AVX-512 version gives the portable one's bits and leav
   for (unsigned seed = 1; seed <= 3; ++seed)
     for (const bool clumps : {false, true})
       for (const bool check : {true, false}) {
-        const State start = random_state(203 + seed, seed, clumps);  // groups of 8 and a tail
-        State a = start, b = start;
+        const KickState start = random_kick_state(203 + seed, seed, clumps);  // groups of 8 and a tail
+        KickState a = start, b = start;
         bool moved_a = false, moved_b = false;
         for (int step = 0; step < 50; ++step) {
           // Blocks that do not start at a multiple of 8 (threads' blocks start anywhere).
@@ -90,7 +90,7 @@ TEST_CASE("half kick: velocity Verlet's first half under a constant force, and t
   for (const bool fast : {true, false}) {
     const FirstHalfKick kick = first_half_kick_function(!fast);
     // Sixteen spheres at rest, force F = m g on each: after the half-kick v = g dt / 2, x = g dt^2 / 2.
-    State s = random_state(16, 7, false);
+    KickState s = random_kick_state(16, 7, false);
     const double dt = 1e-3, g = -9.81;
     for (std::size_t i = 0; i < 16; ++i) {
       s.v[i] = {}, s.w[i] = {}, s.t[i] = {};
@@ -103,7 +103,7 @@ TEST_CASE("half kick: velocity Verlet's first half under a constant force, and t
     s.x0[5].x -= 1e-3;
     s.x0[9].x -= 1.001e-3;
     const double limit2 = 1.0001e-6;
-    State only5 = s;
+    KickState only5 = s;
     only5.x0[9] = only5.x[9];
     CHECK_FALSE(kick(only5.arrays(true), 0, 16, dt, limit2));
     CHECK(kick(s.arrays(true), 0, 16, dt, limit2));  // sphere 9
@@ -123,8 +123,8 @@ TEST_CASE("half kick: the second half-kick adds m g, then kicks the free spheres
     for (const bool clumps : {false, true})
       for (const bool gravity : {true, false})
         for (const bool kick : {true, false}) {
-          const State start = random_state(203 + seed, seed, clumps);
-          State a = start, b = start;
+          const KickState start = random_kick_state(203 + seed, seed, clumps);
+          KickState a = start, b = start;
           for (int step = 0; step < 20; ++step) {
             fast(a.arrays(false), 3, a.x.size(), 1e-3, gravity ? &g : nullptr, kick);
             portable(b.arrays(false), 3, b.x.size(), 1e-3, gravity ? &g : nullptr, kick);
@@ -137,7 +137,7 @@ TEST_CASE("half kick: the second half-kick adds m g, then kicks the free spheres
         }
   // Closed form: spheres at rest with no contact force get F = m g and v = g dt / 2.
   for (const bool use_fast : {true, false}) {
-    State s = random_state(19, 5, false);
+    KickState s = random_kick_state(19, 5, false);
     for (std::size_t i = 0; i < s.x.size(); ++i) s.v[i] = {}, s.f[i] = {};
     (use_fast ? fast : portable)(s.arrays(false), 0, s.x.size(), 1e-3, &g, true);
     for (std::size_t i = 0; i < s.x.size(); ++i) {

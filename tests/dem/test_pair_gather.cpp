@@ -16,17 +16,17 @@ namespace {
 
 // A random list: n spheres in a box, rows of 0 to 12 partners j > i, radii 3-5 mm, three phases,
 // springs all different.
-struct Case {
+struct GatherList {
   std::vector<SphereRow> spheres;
   std::vector<std::int32_t> phase, owner, neighbours;
   std::vector<Vec3> springs;
 };
 
-Case random_case(std::size_t n, unsigned seed) {
+GatherList random_gather_list(std::size_t n, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 0.03), rad(0.003, 0.005);
   std::uniform_int_distribution<int> length(0, 12), ph(0, 2);
-  Case c;
+  GatherList c;
   for (std::size_t i = 0; i < n; ++i) {
     c.spheres.push_back({u(rng), u(rng), u(rng), rad(rng)});
     c.phase.push_back(ph(rng));
@@ -46,15 +46,15 @@ Case random_case(std::size_t n, unsigned seed) {
 
 // Every batch a gather fills from slot 0 to the end (flushed when full), its input rows as bytes,
 // and the springs left in the list.
-struct Run {
+struct GatherRun {
   std::vector<std::string> batches;
   std::vector<Vec3> springs;
 };
 
-Run gather_all(PairGather gather, Case c, bool springs, std::int32_t phases, double range) {
+GatherRun gather_whole_list(PairGather gather, GatherList c, bool springs, std::int32_t phases, double range) {
   const PairGatherSources s{c.spheres.data(), c.phase.data(), c.owner.data(), c.neighbours.data(),
                             springs ? c.springs.data() : nullptr, phases, range};
-  Run run;
+  GatherRun run;
   ContactBatch b;
   const auto k_end = static_cast<std::int32_t>(c.owner.size());
   std::int32_t k = 0;
@@ -82,12 +82,12 @@ TEST_CASE("pair gather: the AVX-512 gather writes the portable gather's batches 
   if (std::string(pair_gather_name()) != "avx512")
     WARN("this CPU or build has no AVX-512 gather: the portable one is compared with itself");
   for (unsigned seed = 1; seed <= 4; ++seed) {
-    const Case c = random_case(2000 + 37 * seed, seed);
+    const GatherList c = random_gather_list(2000 + 37 * seed, seed);
     for (const bool springs : {true, false})
       for (const std::int32_t phases : {3, 1}) {
-        Case cs = c;
+        GatherList cs = c;
         if (phases == 1) std::fill(cs.phase.begin(), cs.phase.end(), 0);
-        const Run a = gather_all(fast, cs, springs, phases, 2e-4), b = gather_all(portable, cs, springs, phases, 2e-4);
+        const GatherRun a = gather_whole_list(fast, cs, springs, phases, 2e-4), b = gather_whole_list(portable, cs, springs, phases, 2e-4);
         CAPTURE(seed, springs, phases);
         REQUIRE(a.batches.size() > 3);  // several full batches and a part-filled last one
         CHECK(a.batches == b.batches);
@@ -102,7 +102,7 @@ TEST_CASE("pair gather: the AVX-512 gather writes the portable gather's batches 
 TEST_CASE("pair gather: a pair is in reach only closer than r_i + r_j + range", "[dem][gather]") {
   // Sphere 0 at the origin (r = 1 mm), partners along x at gaps around the reach of 2 mm + range.
   const double range = 1e-4, reach = 0.002 + range;
-  Case c;
+  GatherList c;
   c.spheres.push_back({0, 0, 0, 0.001});
   const std::vector<double> at = {0.0015, reach * (1 - 1e-12), reach, reach * (1 + 1e-12), 0.003,
                                   0.0019, 0.00205, reach * 0.5, 0.004, 0.0020};
@@ -115,7 +115,7 @@ TEST_CASE("pair gather: a pair is in reach only closer than r_i + r_j + range", 
   c.phase.push_back(0);
   c.springs.assign(at.size(), Vec3{1, 2, 3});
   for (const bool fast : {true, false}) {
-    Case cs = c;
+    GatherList cs = c;
     const PairGatherSources s{cs.spheres.data(), cs.phase.data(), cs.owner.data(), cs.neighbours.data(),
                               cs.springs.data(), 1, range};
     ContactBatch b;
