@@ -122,9 +122,10 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       if (rows[i + 1] > rows[i]) top = std::max(top, static_cast<std::size_t>(nb[rows[i + 1] - 1]) + 1);
     im.thread_end[t] = block_end;
     im.thread_top[t] = top;
-    im.halo_force[t].assign(top - block_end, Vec3{});
-    im.halo_torque[t].assign(top - block_end, Vec3{});
-    im.halo_count[t].assign(top - block_end, 0);
+    ThreadScratch& scratch = im.thread_scratch[static_cast<std::size_t>(t)];
+    scratch.halo_force.assign(top - block_end, Vec3{});
+    scratch.halo_torque.assign(top - block_end, Vec3{});
+    scratch.halo_count.assign(top - block_end, 0);
     Vec3* __restrict f = p.force.data();
     Vec3* __restrict tq = p.torque.data();
     std::int32_t* __restrict cnt = p.contact_count.data();
@@ -134,24 +135,24 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
     const BlockSums sums{f,
                          tq,
                          cnt,
-                         im.halo_force[t].data(),
-                         im.halo_torque[t].data(),
-                         im.halo_count[t].data(),
+                         scratch.halo_force.data(),
+                         scratch.halo_torque.data(),
+                         scratch.halo_count.data(),
                          block_end};
     if (write_rows) {
       // The gather's rows of the block's spheres (position and radius), read by every thread's pairs.
       for (std::size_t i = block_begin; i < block_end; ++i) im.sphere_rows[i] = {x[i].x, x[i].y, x[i].z, rad[i]};
 #pragma omp barrier
     }
-    Vec3* wf = im.thread_wall_force[t].data();
-    Vec3* wt = im.thread_wall_torque[t].data();
+    Vec3* wf = scratch.wall_force.data();
+    Vec3* wt = scratch.wall_torque.data();
     std::fill(wf, wf + nw, Vec3{});
     std::fill(wt, wt + nw, Vec3{});
     if (kBatched && im.batch != nullptr) {
       // Gather the pairs in reach into the thread's batch, run the laws over it vectorised
       // (contact_batch.hpp), scatter back in the batch's order (each pair's force and torques added
       // to i and to j in place, so the sums' order is fixed for a thread count).
-      ContactBatch& b = im.thread_batch[t];
+      ContactBatch& b = scratch.batch;
       b.size = 0;
       const ContactSources sources{v, w, rad, mass, neighbour_cbrt};
       const auto flush = [&] {
@@ -278,7 +279,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
             wt[iw] -= cross(contact_point - wall.origin, force) + rolling;
             if (overlap > max_overlap * rad[i]) max_overlap = overlap / rad[i];
           };
-          WallBatch* batch = kBatched && im.wall_batch != nullptr ? &im.thread_wall_batch[t] : nullptr;
+          WallBatch* batch = kBatched && im.wall_batch != nullptr ? &scratch.wall_batch : nullptr;
           int batched = 0;
           for (int q = 0; q < count; ++q) {
             const std::size_t i = static_cast<std::size_t>(listed[q]);
@@ -350,11 +351,12 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
     // (Halo by halo, then sphere by sphere: each sphere's sums in the same order.)
     for (int k = 0; k < t; ++k) {
       const std::size_t end = std::min(block_end, im.thread_top[k]);
+      const ThreadScratch& before = im.thread_scratch[static_cast<std::size_t>(k)];
       for (std::size_t i = block_begin; i < end; ++i) {
         const std::size_t slot = i - im.thread_end[k];
-        p.force[i] += im.halo_force[k][slot];
-        p.torque[i] += im.halo_torque[k][slot];
-        p.contact_count[i] += im.halo_count[k][slot];
+        p.force[i] += before.halo_force[slot];
+        p.torque[i] += before.halo_torque[slot];
+        p.contact_count[i] += before.halo_count[slot];
       }
     }
     const Vec3 gravity = sim.config_.gravity_m_s2;
@@ -363,8 +365,8 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
   for (std::size_t iw = 0; iw < nw; ++iw) {
     Vec3 fs, ts;
     for (int k = 0; k < threads; ++k) {
-      fs += im.thread_wall_force[k][iw];
-      ts += im.thread_wall_torque[k][iw];
+      fs += im.thread_scratch[static_cast<std::size_t>(k)].wall_force[iw];
+      ts += im.thread_scratch[static_cast<std::size_t>(k)].wall_torque[iw];
     }
     sim.walls_[iw].force = fs;
     sim.walls_[iw].torque = ts;

@@ -188,14 +188,15 @@ void Simulation::initialize() {
   im.wall_lists_valid = false;  // the walls, the range or the layer's bands may have changed
   im.initialized = true;
   const int t = config_.threads;
-  im.halo_force.assign(t, {});
-  im.halo_torque.assign(t, {});
-  im.halo_count.assign(t, {});
   im.thread_end.assign(t, 0);
   im.thread_top.assign(t, 0);
-  im.thread_wall_force.assign(t, std::vector<Vec3>(walls_.size()));
-  im.thread_wall_torque.assign(t, std::vector<Vec3>(walls_.size()));
-  im.select_batch(model_, t);
+  im.thread_scratch.clear();
+  im.thread_scratch.resize(static_cast<std::size_t>(t));
+  for (auto& s : im.thread_scratch) {
+    s.wall_force.assign(walls_.size(), Vec3{});
+    s.wall_torque.assign(walls_.size(), Vec3{});
+  }
+  im.select_batch(model_);
 }
 
 void Simulation::Impl::mix_rest_bonds() {
@@ -205,13 +206,11 @@ void Simulation::Impl::mix_rest_bonds() {
 }
 
 // The batched laws have no rest bonds: with bonds the contacts run in the scalar loops.
-void Simulation::Impl::select_batch(const ContactModel& m, int threads) {
+void Simulation::Impl::select_batch(const ContactModel& m) {
   const bool on = batched_contacts && !audit && rest_bond_scale <= 0;
   batch = on ? contact_batch_function(m) : nullptr;
   gather = pair_gather_function();
   wall_batch = on ? wall_batch_function(m) : nullptr;
-  thread_batch.assign(batch ? threads : 0, ContactBatch{});
-  thread_wall_batch.assign(wall_batch ? threads : 0, WallBatch{});
 }
 
 void Simulation::bond_touching_pairs(double surface_energy_scale) {
@@ -228,7 +227,7 @@ void Simulation::bond_touching_pairs(double surface_energy_scale) {
   im.list.bonds = true;
   if (im.list.valid && im.list.bonded.size() != im.list.neighbours.size()) im.list.bonded.assign(im.list.neighbours.size(), 0);
   im.bond_now = true;
-  im.select_batch(model_, config_.threads);
+  im.select_batch(model_);
 }
 
 std::int64_t Simulation::bonded_pairs() const {
@@ -239,7 +238,7 @@ std::int64_t Simulation::bonded_pairs() const {
 
 void Simulation::set_batched_contacts(bool on) {
   impl_->batched_contacts = on;
-  if (impl_->initialized) impl_->select_batch(model_, config_.threads);
+  if (impl_->initialized) impl_->select_batch(model_);
 }
 
 const char* Simulation::kernel_variant() const {

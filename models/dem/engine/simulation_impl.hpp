@@ -11,6 +11,7 @@
 #include "models/dem/engine/half_kick.hpp"
 #include "models/dem/engine/pair_gather.hpp"
 #include "models/dem/engine/simulation.hpp"
+#include "models/dem/engine/thread_scratch.hpp"
 #include "models/dem/engine/wall_layer.hpp"
 
 namespace pumpsim::dem {
@@ -45,12 +46,9 @@ struct Simulation::Impl {
   bool wall_lists_valid = false;
   // Per-thread accumulation, reduced in thread order (deterministic for a given thread count).
   // With threads: each thread's block of spheres [begin, end), and its halo [end, top), the
-  // spheres past its block its pairs reach (j > i), whose sums it keeps apart (halo_*).
+  // spheres past its block its pairs reach (j > i), whose sums it keeps apart (ThreadScratch).
   std::vector<std::size_t> thread_end, thread_top;
-  std::vector<std::vector<Vec3>> halo_force, halo_torque, thread_wall_force, thread_wall_torque;
-  std::vector<std::vector<std::int32_t>> halo_count;
-  std::vector<ContactBatch> thread_batch;
-  std::vector<WallBatch> thread_wall_batch;
+  std::vector<ThreadScratch> thread_scratch;  // thread_scratch.hpp: each on pages of its own
   // The last step's diagnostics.
   double max_overlap_fraction = 0;
   std::int64_t contacts = 0;
@@ -83,7 +81,7 @@ struct Simulation::Impl {
   // Lists the spheres each wall is tested against (wall_spheres), for the walls that need it.
   void list_walls(Simulation& sim);
   // The batch functions for the model, or none (set_batched_contacts(false) or the energy audit).
-  void select_batch(const ContactModel& m, int threads);
+  void select_batch(const ContactModel& m);
   // bonded_pair_params from pair_params and rest_bond_scale.
   void mix_rest_bonds();
 };
