@@ -10,6 +10,7 @@
 #include <type_traits>
 
 #include "models/dem/contact/contact_kernel.hpp"
+#include "models/dem/engine/block_split.hpp"
 #include "models/dem/engine/simulation_impl.hpp"
 
 namespace pumpsim::dem {
@@ -17,13 +18,6 @@ namespace pumpsim::dem {
 // (A named namespace, not an anonymous one: the kernel's templates capture it, and in a unity
 // build, scripts/test.sh, GCC warns about a template's field of an internal type.)
 namespace force_kernel_detail {
-// A sphere's own work in the kernel and the half-kicks, in listed pairs (the threads' blocks are
-// split on it). Measured on the short pump case (docs/benchmarks.md) with its plug in random order,
-// where the half list (j > i) gave the first 30 % of the spheres half the pairs, on 2 threads: 0
-// (the list alone) gave the worker thread 2.3 x the main thread's spheres; 2 ran 4 % less wall
-// time (farm-bench --vs, 5 pairs), single runs with 0 / 1 / 2 / 3 took 2.86 / 2.84 / 2.75 / 2.76 s;
-// the bench unchanged (its spheres, and so its rows, in spatial order).
-inline constexpr std::int64_t kSphereWork = 2;
 // Where a thread adds a pair's force on sphere j: its block's spheres [.., end) in the particle
 // arrays, those past its block in its halo (index j - end). Held by value, so that the loops
 // keep the pointers in registers.
@@ -45,7 +39,6 @@ struct BlockSums {
 };
 }  // namespace force_kernel_detail
 using force_kernel_detail::BlockSums;
-using force_kernel_detail::kSphereWork;
 
 template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
 void Simulation::Impl::force_kernel(Simulation& sim) {
@@ -93,34 +86,29 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
   im.sphere_rows_fresh = false;
   const bool audit = im.audit;
   double contact_power = 0;
+  // Each thread a contiguous block of spheres holding an equal share of the work (block_split.hpp);
+  // it computes the block's pairs and wall contacts and writes the block's sums straight
+  // into the particle arrays, those of the spheres past its block that its pairs reach (its halo)
+  // apart, which the halo's owner adds after the barrier.
+  {
+    std::int64_t block_contacts[kMaxSplitThreads];
+    const bool summed = im.blocks_summed && threads <= kMaxSplitThreads;
+    for (int k = 0; summed && k < threads; ++k) block_contacts[k] = im.thread_scratch[static_cast<std::size_t>(k)].block_contacts;
+    split_blocks(im.thread_end, block_contacts, summed, rows, p.contact_count.data(), n, threads);
+  }
+  int threads_used = threads;
 #pragma omp parallel num_threads(threads) reduction(max : max_overlap) reduction(+ : contacts, contact_power)
   {
     const int t = omp_get_thread_num();
-    // Each thread a contiguous block of spheres holding an equal share of the work, counted as its
-    // listed pairs plus kSphereWork per sphere (the per-sphere passes: walls, half-kicks, the last
-    // loop); it computes the block's pairs and wall contacts and writes the block's sums straight
-    // into the particle arrays, those of the spheres past its block that its pairs reach (its halo)
-    // apart, which the halo's owner adds after the barrier. The split depends on the list only, so
-    // a thread count gives the same blocks, and the same bits, on every run.
-    const int nt = omp_get_num_threads();
-    const auto work_before = [&](std::size_t i) {
-      return static_cast<std::int64_t>(rows[i]) + kSphereWork * static_cast<std::int64_t>(i);
-    };
-    const auto share_start = [&](int k) {
-      const std::int64_t target = work_before(n) * k / nt;
-      std::size_t lo = 0, hi = n;  // the first sphere with work_before >= target
-      while (lo < hi) {
-        const std::size_t mid = lo + (hi - lo) / 2;
-        if (work_before(mid) < target) lo = mid + 1;
-        else hi = mid;
-      }
-      return lo;
-    };
-    const std::size_t block_begin = t == 0 ? 0 : share_start(t), block_end = t == nt - 1 ? n : share_start(t + 1);
+    const int nt = omp_get_num_threads();  // threads, unless the runtime gives fewer: then even blocks
+    const bool split = nt == threads;
+    if (t == 0 && !split) threads_used = nt;
+    const std::size_t block_begin = split ? (t == 0 ? 0 : im.thread_end[static_cast<std::size_t>(t - 1)]) : n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
+    const std::size_t block_end = split ? im.thread_end[static_cast<std::size_t>(t)] : n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
     std::size_t top = block_end;
     for (std::size_t i = block_begin; i < block_end; ++i)
       if (rows[i + 1] > rows[i]) top = std::max(top, static_cast<std::size_t>(nb[rows[i + 1] - 1]) + 1);
-    im.thread_end[t] = block_end;
+    if (!split) im.thread_end[static_cast<std::size_t>(t)] = block_end;
     im.thread_top[t] = top;
     ThreadScratch& scratch = im.thread_scratch[static_cast<std::size_t>(t)];
     scratch.halo_force.assign(top - block_end, Vec3{});
@@ -359,6 +347,10 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
         p.contact_count[i] += before.halo_count[slot];
       }
     }
+    // The block's contact counts, final now, summed for the next split.
+    std::int64_t block_contacts = 0;
+    for (std::size_t i = block_begin; i < block_end; ++i) block_contacts += p.contact_count[i];
+    scratch.block_contacts = block_contacts;
     const Vec3 gravity = sim.config_.gravity_m_s2;
     im.second_half_kick(half_kick_arrays(p, nullptr), block_begin, block_end, dt, &gravity, im.kick_after_forces);
   }
@@ -371,6 +363,8 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
     sim.walls_[iw].force = fs;
     sim.walls_[iw].torque = ts;
   }
+  im.blocks_summed = threads_used == threads;
+  if (!im.blocks_summed) im.thread_end.assign(static_cast<std::size_t>(threads), n);  // no split: thread 0's block all
   im.max_overlap_fraction = max_overlap;
   im.contacts = contacts;
   im.bond_now = false;
@@ -441,8 +435,9 @@ void Simulation::compute_forces() {
       const HalfKickArrays arrays = half_kick_arrays(p, nullptr);
 #pragma omp parallel num_threads(config_.threads)
       {
-        const auto t = static_cast<std::size_t>(omp_get_thread_num()), nt = static_cast<std::size_t>(omp_get_num_threads());
-        im.second_half_kick(arrays, n * t / nt, n * (t + 1) / nt, dt_, nullptr, true);
+        const auto [begin, end] = im.kernel_block(static_cast<std::size_t>(omp_get_thread_num()),
+                                                  static_cast<std::size_t>(omp_get_num_threads()), n);
+        im.second_half_kick(arrays, begin, end, dt_, nullptr, true);
       }
     }
   } else {

@@ -90,6 +90,7 @@ void Simulation::remove_particles(const std::function<bool(std::size_t)>& keep) 
   if (m == n) return;
   auto& im = *impl_;
   im.list.compact(new_index);
+  im.blocks_summed = false;
   const auto compact = [&](auto& v) {
     std::size_t out = 0;
     for (std::size_t i = 0; i < n; ++i)
@@ -190,6 +191,7 @@ void Simulation::initialize() {
   const int t = config_.threads;
   im.thread_end.assign(t, 0);
   im.thread_top.assign(t, 0);
+  im.blocks_summed = false;
   im.thread_scratch.clear();
   im.thread_scratch.resize(static_cast<std::size_t>(t));
   for (auto& s : im.thread_scratch) {

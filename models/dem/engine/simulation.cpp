@@ -82,11 +82,9 @@ void Simulation::integrate_first_half() {
   const double limit2 = 0.25 * im.skin * im.skin;
   const Vec3* x0 = im.list.position_at_build.data();
   int moved = 0;
-  // Each thread the block of spheres the force kernel gave it in the last step (thread_end): their
-  // forces and velocities were written there, and stay in that core's cache.
+  // Each thread the block of spheres the force kernel gave it in the last step: their forces and
+  // velocities were written there, and stay in that core's cache.
   const int threads = config_.threads;
-  const bool kernel_blocks = threads > 0 && im.thread_end.size() == static_cast<std::size_t>(threads) &&
-                             im.thread_end.back() == n;
   // With the batched laws, the pair gather's rows of position and radius are written here too.
   const bool rows = im.batch != nullptr;
   if (rows) im.sphere_rows.resize(n);
@@ -94,10 +92,8 @@ void Simulation::integrate_first_half() {
   const FirstHalfKick kick = im.first_half_kick;
 #pragma omp parallel num_threads(threads) reduction(| : moved)
   {
-    const auto t = static_cast<std::size_t>(omp_get_thread_num()), nt = static_cast<std::size_t>(omp_get_num_threads());
-    const bool own = kernel_blocks && nt == static_cast<std::size_t>(threads);
-    const std::size_t begin = own ? (t == 0 ? 0 : im.thread_end[t - 1]) : n * t / nt;
-    const std::size_t end = own ? im.thread_end[t] : n * (t + 1) / nt;
+    const auto [begin, end] = im.kernel_block(static_cast<std::size_t>(omp_get_thread_num()),
+                                              static_cast<std::size_t>(omp_get_num_threads()), n);
     if (kick(arrays, begin, end, dt_, limit2)) moved = 1;  // engine/half_kick.hpp
   }
   for (auto& c : im.clumps) {

@@ -3,6 +3,7 @@
 // (state_file.cpp). Not for use outside models/dem/engine.
 #pragma once
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "models/dem/engine/clumps.hpp"
@@ -49,6 +50,16 @@ struct Simulation::Impl {
   // spheres past its block its pairs reach (j > i), whose sums it keeps apart (ThreadScratch).
   std::vector<std::size_t> thread_end, thread_top;
   std::vector<ThreadScratch> thread_scratch;  // thread_scratch.hpp: each on pages of its own
+  // The blocks (thread_end) and their contact sums (ThreadScratch::block_contacts) are those of the
+  // spheres' contact counts as they are: the next split starts from them (force_kernel.cpp).
+  bool blocks_summed = false;
+  // Thread t's block of the last force evaluation, if that had nt threads and n spheres (the
+  // per-sphere passes keep each sphere's data on the core that computed its forces); else an even share.
+  std::pair<std::size_t, std::size_t> kernel_block(std::size_t t, std::size_t nt, std::size_t n) const {
+    if (thread_end.size() == nt && !thread_end.empty() && thread_end.back() == n)
+      return {t == 0 ? 0 : thread_end[t - 1], thread_end[t]};
+    return {n * t / nt, n * (t + 1) / nt};
+  }
   // The last step's diagnostics.
   double max_overlap_fraction = 0;
   std::int64_t contacts = 0;

@@ -51,6 +51,7 @@ struct alignas(kPageBytes) ThreadScratch {
   PageVector<Vec3> halo_force, halo_torque;
   PageVector<std::int32_t> halo_count;
   PageVector<Vec3> wall_force, wall_torque;  // per wall
+  std::int64_t block_contacts = 0;  // the contact counts of its block's spheres, summed at the end
 };
 
 }  // namespace pumpsim::dem
