@@ -29,6 +29,11 @@ struct BlockSums {
   Vec3* __restrict halo_torque;
   std::int32_t* __restrict halo_count;
   std::size_t end;
+  void store_i(std::int32_t i, const Vec3& f, const Vec3& t, std::int32_t c) const {
+    force[i] = f;
+    torque[i] = t;
+    count[i] = c;
+  }
   void add_to_j(std::int32_t j, const Vec3& f, const Vec3& t) const {
     const bool halo = static_cast<std::size_t>(j) >= end;
     const std::size_t k = halo ? static_cast<std::size_t>(j) - end : static_cast<std::size_t>(j);
@@ -150,19 +155,34 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
         Vec3* __restrict springs_out = shear;
         std::int64_t batch_contacts = 0;
         double batch_max_overlap = max_overlap;
-        for (int e = 0; e < b.size; ++e) {
+        // Sphere i's contacts are consecutive in the batch (the gather follows the rows): its sums
+        // are held in registers over its run, loaded at its first contact and stored after its last
+        // (no other contact adds to i meanwhile: every j is past i). The additions are those of
+        // adding each contact in memory, in the same order, so the bits are the same, without the
+        // store and the load between two of them that chained one contact to the next.
+        const int size = b.size;
+        std::int32_t run_i = -1;
+        Vec3 fi, ti;
+        std::int32_t ci = 0;
+        for (int e = 0; e < size; ++e) {
           if constexpr (kShearSpring) springs_out[b.slot[e]] = {b.sx[e], b.sy[e], b.sz[e]};
           if (!b.touching[e]) continue;
           const std::int32_t i = b.i[e], j = b.j[e];
+          if (i != run_i) {
+            if (run_i >= 0) out.store_i(run_i, fi, ti, ci);
+            run_i = i;
+            fi = out.force[i], ti = out.torque[i], ci = out.count[i];
+          }
           const Vec3 fe{b.fx[e], b.fy[e], b.fz[e]};
-          out.force[i] += fe;
-          out.torque[i] += Vec3{b.tix[e], b.tiy[e], b.tiz[e]};
-          ++out.count[i];
+          fi += fe;
+          ti += Vec3{b.tix[e], b.tiy[e], b.tiz[e]};
+          ++ci;
           out.add_to_j(j, -fe, Vec3{b.tjx[e], b.tjy[e], b.tjz[e]});
           ++batch_contacts;
           if (b.overlap[e] > batch_max_overlap * b.min_radius[e])  // divides rarely
             batch_max_overlap = b.overlap[e] / b.min_radius[e];
         }
+        if (run_i >= 0) out.store_i(run_i, fi, ti, ci);
         contacts += batch_contacts;
         max_overlap = batch_max_overlap;
         b.size = 0;
