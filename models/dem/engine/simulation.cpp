@@ -84,13 +84,12 @@ void Simulation::integrate_first_half() {
   int moved = 0;
   // Each thread the block of spheres the force kernel gave it in the last step: their forces and
   // velocities were written there, and stay in that core's cache.
-  const int threads = config_.threads;
   // With the batched laws, the pair gather's rows of position and radius are written here too.
   const bool rows = im.batch != nullptr;
   if (rows) im.sphere_rows.resize(n);
   const HalfKickArrays arrays = half_kick_arrays(p, check ? x0 : nullptr, rows ? im.sphere_rows.data() : nullptr);
   const FirstHalfKick kick = im.first_half_kick;
-#pragma omp parallel num_threads(threads) reduction(| : moved)
+#pragma omp parallel num_threads(config_.threads) reduction(| : moved)
   {
     const auto [begin, end] = im.kernel_block(static_cast<std::size_t>(omp_get_thread_num()),
                                               static_cast<std::size_t>(omp_get_num_threads()), n);

@@ -26,7 +26,9 @@ template <class T>
 struct PageAllocator {
   using value_type = T;
   PageAllocator() = default;
+  // Implicit, as the allocator requirements want (a vector rebinds its allocator through it).
   template <class U>
+  // cppcheck-suppress noExplicitConstructor
   PageAllocator(const PageAllocator<U>&) noexcept {}
   T* allocate(std::size_t n) {
     const std::size_t bytes = (n * sizeof(T) + kPageBytes - 1) / kPageBytes * kPageBytes;
