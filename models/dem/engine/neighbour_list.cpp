@@ -65,6 +65,17 @@ void NeighbourList::build(const Particles& p, double reach, int threads_wanted, 
     std::vector<std::int32_t> fill(cell_start.begin(), cell_start.end() - 1);
     for (std::size_t i = 0; i < n; ++i) order[fill[cell_of[i]]++] = static_cast<std::int32_t>(i);
   }
+  // The spheres' positions, radii and clumps in cell order: a cell's spheres, and a row of three
+  // cells along x, lie side by side.
+  std::vector<Vec3> cell_x(n);
+  std::vector<double> cell_r(n);
+  std::vector<std::int32_t> cell_clump(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto j = static_cast<std::size_t>(order[k]);
+    cell_x[k] = p.position[j];
+    cell_r[k] = p.radius[j];
+    cell_clump[k] = p.clump[j];
+  }
   // The rows in parallel, each thread a contiguous block of spheres: a row (the j > i within
   // reach, sorted) does not depend on any other, so the list is the serial one for any thread count.
   const int threads = std::max(1, threads_wanted);
@@ -86,22 +97,37 @@ void NeighbourList::build(const Particles& p, double reach, int threads_wanted, 
     for (std::size_t i = begin; i < end; ++i) {
       const long c = cell_of[i];
       const long cx = c % nx, cy = (c / nx) % ny, cz = c / (nx * ny);
-      row.clear();
-      for (long z = std::max(0L, cz - 1); z <= std::min(nz - 1, cz + 1); ++z)
-        for (long y = std::max(0L, cy - 1); y <= std::min(ny - 1, cy + 1); ++y)
-          for (long x = std::max(0L, cx - 1); x <= std::min(nx - 1, cx + 1); ++x) {
-            const long cc = (z * ny + y) * nx + x;
-            for (auto k = cell_start[cc]; k < cell_start[cc + 1]; ++k) {
-              const auto j = order[k];
-              if (static_cast<std::size_t>(j) <= i) continue;
-              if (p.clump[i] >= 0 && p.clump[i] == p.clump[j]) continue;  // rigid: no inner contact
-              const double cut = p.radius[i] + p.radius[j] + reach;
-              if (norm2(p.position[i] - p.position[j]) < cut * cut) row.push_back(j);
-            }
+      const long x0 = std::max(0L, cx - 1), x1 = std::min(nx - 1, cx + 1);
+      const long z0 = std::max(0L, cz - 1), z1 = std::min(nz - 1, cz + 1);
+      const long y0 = std::max(0L, cy - 1), y1 = std::min(ny - 1, cy + 1);
+      std::size_t candidates = 0;
+      for (long z = z0; z <= z1; ++z)
+        for (long y = y0; y <= y1; ++y)
+          candidates += static_cast<std::size_t>(cell_start[(z * ny + y) * nx + x1 + 1] - cell_start[(z * ny + y) * nx + x0]);
+      if (row.size() < candidates) row.resize(candidates);
+      const Vec3 xi = p.position[i];
+      const double ri = p.radius[i];
+      const std::int32_t clump_i = p.clump[i];
+      const auto self = static_cast<std::int32_t>(i);
+      std::size_t count = 0;
+      // The cells in rows of three along x, each row's spheres one run of the cell order; every
+      // candidate written, the count moved on only for a pair kept (no branch on the tests).
+      for (long z = z0; z <= z1; ++z)
+        for (long y = y0; y <= y1; ++y) {
+          const std::int32_t k_end = cell_start[(z * ny + y) * nx + x1 + 1];
+          for (std::int32_t k = cell_start[(z * ny + y) * nx + x0]; k < k_end; ++k) {
+            const std::int32_t j = order[k];
+            const double cut = ri + cell_r[k] + reach;
+            const bool rigid = clump_i >= 0 && clump_i == cell_clump[k];  // a clump's own: no contact
+            const int keep = static_cast<int>(j > self) & static_cast<int>(!rigid) &
+                             static_cast<int>(norm2(xi - cell_x[k]) < cut * cut);
+            row[count] = j;
+            count += static_cast<std::size_t>(keep);
           }
-      std::sort(row.begin(), row.end());
-      out.insert(out.end(), row.begin(), row.end());
-      row_length[i] = static_cast<std::int32_t>(row.size());
+        }
+      std::sort(row.begin(), row.begin() + static_cast<std::ptrdiff_t>(count));
+      out.insert(out.end(), row.begin(), row.begin() + static_cast<std::ptrdiff_t>(count));
+      row_length[i] = static_cast<std::int32_t>(count);
     }
   }
   for (std::size_t i = 0; i < n; ++i) row_start[i + 1] = row_start[i] + row_length[i];
