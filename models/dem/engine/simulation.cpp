@@ -82,13 +82,13 @@ void Simulation::integrate_first_half() {
   const double limit2 = 0.25 * im.skin * im.skin;
   const Vec3* x0 = im.list.position_at_build.data();
   int moved = 0;
-  // Each thread the block of spheres the force kernel gave it in the last step: their forces and
-  // velocities were written there, and stay in that core's cache.
   // With the batched laws, the pair gather's rows of position and radius are written here too.
   const bool rows = im.batch != nullptr;
   if (rows) im.sphere_rows.resize(n);
   const HalfKickArrays arrays = half_kick_arrays(p, check ? x0 : nullptr, rows ? im.sphere_rows.data() : nullptr);
   const FirstHalfKick kick = im.first_half_kick;
+  // Each thread the block of spheres the force kernel gave it in the last step: their forces and
+  // velocities were written there, and stay in that core's cache.
 #pragma omp parallel num_threads(config_.threads) reduction(| : moved)
   {
     const auto [begin, end] = im.kernel_block(static_cast<std::size_t>(omp_get_thread_num()),
