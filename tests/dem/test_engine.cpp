@@ -39,13 +39,22 @@ ContactModel bed_model() {
   return model;
 }
 
-Simulation engine_small_bed(int threads, int n = 400, const ContactModel& model = bed_model()) {
+// layer: a lubricating layer (B1's, 3 mm) at the floor and the tube for both phases.
+Simulation engine_small_bed(int threads, int n = 400, const ContactModel& model = bed_model(), bool layer = false) {
   SimulationConfig cfg;
   cfg.threads = threads;
   cfg.time_step_s = 2e-5;
-  Simulation sim(engine_bed_materials(model.normal == NormalLaw::Jkr ? 0.5 : 0), model, cfg);
+  MaterialSet materials = engine_bed_materials(model.normal == NormalLaw::Jkr ? 0.5 : 0);
+  if (layer) {  // on the tube, made a bounded one of a second steel
+    materials.walls.push_back(materials.walls[0]);
+    for (const int phase : {0, 1}) {
+      materials.set_wall_pair(phase, 1, {0.3, 0.18, 0.08, 0, 5e4});
+      materials.set_wall_layer(phase, 1, kaplan_layer(12.2, 2.2, 0.003));
+    }
+  }
+  Simulation sim(std::move(materials), model, cfg);
   sim.add_wall(make_plane("floor", 0, {0, 0, 0}, {0, 0, 1}));
-  sim.add_wall(make_cylinder("tube", 0, {0, 0, 0}, {0, 0, 1}, 0.03, 0.0));
+  sim.add_wall(make_cylinder("tube", layer ? 1 : 0, {0, 0, 0}, {0, 0, 1}, 0.03, layer ? 0.3 : 0.0));
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
   int placed = 0;
@@ -541,4 +550,54 @@ TEST_CASE("Output: VTK snapshot, time series CSV and progress text", "[dem]") {
   CHECK(ts.rows().size() == 4);
   CHECK(ts.csv().rfind("time_s,kinetic_energy_J\n", 0) == 0);
   CHECK(progress_text(0.42, 0.084, 3.1e6, 12) == "42% t=0.0840 s  3.10e+06 particle-steps/s  12 s left");
+}
+
+namespace {
+// Reads the particles after every `every`-th step (their kinetic energy), and says so; the others
+// it leaves alone.
+struct EveryNth : Observer {
+  std::int64_t every;
+  std::vector<double> energies;
+  explicit EveryNth(std::int64_t n) : every(n) {}
+  void on_step(const Simulation& sim) override {
+    if (sim.step_count() % every == 0) energies.push_back(sim.kinetic_energy_J());
+  }
+  bool reads_particles_after(std::int64_t step) const override { return step % every == 0; }
+};
+}  // namespace
+
+TEST_CASE("Engine: run's one-pass kicks between steps nobody reads give step by step's bits (1 and 2 threads, "
+          "with and without cohesion, batched and scalar, with a lubricating layer)",
+          "[dem]") {
+  ContactModel plain;  // Hertz, viscous damping, history: no rolling, no cohesion
+  for (const int threads : {1, 2})
+    for (const bool cohesion : {true, false})
+      for (const bool batched : {true, false})
+      for (const bool layer : {false, true}) {
+        CAPTURE(threads, cohesion, batched, layer);
+        Simulation a = engine_small_bed(threads, 400, cohesion ? bed_model() : plain, layer);
+        Simulation b = engine_small_bed(threads, 400, cohesion ? bed_model() : plain, layer);
+        a.set_batched_contacts(batched);
+        b.set_batched_contacts(batched);
+        EveryNth seen(37);
+        a.run(700, {&seen});  // the particles read after steps 37, 74, ...: full steps there
+        std::vector<double> energies;
+        for (int s = 0; s < 700; ++s) {
+          b.step();
+          if (b.step_count() % 37 == 0) energies.push_back(b.kinetic_energy_J());
+        }
+        CHECK(same_state(a, b));
+        CHECK(seen.energies == energies);
+        CHECK(seen.energies.size() == 18);
+        CHECK(a.neighbour_builds() == b.neighbour_builds());
+        CHECK(a.neighbour_builds() > 2);  // the falling bed moves beyond the skin: the skin check counts
+        const auto& fa = a.particles().force;
+        const auto& fb = b.particles().force;
+        CHECK(std::memcmp(fa.data(), fb.data(), fa.size() * sizeof(Vec3)) == 0);  // the last step's sums
+        CHECK(a.contact_count() == b.contact_count());
+        // Then step by step again from the end of run: the same as b.
+        a.step();
+        b.step();
+        CHECK(same_state(a, b));
+      }
 }

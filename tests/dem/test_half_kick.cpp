@@ -147,3 +147,40 @@ TEST_CASE("half kick: the second half-kick adds m g, then kicks the free spheres
     }
   }
 }
+
+TEST_CASE("half kick: the step kick gives the bits of the second half-kick and the next first in turn, "
+          "AVX-512 and portable, and zeroes the sums",
+          "[dem][kick]") {
+  const StepKick fast = step_kick_function(), portable = step_kick_function(true);
+  const SecondHalfKick second = second_half_kick_function(true);
+  const FirstHalfKick first = first_half_kick_function(true);
+  const Vec3 g{0.1, -0.2, -9.81};
+  for (unsigned seed = 1; seed <= 3; ++seed)
+    for (const bool check : {true, false})
+    for (const bool gravity : {true, false}) {
+      const Vec3* gp = gravity ? &g : nullptr;
+      const KickState start = random_kick_state(203 + seed, seed, false);
+      KickState a = start, b = start, c = start;
+      bool moved_a = false, moved_b = false, moved_c = false;
+      for (int step = 0; step < 20; ++step) {
+        for (KickState* s : {&a, &b, &c}) s->f = start.f, s->t = start.t;  // the step's sums
+        moved_a = fast(a.arrays(check), 3, a.x.size(), 1e-3, gp, 1e-6) || moved_a;
+        moved_b = portable(b.arrays(check), 3, b.x.size(), 1e-3, gp, 1e-6) || moved_b;
+        second(c.arrays(false), 3, c.x.size(), 1e-3, gp, true);
+        moved_c = first(c.arrays(check), 3, c.x.size(), 1e-3, 1e-6) || moved_c;
+      }
+      CAPTURE(seed, check, gravity);
+      CHECK(a.bytes() == c.bytes());
+      CHECK(b.bytes() == c.bytes());
+      CHECK(moved_a == moved_c);
+      CHECK(moved_b == moved_c);
+      if (check) CHECK(moved_a);
+      for (std::size_t i = 0; i < start.x.size(); ++i) {
+        const bool outside = i < 3;  // before the block: untouched
+        CHECK((a.f[i].z == 0) != outside);
+        CHECK((a.t[i].x == 0) != outside);
+        CHECK((b.f[i].y == 0) != outside);
+        if (outside) CHECK(a.v[i].z == start.v[i].z);
+      }
+    }
+}

@@ -102,7 +102,15 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
     split_blocks(im.thread_end, block_contacts, summed, rows, p.contact_count.data(), n, threads);
   }
   int threads_used = threads;
-#pragma omp parallel num_threads(threads) reduction(max : max_overlap) reduction(+ : contacts, contact_power)
+  // The next step's first half-kick in the last loop too, when step() asks (Impl::may_kick_ahead)
+  // and the second half-kick is here.
+  const bool kick_ahead = im.kick_after_forces && im.may_kick_ahead(n);
+  const double skin_limit2 = 0.25 * im.skin * im.skin;
+  SphereRow* ahead_rows = kBatched && im.batch != nullptr ? im.sphere_rows.data() : nullptr;
+  const bool sums_zeroed = im.sums_zeroed;  // by the last evaluation's step kick
+  im.sums_zeroed = false;
+  int moved = 0;
+#pragma omp parallel num_threads(threads) reduction(max : max_overlap) reduction(+ : contacts, contact_power) reduction(| : moved)
   {
     const int t = omp_get_thread_num();
     const int nt = omp_get_num_threads();  // threads, unless the runtime gives fewer: then even blocks
@@ -122,9 +130,11 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
     Vec3* __restrict f = p.force.data();
     Vec3* __restrict tq = p.torque.data();
     std::int32_t* __restrict cnt = p.contact_count.data();
-    std::fill(f + block_begin, f + block_end, Vec3{});
-    std::fill(tq + block_begin, tq + block_end, Vec3{});
-    std::fill(cnt + block_begin, cnt + block_end, 0);
+    if (!sums_zeroed) {
+      std::fill(f + block_begin, f + block_end, Vec3{});
+      std::fill(tq + block_begin, tq + block_end, Vec3{});
+    }
+    std::fill(cnt + block_begin, cnt + block_end, 0);  // (the counts are read by the split first)
     const BlockSums sums{f,
                          tq,
                          cnt,
@@ -372,8 +382,15 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
     for (std::size_t i = block_begin; i < block_end; ++i) block_contacts += p.contact_count[i];
     scratch.block_contacts = block_contacts;
     const Vec3 gravity = sim.config_.gravity_m_s2;
-    im.second_half_kick(half_kick_arrays(p, nullptr), block_begin, block_end, dt, &gravity, im.kick_after_forces);
+    if (kick_ahead) {
+      if (im.step_kick(half_kick_arrays(p, im.list.position_at_build.data(), ahead_rows), block_begin, block_end, dt,
+                       &gravity, skin_limit2))
+        moved = 1;
+    } else {
+      im.second_half_kick(half_kick_arrays(p, nullptr), block_begin, block_end, dt, &gravity, im.kick_after_forces);
+    }
   }
+  if (kick_ahead) im.kicked_ahead(moved != 0, ahead_rows != nullptr);
   for (std::size_t iw = 0; iw < nw; ++iw) {
     Vec3 fs, ts;
     for (int k = 0; k < threads; ++k) {
@@ -450,15 +467,21 @@ void Simulation::compute_forces() {
     auto& p = particles_;
     im.layer.apply(p, walls_, p.force.data(), p.torque.data(), dt_, config_.threads, &im.wall_spheres);
     if (im.audit) audit_time_centring();
-    if (kick) {
+    if (kick) {  // (gravity added by the kernel)
       const std::size_t n = p.size();
-      const HalfKickArrays arrays = half_kick_arrays(p, nullptr);
-#pragma omp parallel num_threads(config_.threads)
+      const bool ahead = im.may_kick_ahead(n);  // with the next step's first half-kick (step())
+      SphereRow* rows = ahead && im.batch != nullptr && im.sphere_rows.size() == n ? im.sphere_rows.data() : nullptr;
+      const HalfKickArrays arrays = half_kick_arrays(p, ahead ? im.list.position_at_build.data() : nullptr, rows);
+      const double limit2 = 0.25 * im.skin * im.skin;
+      int moved = 0;
+#pragma omp parallel num_threads(config_.threads) reduction(| : moved)
       {
         const auto [begin, end] = im.kernel_block(static_cast<std::size_t>(omp_get_thread_num()),
                                                   static_cast<std::size_t>(omp_get_num_threads()), n);
-        im.second_half_kick(arrays, begin, end, dt_, nullptr, true);
+        if (!ahead) im.second_half_kick(arrays, begin, end, dt_, nullptr, true);
+        else if (im.step_kick(arrays, begin, end, dt_, nullptr, limit2)) moved = 1;
       }
+      if (ahead) im.kicked_ahead(moved != 0, rows != nullptr);
     }
   } else {
     im.kernel(*this);

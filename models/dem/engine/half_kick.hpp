@@ -17,8 +17,8 @@ struct HalfKickArrays {
   Vec3* position = nullptr;
   Vec3* velocity = nullptr;
   Vec3* angular_velocity = nullptr;
-  Vec3* force = nullptr;  // the second half-kick adds gravity to it
-  const Vec3* torque = nullptr;
+  Vec3* force = nullptr;  // the second half-kick adds gravity to it, the step kick zeroes it
+  Vec3* torque = nullptr;  // the step kick zeroes it
   const double* mass = nullptr;
   const double* inertia = nullptr;
   const std::int32_t* clump = nullptr;
@@ -49,5 +49,14 @@ FirstHalfKick first_half_kick_function(bool portable = false);
 using SecondHalfKick = void (*)(const HalfKickArrays& a, std::size_t begin, std::size_t end, double dt,
                                 const Vec3* gravity, bool kick);
 SecondHalfKick second_half_kick_function(bool portable = false);
+
+// The second half-kick of one step and the first of the next in one pass, for spheres [begin, end)
+// that are all free (no clump): F += m g when gravity is given; v += F (dt/2) / m and omega += T (dt/2) / I twice, each
+// addition rounded as in the two kicks one after the other (so the same bits); x += v dt, the rows
+// and the skin check as the first half-kick (returns whether a sphere moved beyond it); then F and
+// T zeroed, for the next force evaluation's sums.
+using StepKick = bool (*)(const HalfKickArrays& a, std::size_t begin, std::size_t end, double dt, const Vec3* gravity,
+                          double limit2);
+StepKick step_kick_function(bool portable = false);
 
 }  // namespace pumpsim::dem

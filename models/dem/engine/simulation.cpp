@@ -29,17 +29,34 @@ void Simulation::step() {
   time_ += dt_;
   move_walls();
   if (im.moved_beyond_skin) rebuild_neighbours();
+  // run() may ask for the next step's first half-kick now (kick_ahead), unless this step ends with
+  // the stability check, which reads the velocities at the full step.
+  const bool ahead = im.kick_ahead;
+  const int every = config_.stability_check_interval;
+  im.kick_ahead = ahead && !(every > 0 && (step_count_ + 1) % every == 0);
   im.kick_after_forces = true;
   compute_forces();
   im.kick_after_forces = false;
+  im.kick_ahead = ahead;
   integrate_clumps_second_half();
   ++step_count_;
   check_stability();
 }
 
 void Simulation::run(std::int64_t steps, const std::vector<Observer*>& observers) {
+  // When no observer reads the particles after a step that another follows, that step's second
+  // half-kick and the next one's first go in one pass (the same bits: Observer::reads_particles_after).
   for (std::int64_t s = 0; s < steps; ++s) {
-    step();
+    bool ahead = s + 1 < steps;
+    for (const auto* o : observers) ahead = ahead && !o->reads_particles_after(step_count_ + 1);
+    impl_->kick_ahead = ahead;
+    try {
+      step();
+    } catch (...) {
+      impl_->kick_ahead = false;
+      throw;
+    }
+    impl_->kick_ahead = false;
     for (auto* o : observers) o->on_step(*this);
   }
   for (auto* o : observers) o->on_finish(*this);
@@ -77,6 +94,10 @@ void Simulation::integrate_first_half() {
   auto& p = particles_;
   auto& im = *impl_;
   const std::size_t n = p.size();
+  if (im.first_kick_done) {  // by the last force evaluation (kick_ahead; free spheres only, no clumps)
+    im.first_kick_done = false;
+    return;  // moved_beyond_skin and sphere_rows_fresh set there
+  }
   // The Verlet-skin check rides along: has a sphere moved more than half the skin since the build?
   const bool check = im.list.valid && im.list.position_at_build.size() == n;
   const double limit2 = 0.25 * im.skin * im.skin;

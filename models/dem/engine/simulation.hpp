@@ -84,6 +84,15 @@ class Observer {
  public:
   virtual ~Observer() = default;
   virtual void on_step(const Simulation& sim) = 0;
+  // Whether on_step after the step that brings the step count to `step` reads the particles'
+  // positions, velocities, forces or torques (their number, the time, the step count, the walls'
+  // forces and the contact count are always right). Where no observer does and another step
+  // follows, Simulation::run gives that step's second half-kick and the next one's first in one
+  // pass, so the particles are then half a step on. The default: it reads them.
+  virtual bool reads_particles_after(std::int64_t step) const {
+    (void)step;
+    return true;
+  }
   virtual void on_finish(const Simulation& sim) { (void)sim; }
 };
 

@@ -70,6 +70,23 @@ struct Simulation::Impl {
   bool initialized = false;
   bool kick_after_forces = false;  // the kernel's last loop does the second half-kick (step())
   bool moved_beyond_skin = false;  // set by the first half-kick: a sphere moved > skin / 2
+  // Simulation::run, when nothing reads the particles between this step and the next: the kernel's
+  // last loop does the next step's first half-kick too (half_kick.hpp's StepKick), and the force and
+  // torque sums start at zero in the next evaluation (see step()).
+  bool kick_ahead = false;
+  bool first_kick_done = false;  // the coming step's first half-kick is done (by the last kernel)
+  bool sums_zeroed = false;      // and every sphere's force and torque zeroed
+  // Whether this evaluation's second half-kick may take the next step's first (kick_ahead asked,
+  // free spheres only, a list to check the skin against, no audit: it reads the sums after).
+  bool may_kick_ahead(std::size_t n) const {
+    return kick_ahead && clumps.empty() && !audit && list.valid && list.position_at_build.size() == n;
+  }
+  // After the step kick: the next step's first half-kick done, its skin check's answer, the rows.
+  void kicked_ahead(bool moved, bool rows_written) {
+    first_kick_done = sums_zeroed = true;
+    moved_beyond_skin = moved;
+    sphere_rows_fresh = rows_written;
+  }
   // The kernel, chosen once per run from the contact model (force_kernel.cpp).
   using Kernel = void (*)(Simulation&);
   Kernel kernel = nullptr;
@@ -77,6 +94,7 @@ struct Simulation::Impl {
   PairGather gather = nullptr;                // and the gather that fills it (pair_gather.hpp)
   FirstHalfKick first_half_kick = first_half_kick_function();     // half_kick.hpp
   SecondHalfKick second_half_kick = second_half_kick_function();  // the kernel's last loop, the layer's kick
+  StepKick step_kick = step_kick_function();                      // the kernel's last loop, with kick_ahead
   std::vector<SphereRow> sphere_rows;         // the gather's position and radius of each sphere
   bool sphere_rows_fresh = false;             // written by the first half-kick since the last kernel
   WallBatchFunction wall_batch = nullptr;  // and the wall laws

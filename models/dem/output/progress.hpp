@@ -36,6 +36,8 @@ class ProgressObserver : public Observer {
   void set_detail(std::function<std::string()> detail) { detail_ = std::move(detail); }
   void on_step(const Simulation& sim) override;
   void on_finish(const Simulation& sim) override;
+  // Its lines read the time and the particle count only (a detail may read more).
+  bool reads_particles_after(std::int64_t) const override { return static_cast<bool>(detail_); }
 
  private:
   std::string label_;
