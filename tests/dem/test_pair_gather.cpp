@@ -1,6 +1,7 @@
 // The force kernel's pair gather (engine/pair_gather.hpp): the AVX-512 one writes the batches of the
 // portable one to the bit, the portable one keeps exactly the pairs closer than r_i + r_j + range
-// (a pair at that distance is out), and neither fills a batch past its size.
+// (a pair at that distance is out), and neither fills a batch past its size; the kinematic gather
+// writes each pair's v_i - v_j, omega_i and omega_j, both versions alike.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
@@ -134,5 +135,48 @@ TEST_CASE("pair gather: a pair is in reach only closer than r_i + r_j + range", 
       CHECK(b.sz[e] == 3.0);
     }
     for (const Vec3& spring : cs.springs) CHECK(spring.y == 0.0);
+  }
+}
+
+TEST_CASE("kinematic gather: v_i - v_j, omega_i and omega_j of each pair, the AVX-512 version to the portable bits",
+          "[dem][gather]") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const std::size_t n = 300;
+  std::vector<Vec3> v, w;
+  for (std::size_t i = 0; i < n; ++i) {
+    v.push_back({u(rng), u(rng), u(rng)});
+    w.push_back({100 * u(rng), 100 * u(rng), 100 * u(rng)});
+  }
+  std::uniform_int_distribution<std::int32_t> sphere(0, static_cast<std::int32_t>(n) - 1);
+  const KinematicGather fast = kinematic_gather_function(), portable = kinematic_gather_function(true);
+  for (const int size : {0, 5, 8, 61, kContactBatchSize}) {  // whole groups of eight and a tail
+    CAPTURE(size);
+    ContactBatch a, b;
+    a.size = b.size = size;
+    for (int e = 0; e < size; ++e) {
+      a.i[e] = b.i[e] = sphere(rng);
+      a.j[e] = b.j[e] = e == 3 ? static_cast<std::int32_t>(n) - 1 : sphere(rng);  // the arrays' last Vec3
+    }
+    fast(a, v.data(), w.data());
+    portable(b, v.data(), w.data());
+    const auto same = [&](const double* x, const double* y) { return std::memcmp(x, y, sizeof(double) * size) == 0; };
+    CHECK(same(a.dvx, b.dvx));
+    CHECK(same(a.dvy, b.dvy));
+    CHECK(same(a.dvz, b.dvz));
+    CHECK(same(a.wix, b.wix));
+    CHECK(same(a.wjz, b.wjz));
+    for (int e = 0; e < size; ++e) {
+      const Vec3 dv = v[a.i[e]] - v[a.j[e]];
+      CHECK(a.dvx[e] == dv.x);
+      CHECK(a.dvy[e] == dv.y);
+      CHECK(a.dvz[e] == dv.z);
+      CHECK(a.wix[e] == w[a.i[e]].x);
+      CHECK(a.wiy[e] == w[a.i[e]].y);
+      CHECK(a.wiz[e] == w[a.i[e]].z);
+      CHECK(a.wjx[e] == w[a.j[e]].x);
+      CHECK(a.wjy[e] == w[a.j[e]].y);
+      CHECK(a.wjz[e] == w[a.j[e]].z);
+    }
   }
 }

@@ -35,6 +35,12 @@ struct ContactBatch {
   // In and out: the tangential spring (copied in by the gather, a row read where a gather by slot
   // would be three).
   double sx[kContactBatchRows], sy[kContactBatchRows], sz[kContactBatchRows];
+  // In: v_i - v_j, omega_i and omega_j (the kinematic gather, engine/pair_gather.hpp: each Vec3
+  // read whole and transposed in registers, where the laws' loop would read it component by
+  // component).
+  double dvx[kContactBatchRows], dvy[kContactBatchRows], dvz[kContactBatchRows];
+  double wix[kContactBatchRows], wiy[kContactBatchRows], wiz[kContactBatchRows];
+  double wjx[kContactBatchRows], wjy[kContactBatchRows], wjz[kContactBatchRows];
   // Out: force on i (j gets minus it), torques on i and on j, overlap and smaller radius, whether in
   // contact (the rest of the row is to be ignored when not).
   double fx[kContactBatchSize], fy[kContactBatchSize], fz[kContactBatchSize];
@@ -93,7 +99,8 @@ struct PairParameterColumns {
   }
 };
 
-// What the batch reads by its indices: the spheres' arrays, and the list's R*^(1/3) (JKR) by slot.
+// What the batch reads by its indices: the spheres' arrays, and the list's R*^(1/3) (JKR) by slot
+// (the velocities and spins through the batch's kinematics, filled before the laws run).
 struct ContactSources {
   const Vec3* velocity;
   const Vec3* spin;
@@ -121,8 +128,9 @@ template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw 
     const double ri = src.radius[i], rj = src.radius[j];
     double arm_i, arm_j;
     ContactGeometry g = sphere_contact_geometry(Vec3{b.dx[e], b.dy[e], b.dz[e]}, b.dist2[e], ri, rj, src.mass[i],
-                                              src.mass[j], src.velocity[i] - src.velocity[j], src.spin[i],
-                                              src.spin[j], arm_i, arm_j);
+                                              src.mass[j], Vec3{b.dvx[e], b.dvy[e], b.dvz[e]},
+                                              Vec3{b.wix[e], b.wiy[e], b.wiz[e]}, Vec3{b.wjx[e], b.wjy[e], b.wjz[e]},
+                                              arm_i, arm_j);
     if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = src.cbrt_r_star[k];
     Vec3 shear, rolling_spring;
     if constexpr (law_keeps_spring(T)) shear = {b.sx[e], b.sy[e], b.sz[e]};

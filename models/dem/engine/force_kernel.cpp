@@ -159,6 +159,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       b.size = 0;
       const ContactSources sources{v, w, rad, mass, neighbour_cbrt};
       const auto flush = [&] {
+        im.kinematics(b, v, w);
         im.batch(b, sources, im.pair_columns, dt);
         // Locals, not the captures: the loop keeps them in registers.
         const BlockSums out = sums;

@@ -38,4 +38,11 @@ PairGather pair_gather_function(bool portable = false);
 // "avx512" or "portable": which one pair_gather_function() gives.
 const char* pair_gather_name();
 
+// The kinematics of the batch's pairs [0, b.size) from their i and j: dv = v_i - v_j, omega_i and
+// omega_j (ContactBatch's dvx .. wjz). Two versions write the same bits (the subtraction is one
+// rounding either way): eight pairs at a time with AVX-512 (each Vec3 one masked load, eight
+// transposed into x, y and z in registers), else pair by pair.
+using KinematicGather = void (*)(ContactBatch& b, const Vec3* velocity, const Vec3* spin);
+KinematicGather kinematic_gather_function(bool portable = false);
+
 }  // namespace pumpsim::dem

@@ -92,6 +92,7 @@ struct Simulation::Impl {
   Kernel kernel = nullptr;
   ContactBatchFunction batch = nullptr;       // the contact laws over a batch, when batched_laws()
   PairGather gather = nullptr;                // and the gather that fills it (pair_gather.hpp)
+  KinematicGather kinematics = kinematic_gather_function();  // and the batch's v_i - v_j, omega_i, omega_j
   FirstHalfKick first_half_kick = first_half_kick_function();     // half_kick.hpp
   SecondHalfKick second_half_kick = second_half_kick_function();  // the kernel's last loop, the layer's kick
   StepKick step_kick = step_kick_function();                      // the kernel's last loop, with kick_ahead
