@@ -300,53 +300,65 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
           };
           WallBatch* batch = kBatched && im.wall_batch != nullptr ? &scratch.wall_batch : nullptr;
           int batched = 0;
-          for (int q = 0; q < count; ++q) {
-            const std::size_t i = static_cast<std::size_t>(listed[q]);
-            const double ri = rad[i];
-            Vec3& hs = im.wall_shear[i * nw + iw];
-            Vec3& hr = im.wall_rolling[i * nw + iw];
-            const WallContactGeometry wg = wall_contact_geometry(wall, x[i], ri);
-            if (!wg.candidate || wg.overlap <= -range) {
-              if constexpr (kShearSpring) hs = {};
-              if constexpr (kRollingSpring) hr = {};
-              continue;
+          // The candidates, with the geometry of the wall's shape inlined for the common ones.
+          const auto candidates = [&](const auto& geometry) {
+            for (int q = 0; q < count; ++q) {
+              const std::size_t i = static_cast<std::size_t>(listed[q]);
+              const double ri = rad[i];
+              Vec3& hs = im.wall_shear[i * nw + iw];
+              Vec3& hr = im.wall_rolling[i * nw + iw];
+              const WallContactGeometry wg = geometry(x[i], ri);
+              if (!wg.candidate || wg.overlap <= -range) {
+                if constexpr (kShearSpring) hs = {};
+                if constexpr (kRollingSpring) hr = {};
+                continue;
+              }
+              ContactGeometry g;
+              g.overlap = wg.overlap;
+              g.normal = wg.normal;
+              const double arm = ri - wg.overlap;
+              g.relative_velocity = v[i] - cross(w[i], g.normal) * arm - wall_point_velocity(wall, wg.contact_point);
+              g.relative_angular_velocity = w[i] - wall.angular_velocity;
+              g.r_star = ri;
+              g.m_star = mass[i];
+              g.rolling_radius = ri;
+              if constexpr (C == CohesionLaw::Sjkr) g.sjkr_area = sjkr_wall_area(ri, ri - wg.overlap);
+              else g.sjkr_area = 0;
+              if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = cbrt_rad[i];
+              else g.cbrt_r_star = 0;
+              const auto params = static_cast<std::int32_t>(phase[i] * nwm + static_cast<std::size_t>(wall.material));
+              if (batch != nullptr) {
+                WallBatch& wb = *batch;
+                const int e = batched++;
+                wb.slot[e] = static_cast<std::int32_t>(i * nw + iw);
+                wb.i[e] = static_cast<std::int32_t>(i);
+                wb.params[e] = params;
+                wb.overlap[e] = g.overlap;
+                wb.nx[e] = g.normal.x, wb.ny[e] = g.normal.y, wb.nz[e] = g.normal.z;
+                wb.vx[e] = g.relative_velocity.x, wb.vy[e] = g.relative_velocity.y, wb.vz[e] = g.relative_velocity.z;
+                wb.wx[e] = g.relative_angular_velocity.x, wb.wy[e] = g.relative_angular_velocity.y,
+                wb.wz[e] = g.relative_angular_velocity.z;
+                wb.radius[e] = ri, wb.mass[e] = g.m_star, wb.sjkr_area[e] = g.sjkr_area, wb.cbrt_radius[e] = g.cbrt_r_star;
+                wb.px[e] = wg.contact_point.x, wb.py[e] = wg.contact_point.y, wb.pz[e] = wg.contact_point.z;
+                continue;
+              }
+              ContactResult res;
+              if (!compose_contact<N, D, T, R, C>(im.wall_params[static_cast<std::size_t>(params)], g, dt, hs, hr, res))
+                continue;
+              if (audit) contact_power += dot(res.force, g.relative_velocity) + dot(res.rolling_torque, g.relative_angular_velocity);
+              const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
+              add_contact(i, res.force, res.rolling_torque - n_x_ft * arm, res.rolling_torque, wg.contact_point,
+                          wg.overlap);
             }
-            ContactGeometry g;
-            g.overlap = wg.overlap;
-            g.normal = wg.normal;
-            const double arm = ri - wg.overlap;
-            g.relative_velocity = v[i] - cross(w[i], g.normal) * arm - wall_point_velocity(wall, wg.contact_point);
-            g.relative_angular_velocity = w[i] - wall.angular_velocity;
-            g.r_star = ri;
-            g.m_star = mass[i];
-            g.rolling_radius = ri;
-            if constexpr (C == CohesionLaw::Sjkr) g.sjkr_area = sjkr_wall_area(ri, ri - wg.overlap);
-            else g.sjkr_area = 0;
-            if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = cbrt_rad[i];
-            else g.cbrt_r_star = 0;
-            const auto params = static_cast<std::int32_t>(phase[i] * nwm + static_cast<std::size_t>(wall.material));
-            if (batch != nullptr) {
-              WallBatch& wb = *batch;
-              const int e = batched++;
-              wb.slot[e] = static_cast<std::int32_t>(i * nw + iw);
-              wb.i[e] = static_cast<std::int32_t>(i);
-              wb.params[e] = params;
-              wb.overlap[e] = g.overlap;
-              wb.nx[e] = g.normal.x, wb.ny[e] = g.normal.y, wb.nz[e] = g.normal.z;
-              wb.vx[e] = g.relative_velocity.x, wb.vy[e] = g.relative_velocity.y, wb.vz[e] = g.relative_velocity.z;
-              wb.wx[e] = g.relative_angular_velocity.x, wb.wy[e] = g.relative_angular_velocity.y,
-              wb.wz[e] = g.relative_angular_velocity.z;
-              wb.radius[e] = ri, wb.mass[e] = g.m_star, wb.sjkr_area[e] = g.sjkr_area, wb.cbrt_radius[e] = g.cbrt_r_star;
-              wb.px[e] = wg.contact_point.x, wb.py[e] = wg.contact_point.y, wb.pz[e] = wg.contact_point.z;
-              continue;
-            }
-            ContactResult res;
-            if (!compose_contact<N, D, T, R, C>(im.wall_params[static_cast<std::size_t>(params)], g, dt, hs, hr, res))
-              continue;
-            if (audit) contact_power += dot(res.force, g.relative_velocity) + dot(res.rolling_torque, g.relative_angular_velocity);
-            const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
-            add_contact(i, res.force, res.rolling_torque - n_x_ft * arm, res.rolling_torque, wg.contact_point,
-                        wg.overlap);
+          };
+          switch (wall.shape) {
+            case WallShape::Plane:
+              candidates([&](const Vec3& c, double r) { return wall_contact_geometry_shape<WallShape::Plane>(wall, c, r); });
+              break;
+            case WallShape::Cylinder:
+              candidates([&](const Vec3& c, double r) { return wall_contact_geometry_shape<WallShape::Cylinder>(wall, c, r); });
+              break;
+            default: candidates([&](const Vec3& c, double r) { return wall_contact_geometry(wall, c, r); }); break;
           }
           if (batched > 0) {
             WallBatch& wb = *batch;

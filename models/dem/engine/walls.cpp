@@ -12,35 +12,9 @@ WallContactGeometry wall_contact_geometry(const Wall& w, const Vec3& c, double r
   WallContactGeometry g;
   const Vec3 rel = c - w.origin;
   switch (w.shape) {
-    case WallShape::Plane:
-    case WallShape::Disc: {
-      const double d = dot(rel, w.axis);
-      if (d < 0) return g;  // behind the face: no contact (one-sided)
-      if (w.shape == WallShape::Disc && norm2(rel - w.axis * d) > w.radius * w.radius) return g;
-      g.candidate = true;
-      g.overlap = r - d;
-      g.normal = w.axis;
-      g.contact_point = c - w.axis * d;
-      return g;
-    }
-    case WallShape::Cylinder: {
-      const double s = dot(rel, w.axis);
-      if (w.length > 0 && (s < 0 || s > w.length)) return g;
-      const Vec3 radial = rel - w.axis * s;
-      const double rho = norm(radial);
-      if (rho <= 0) return g;
-      const Vec3 out = radial * (1.0 / rho);
-      g.candidate = true;
-      if (w.inside) {
-        g.overlap = r - (w.radius - rho);
-        g.normal = -out;
-      } else {
-        g.overlap = r - (rho - w.radius);
-        g.normal = out;
-      }
-      g.contact_point = w.origin + w.axis * s + out * w.radius;
-      return g;
-    }
+    case WallShape::Plane: return wall_contact_geometry_shape<WallShape::Plane>(w, c, r);
+    case WallShape::Disc: return wall_contact_geometry_shape<WallShape::Disc>(w, c, r);
+    case WallShape::Cylinder: return wall_contact_geometry_shape<WallShape::Cylinder>(w, c, r);
     case WallShape::Torus: {
       const Vec3 in_plane = rel - w.axis * dot(rel, w.axis);
       const double rho = norm(in_plane);

@@ -54,6 +54,43 @@ struct WallContactGeometry {
   Vec3 contact_point;        // m, on the wall surface
 };
 WallContactGeometry wall_contact_geometry(const Wall& wall, const Vec3& centre, double radius);
+// The same for a wall of the given shape (inline for a plane, a disc and a cylinder, the force
+// kernel's loop over a wall's candidates taking one per shape; the others call the function).
+template <WallShape kShape>
+inline WallContactGeometry wall_contact_geometry_shape(const Wall& w, const Vec3& c, double r) {
+  WallContactGeometry g;
+  const Vec3 rel = c - w.origin;
+  if constexpr (kShape == WallShape::Plane || kShape == WallShape::Disc) {
+    const double d = dot(rel, w.axis);
+    if (d < 0) return g;  // behind the face: no contact (one-sided)
+    if (kShape == WallShape::Disc && norm2(rel - w.axis * d) > w.radius * w.radius) return g;
+    g.candidate = true;
+    g.overlap = r - d;
+    g.normal = w.axis;
+    g.contact_point = c - w.axis * d;
+    return g;
+  } else if constexpr (kShape == WallShape::Cylinder) {
+    const double s = dot(rel, w.axis);
+    if (w.length > 0 && (s < 0 || s > w.length)) return g;
+    const Vec3 radial = rel - w.axis * s;
+    const double rho = norm(radial);
+    if (rho <= 0) return g;
+    const Vec3 out = radial * (1.0 / rho);
+    g.candidate = true;
+    if (w.inside) {
+      g.overlap = r - (w.radius - rho);
+      g.normal = -out;
+    } else {
+      g.overlap = r - (rho - w.radius);
+      g.normal = out;
+    }
+    g.contact_point = w.origin + w.axis * s + out * w.radius;
+    return g;
+  } else {
+    (void)rel;
+    return wall_contact_geometry(w, c, r);
+  }
+}
 
 // A cheap test (no square root but for the torus) that a sphere cannot touch the wall within
 // `range` beyond contact; false means "skip", true means "compute wall_contact_geometry". Besides
