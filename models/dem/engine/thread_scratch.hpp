@@ -3,8 +3,8 @@
 // A cache line one core writes and another holds crosses between them at every write, and the
 // cores' prefetchers fetch lines beside those a loop touches (the adjacent line, a stream through
 // the page), so two threads' scratch side by side in memory share lines neither thread shares in
-// the code. On this machine's two cores (a line goes from one to the other and back in ~360 ns,
-// most likely across dies: bench/results) the second thread's batch, allocated right after the
+// the code. On this machine's two cores (a line went from one to the other and back in ~360 ns,
+// most likely across dies; the host's placement changes it: bench/results) the second thread's batch, allocated right after the
 // first's, made its pairs take 1.4 x as long. Each thread's scratch therefore starts on a page of its own,
 // and its vectors allocate whole pages of their own (PageAllocator).
 #pragma once
