@@ -60,24 +60,32 @@ bool step_kick_portable(const HalfKickArrays& a, std::size_t begin, std::size_t 
 
 #if PUMPSIM_X86_VARIANTS
 PUMPSIM_AVX512_BEGIN
+// The 24 doubles at p (three vectors) plus d0 .. d2, kKicks times, each addition rounded alone;
+// stored, and returned in p0 .. p2.
+template <int kKicks>
+PUMPSIM_AVX512 [[gnu::always_inline]] inline void add_repeatedly(double* p, __m512d d0, __m512d d1, __m512d d2,
+                                                                 __m512d& p0, __m512d& p1, __m512d& p2) {
+  p0 = _mm512_loadu_pd(p), p1 = _mm512_loadu_pd(p + 8), p2 = _mm512_loadu_pd(p + 16);
+  for (int k = 0; k < kKicks; ++k) {
+    p0 = _mm512_add_pd(p0, d0);
+    p1 = _mm512_add_pd(p1, d1);
+    p2 = _mm512_add_pd(p2, d2);
+  }
+  _mm512_storeu_pd(p, p0);
+  _mm512_storeu_pd(p + 8, p1);
+  _mm512_storeu_pd(p + 16, p2);
+}
+
 // omega += T (h / I), kKicks times, for spheres i .. i + 7 (half: h in every lane).
 template <int kKicks = 1>
 PUMPSIM_AVX512 [[gnu::always_inline]] inline void kick_rotation(const HalfKickArrays& a, std::size_t i, __m512d half) {
   __m512d f0, f1, f2;
   avx512::spread_xyz(_mm512_div_pd(half, _mm512_loadu_pd(a.inertia + i)), f0, f1, f2);
-  double* w = &a.angular_velocity[i].x;
   const double* t = &a.torque[i].x;
-  const __m512d d0 = _mm512_mul_pd(_mm512_loadu_pd(t), f0), d1 = _mm512_mul_pd(_mm512_loadu_pd(t + 8), f1),
-                d2 = _mm512_mul_pd(_mm512_loadu_pd(t + 16), f2);
-  __m512d w0 = _mm512_loadu_pd(w), w1 = _mm512_loadu_pd(w + 8), w2 = _mm512_loadu_pd(w + 16);
-  for (int k = 0; k < kKicks; ++k) {
-    w0 = _mm512_add_pd(w0, d0);
-    w1 = _mm512_add_pd(w1, d1);
-    w2 = _mm512_add_pd(w2, d2);
-  }
-  _mm512_storeu_pd(w, w0);
-  _mm512_storeu_pd(w + 8, w1);
-  _mm512_storeu_pd(w + 16, w2);
+  __m512d w0, w1, w2;
+  add_repeatedly<kKicks>(&a.angular_velocity[i].x, _mm512_mul_pd(_mm512_loadu_pd(t), f0),
+                         _mm512_mul_pd(_mm512_loadu_pd(t + 8), f1), _mm512_mul_pd(_mm512_loadu_pd(t + 16), f2), w0, w1,
+                         w2);
 }
 
 // Spheres i .. i + 7, all free, their forces f0 .. f2 (24 doubles): v += F (h / m) and omega +=
@@ -94,17 +102,9 @@ PUMPSIM_AVX512 [[gnu::always_inline]] inline bool kick_drift_group(const HalfKic
   // Translation: v += F (h / m), x += v dt.
   __m512d fm0, fm1, fm2;
   avx512::spread_xyz(_mm512_div_pd(half, _mm512_loadu_pd(a.mass + i)), fm0, fm1, fm2);
-  double* v = &a.velocity[i].x;
-  const __m512d d0 = _mm512_mul_pd(f0, fm0), d1 = _mm512_mul_pd(f1, fm1), d2 = _mm512_mul_pd(f2, fm2);
-  __m512d v0 = _mm512_loadu_pd(v), v1 = _mm512_loadu_pd(v + 8), v2 = _mm512_loadu_pd(v + 16);
-  for (int k = 0; k < kKicks; ++k) {
-    v0 = _mm512_add_pd(v0, d0);
-    v1 = _mm512_add_pd(v1, d1);
-    v2 = _mm512_add_pd(v2, d2);
-  }
-  _mm512_storeu_pd(v, v0);
-  _mm512_storeu_pd(v + 8, v1);
-  _mm512_storeu_pd(v + 16, v2);
+  __m512d v0, v1, v2;
+  add_repeatedly<kKicks>(&a.velocity[i].x, _mm512_mul_pd(f0, fm0), _mm512_mul_pd(f1, fm1), _mm512_mul_pd(f2, fm2), v0,
+                         v1, v2);
   double* x = &a.position[i].x;
   const __m512d p0 = _mm512_add_pd(_mm512_loadu_pd(x), _mm512_mul_pd(v0, step));
   const __m512d p1 = _mm512_add_pd(_mm512_loadu_pd(x + 8), _mm512_mul_pd(v1, step));
