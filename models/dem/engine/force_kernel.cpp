@@ -105,7 +105,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
   // The next step's first half-kick in the last loop too, when step() asks (Impl::may_kick_ahead)
   // and the second half-kick is here.
   const bool kick_ahead = im.kick_after_forces && im.may_kick_ahead(n);
-  const double skin_limit2 = 0.25 * im.skin * im.skin;
+  const double skin_limit2 = im.skin_limit2();
   SphereRow* ahead_rows = kBatched && im.batch != nullptr ? im.sphere_rows.data() : nullptr;
   const bool sums_zeroed = im.sums_zeroed;  // by the last evaluation's step kick
   im.sums_zeroed = false;
@@ -485,7 +485,7 @@ void Simulation::compute_forces() {
       const bool ahead = im.may_kick_ahead(n);  // with the next step's first half-kick (step())
       SphereRow* rows = ahead && im.batch != nullptr && im.sphere_rows.size() == n ? im.sphere_rows.data() : nullptr;
       const HalfKickArrays arrays = half_kick_arrays(p, ahead ? im.list.position_at_build.data() : nullptr, rows);
-      const double limit2 = 0.25 * im.skin * im.skin;
+      const double limit2 = im.skin_limit2();
       int moved = 0;
 #pragma omp parallel num_threads(config_.threads) reduction(| : moved)
       {

@@ -100,7 +100,7 @@ void Simulation::integrate_first_half() {
   }
   // The Verlet-skin check rides along: has a sphere moved more than half the skin since the build?
   const bool check = im.list.valid && im.list.position_at_build.size() == n;
-  const double limit2 = 0.25 * im.skin * im.skin;
+  const double limit2 = im.skin_limit2();
   const Vec3* x0 = im.list.position_at_build.data();
   int moved = 0;
   // With the batched laws, the pair gather's rows of position and radius are written here too.

@@ -76,6 +76,8 @@ struct Simulation::Impl {
   bool kick_ahead = false;
   bool first_kick_done = false;  // the coming step's first half-kick is done (by the last kernel)
   bool sums_zeroed = false;      // and every sphere's force and torque zeroed
+  // The skin check's limit on a sphere's squared displacement since the build: (skin / 2)^2.
+  double skin_limit2() const { return 0.25 * skin * skin; }
   // Whether this evaluation's second half-kick may take the next step's first (kick_ahead asked,
   // free spheres only, a list to check the skin against, no audit: it reads the sums after).
   bool may_kick_ahead(std::size_t n) const {
