@@ -175,20 +175,21 @@ template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw 
   });
 }
 
-// Sphere-wall contacts in batches, the same way: the kernel computes each candidate's geometry
-// (scalar: it depends on the wall's shape) into the batch, the laws run over it vectorised, the
-// kernel adds the results to the sphere and the wall.
+// Sphere-wall contacts in batches, the same way: the wall gather (engine/wall_gather.hpp) writes each
+// candidate's geometry into the batch, the laws run over it vectorised, the kernel adds the results
+// to the sphere and the wall.
 struct WallBatch {  // aligned as ContactBatch
   int size = 0;
-  // In: the wall history's index, the sphere, the index of the pair parameters, and the geometry.
-  alignas(64) std::int32_t slot[kContactBatchSize];
-  std::int32_t i[kContactBatchSize], params[kContactBatchSize];
-  alignas(64) double overlap[kContactBatchSize];
-  double nx[kContactBatchSize], ny[kContactBatchSize], nz[kContactBatchSize];
-  double vx[kContactBatchSize], vy[kContactBatchSize], vz[kContactBatchSize];  // relative velocity, contact point
-  double wx[kContactBatchSize], wy[kContactBatchSize], wz[kContactBatchSize];  // relative angular velocity
-  double radius[kContactBatchSize], mass[kContactBatchSize], sjkr_area[kContactBatchSize], cbrt_radius[kContactBatchSize];
-  double px[kContactBatchSize], py[kContactBatchSize], pz[kContactBatchSize];  // contact point (the kernel's, for the wall torque)
+  // In: the wall history's index, the sphere, the index of the pair parameters, and the geometry
+  // (written by the wall gather, engine/wall_gather.hpp: room for eight rows from a row below the size).
+  alignas(64) std::int32_t slot[kContactBatchRows];
+  std::int32_t i[kContactBatchRows], params[kContactBatchRows];
+  alignas(64) double overlap[kContactBatchRows];
+  double nx[kContactBatchRows], ny[kContactBatchRows], nz[kContactBatchRows];
+  double vx[kContactBatchRows], vy[kContactBatchRows], vz[kContactBatchRows];  // relative velocity, contact point
+  double wx[kContactBatchRows], wy[kContactBatchRows], wz[kContactBatchRows];  // relative angular velocity
+  double radius[kContactBatchRows], mass[kContactBatchRows], sjkr_area[kContactBatchRows], cbrt_radius[kContactBatchRows];
+  double px[kContactBatchRows], py[kContactBatchRows], pz[kContactBatchRows];  // contact point (the kernel's, for the wall torque)
   // Out: the spring, the force and torque on the sphere, the rolling torque, whether in contact.
   double sx[kContactBatchSize], sy[kContactBatchSize], sz[kContactBatchSize];
   double fx[kContactBatchSize], fy[kContactBatchSize], fz[kContactBatchSize];

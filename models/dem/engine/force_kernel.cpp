@@ -256,16 +256,22 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
     if (nw > 0) {
       // The thread's spheres wall by wall (a sphere's wall forces added in wall order), only those
       // of the wall's list (list_walls: the others cannot touch it, and their histories with it are
-      // zero), in chunks: the chunk's spheres that may touch are flagged and listed without a branch
-      // per sphere (the others' histories zeroed), then their contacts computed. A chunk is the
+      // zero), in chunks: the chunk's spheres flagged by whether they may touch (the histories of
+      // those that left zeroed), then the candidates' contacts computed. A chunk is the
       // listed spheres among kChunk consecutive spheres of the block, so that a batch holds the
       // contacts it would hold were every sphere tested (the vectorised laws' last bits depend on
       // where a contact sits in the batch).
       constexpr int kChunk = kContactBatchSize;  // a chunk's contacts fit one wall batch
-      std::uint8_t may[kChunk];
       std::int32_t listed[kChunk];
+      WallBatch* batch = kBatched && im.batch != nullptr && im.wall_batch != nullptr ? &scratch.wall_batch : nullptr;
+      WallGatherSources wall_sources{x, v, w, rad, mass, cbrt_rad, batch != nullptr ? im.list.phase32.data() : nullptr,
+                                     kShearSpring ? im.wall_shear.data() : nullptr,
+                                     kRollingSpring ? im.wall_rolling.data() : nullptr, wall_listed,
+                                     static_cast<std::int32_t>(nw), 0, static_cast<std::int32_t>(nwm), range,
+                                     C == CohesionLaw::Sjkr, N == NormalLaw::Jkr};
       for (std::size_t iw = 0; iw < nw; ++iw) {
         const Wall& wall = sim.walls_[iw];
+        wall_sources.wall = static_cast<std::int32_t>(iw);
         const std::vector<std::int32_t>& spheres = im.wall_spheres[iw];
         const auto first = std::lower_bound(spheres.begin(), spheres.end(), static_cast<std::int32_t>(block_begin));
         const auto last = std::lower_bound(first, spheres.end(), static_cast<std::int32_t>(block_end));
@@ -276,20 +282,6 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
           const int size = static_cast<int>(chunk_end - chunk);
           const std::int32_t* index = &*chunk;
           chunk = chunk_end;
-          wall_may_touch_indexed(wall, x, rad, index, size, range, may);
-          int count = 0;
-          for (int e = 0; e < size; ++e) {
-            const std::size_t slot = static_cast<std::size_t>(index[e]) * nw + iw;
-            if (wall_listed[slot] > may[e]) {  // left the wall: rare, so predicted
-              if constexpr (kShearSpring) im.wall_shear[slot] = {};
-              if constexpr (kRollingSpring) im.wall_rolling[slot] = {};
-            }
-            wall_listed[slot] = may[e];
-            listed[count] = index[e];
-            count += may[e];
-          }
-          // The contacts: each candidate's geometry here (it depends on the shape); the laws in
-          // the vectorised batch (one chunk's contacts at most, so one flush per chunk) or here.
           const auto add_contact = [&](std::size_t i, const Vec3& force, const Vec3& torque, const Vec3& rolling,
                                        const Vec3& contact_point, double overlap) {
             f[i] += force;
@@ -298,67 +290,47 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
             wt[iw] -= cross(contact_point - wall.origin, force) + rolling;
             if (overlap > max_overlap * rad[i]) max_overlap = overlap / rad[i];
           };
-          WallBatch* batch = kBatched && im.wall_batch != nullptr ? &scratch.wall_batch : nullptr;
+          // The batched laws: the chunk's candidates gathered into the wall batch (engine/wall_gather.hpp:
+          // one chunk's contacts at most, so one flush per chunk). The scalar ones: the chunk listed,
+          // then each candidate's geometry and laws here, with the geometry of the wall's shape inlined
+          // for the common ones.
           int batched = 0;
-          // The candidates, with the geometry of the wall's shape inlined for the common ones.
-          const auto candidates = [&](const auto& geometry) {
-            for (int q = 0; q < count; ++q) {
-              const std::size_t i = static_cast<std::size_t>(listed[q]);
-              const double ri = rad[i];
-              Vec3& hs = im.wall_shear[i * nw + iw];
-              Vec3& hr = im.wall_rolling[i * nw + iw];
-              const WallContactGeometry wg = geometry(x[i], ri);
-              if (!wg.candidate || wg.overlap <= -range) {
-                if constexpr (kShearSpring) hs = {};
-                if constexpr (kRollingSpring) hr = {};
-                continue;
+          if (batch != nullptr) {
+            batched = im.wall_gather(*batch, wall, wall_sources, index, size);
+          } else {
+            const int count = list_wall_chunk(wall, wall_sources, index, size, listed);
+            const auto candidates = [&](const auto& geometry) {
+              for (int q = 0; q < count; ++q) {
+                const std::size_t i = static_cast<std::size_t>(listed[q]);
+                const double ri = rad[i];
+                Vec3& hs = im.wall_shear[i * nw + iw];
+                Vec3& hr = im.wall_rolling[i * nw + iw];
+                const WallContactGeometry wg = geometry(x[i], ri);
+                if (!wg.candidate || wg.overlap <= -range) {
+                  if constexpr (kShearSpring) hs = {};
+                  if constexpr (kRollingSpring) hr = {};
+                  continue;
+                }
+                const ContactGeometry g = wall_candidate_geometry(wall, wg, v[i], w[i], ri, mass[i], C == CohesionLaw::Sjkr,
+                                                                  N == NormalLaw::Jkr ? cbrt_rad[i] : 0.0);
+                const auto params = phase[i] * nwm + static_cast<std::size_t>(wall.material);
+                ContactResult res;
+                if (!compose_contact<N, D, T, R, C>(im.wall_params[params], g, dt, hs, hr, res)) continue;
+                if (audit) contact_power += dot(res.force, g.relative_velocity) + dot(res.rolling_torque, g.relative_angular_velocity);
+                const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
+                add_contact(i, res.force, res.rolling_torque - n_x_ft * (ri - wg.overlap), res.rolling_torque,
+                            wg.contact_point, wg.overlap);
               }
-              ContactGeometry g;
-              g.overlap = wg.overlap;
-              g.normal = wg.normal;
-              const double arm = ri - wg.overlap;
-              g.relative_velocity = v[i] - cross(w[i], g.normal) * arm - wall_point_velocity(wall, wg.contact_point);
-              g.relative_angular_velocity = w[i] - wall.angular_velocity;
-              g.r_star = ri;
-              g.m_star = mass[i];
-              g.rolling_radius = ri;
-              if constexpr (C == CohesionLaw::Sjkr) g.sjkr_area = sjkr_wall_area(ri, ri - wg.overlap);
-              else g.sjkr_area = 0;
-              if constexpr (N == NormalLaw::Jkr) g.cbrt_r_star = cbrt_rad[i];
-              else g.cbrt_r_star = 0;
-              const auto params = static_cast<std::int32_t>(phase[i] * nwm + static_cast<std::size_t>(wall.material));
-              if (batch != nullptr) {
-                WallBatch& wb = *batch;
-                const int e = batched++;
-                wb.slot[e] = static_cast<std::int32_t>(i * nw + iw);
-                wb.i[e] = static_cast<std::int32_t>(i);
-                wb.params[e] = params;
-                wb.overlap[e] = g.overlap;
-                wb.nx[e] = g.normal.x, wb.ny[e] = g.normal.y, wb.nz[e] = g.normal.z;
-                wb.vx[e] = g.relative_velocity.x, wb.vy[e] = g.relative_velocity.y, wb.vz[e] = g.relative_velocity.z;
-                wb.wx[e] = g.relative_angular_velocity.x, wb.wy[e] = g.relative_angular_velocity.y,
-                wb.wz[e] = g.relative_angular_velocity.z;
-                wb.radius[e] = ri, wb.mass[e] = g.m_star, wb.sjkr_area[e] = g.sjkr_area, wb.cbrt_radius[e] = g.cbrt_r_star;
-                wb.px[e] = wg.contact_point.x, wb.py[e] = wg.contact_point.y, wb.pz[e] = wg.contact_point.z;
-                continue;
-              }
-              ContactResult res;
-              if (!compose_contact<N, D, T, R, C>(im.wall_params[static_cast<std::size_t>(params)], g, dt, hs, hr, res))
-                continue;
-              if (audit) contact_power += dot(res.force, g.relative_velocity) + dot(res.rolling_torque, g.relative_angular_velocity);
-              const Vec3 n_x_ft = cross(g.normal, res.force - g.normal * res.normal_force);
-              add_contact(i, res.force, res.rolling_torque - n_x_ft * arm, res.rolling_torque, wg.contact_point,
-                          wg.overlap);
+            };
+            switch (wall.shape) {
+              case WallShape::Plane:
+                candidates([&](const Vec3& c, double r) { return wall_contact_geometry_shape<WallShape::Plane>(wall, c, r); });
+                break;
+              case WallShape::Cylinder:
+                candidates([&](const Vec3& c, double r) { return wall_contact_geometry_shape<WallShape::Cylinder>(wall, c, r); });
+                break;
+              default: candidates([&](const Vec3& c, double r) { return wall_contact_geometry(wall, c, r); }); break;
             }
-          };
-          switch (wall.shape) {
-            case WallShape::Plane:
-              candidates([&](const Vec3& c, double r) { return wall_contact_geometry_shape<WallShape::Plane>(wall, c, r); });
-              break;
-            case WallShape::Cylinder:
-              candidates([&](const Vec3& c, double r) { return wall_contact_geometry_shape<WallShape::Cylinder>(wall, c, r); });
-              break;
-            default: candidates([&](const Vec3& c, double r) { return wall_contact_geometry(wall, c, r); }); break;
           }
           if (batched > 0) {
             WallBatch& wb = *batch;

@@ -13,6 +13,7 @@
 #include "models/dem/engine/pair_gather.hpp"
 #include "models/dem/engine/simulation.hpp"
 #include "models/dem/engine/thread_scratch.hpp"
+#include "models/dem/engine/wall_gather.hpp"
 #include "models/dem/engine/wall_layer.hpp"
 
 namespace pumpsim::dem {
@@ -101,6 +102,7 @@ struct Simulation::Impl {
   std::vector<SphereRow> sphere_rows;         // the gather's position and radius of each sphere
   bool sphere_rows_fresh = false;             // written by the first half-kick since the last kernel
   WallBatchFunction wall_batch = nullptr;  // and the wall laws
+  WallGather wall_gather = wall_gather_function();  // and the gather that fills their batch (wall_gather.hpp)
   PairParameterColumns pair_columns;       // pair_params as columns, for the batch
   PairParameterColumns wall_columns;       // wall_params as columns
   bool batched_contacts = true;

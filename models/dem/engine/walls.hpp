@@ -139,46 +139,6 @@ inline bool wall_may_touch(const Wall& w, const Vec3& c, double r, double range)
   }
 }
 
-// The test for `count` spheres (centres, radii), one flag each (1: may touch): the shape is
-// chosen once, outside the loop, which then runs without a branch per sphere.
-template <WallShape kShape>
-inline void wall_may_touch_each(const Wall& w, const Vec3* __restrict centres, const double* __restrict radii,
-                                int count, double range, std::uint8_t* __restrict may) {
-  for (int e = 0; e < count; ++e) may[e] = wall_may_touch_shape<kShape>(w, centres[e], radii[e], range) ? 1 : 0;
-}
-inline void wall_may_touch_all(const Wall& w, const Vec3* centres, const double* radii, int count, double range,
-                               std::uint8_t* may) {
-  switch (w.shape) {
-    case WallShape::Plane: wall_may_touch_each<WallShape::Plane>(w, centres, radii, count, range, may); break;
-    case WallShape::Disc: wall_may_touch_each<WallShape::Disc>(w, centres, radii, count, range, may); break;
-    case WallShape::Cylinder: wall_may_touch_each<WallShape::Cylinder>(w, centres, radii, count, range, may); break;
-    case WallShape::Torus: wall_may_touch_each<WallShape::Torus>(w, centres, radii, count, range, may); break;
-    default: wall_may_touch_each<WallShape::Cone>(w, centres, radii, count, range, may); break;
-  }
-}
-
-// The test for the spheres listed in `index` (count of them), one flag each, like
-// wall_may_touch_all.
-template <WallShape kShape>
-inline void wall_may_touch_indexed_shape(const Wall& w, const Vec3* __restrict centres, const double* __restrict radii,
-                                         const std::int32_t* __restrict index, int count, double range,
-                                         std::uint8_t* __restrict may) {
-  for (int e = 0; e < count; ++e)
-    may[e] = wall_may_touch_shape<kShape>(w, centres[index[e]], radii[index[e]], range) ? 1 : 0;
-}
-inline void wall_may_touch_indexed(const Wall& w, const Vec3* centres, const double* radii, const std::int32_t* index,
-                                   int count, double range, std::uint8_t* may) {
-  switch (w.shape) {
-    case WallShape::Plane: wall_may_touch_indexed_shape<WallShape::Plane>(w, centres, radii, index, count, range, may); break;
-    case WallShape::Disc: wall_may_touch_indexed_shape<WallShape::Disc>(w, centres, radii, index, count, range, may); break;
-    case WallShape::Cylinder:
-      wall_may_touch_indexed_shape<WallShape::Cylinder>(w, centres, radii, index, count, range, may);
-      break;
-    case WallShape::Torus: wall_may_touch_indexed_shape<WallShape::Torus>(w, centres, radii, index, count, range, may); break;
-    default: wall_may_touch_indexed_shape<WallShape::Cone>(w, centres, radii, index, count, range, may); break;
-  }
-}
-
 // Whether a sphere (centre c, radius r) may come within `range` of contact with the wall (a
 // candidate of wall_contact_geometry with overlap > -range) once the sphere and the wall have moved
 // apart by up to `margin` (the engine's wall lists: the spheres it tests against a wall between two
