@@ -1,5 +1,5 @@
 // The force kernel's pair gather (engine/pair_gather.hpp): the AVX-512 one writes the batches of the
-// portable one to the bit, the portable one keeps exactly the pairs closer than r_i + r_j + range
+// portable one to the bit (each pair's radii those of its spheres), the portable one keeps exactly the pairs closer than r_i + r_j + range
 // (a pair at that distance is out), and neither fills a batch past its size; the kinematic gather
 // writes each pair's v_i - v_j, omega_i and omega_j, both versions alike.
 #include <catch2/catch.hpp>
@@ -64,11 +64,15 @@ GatherRun gather_whole_list(PairGather gather, GatherList c, bool springs, std::
     k = gather(b, s, k, k_end);
     REQUIRE(b.size <= kContactBatchSize);
     if (k < k_end) REQUIRE(b.size == kContactBatchSize);
+    for (int e = 0; e < b.size; ++e) {  // each pair's radii
+      REQUIRE(b.ri[e] == c.spheres[static_cast<std::size_t>(b.i[e])].r);
+      REQUIRE(b.rj[e] == c.spheres[static_cast<std::size_t>(b.j[e])].r);
+    }
     std::string rows;
     const auto add = [&](const void* p, std::size_t bytes) { rows.append(static_cast<const char*>(p), bytes); };
     const auto e = static_cast<std::size_t>(b.size);
     add(b.slot, 4 * e), add(b.i, 4 * e), add(b.j, 4 * e), add(b.params, 4 * e);
-    add(b.dx, 8 * e), add(b.dy, 8 * e), add(b.dz, 8 * e), add(b.dist2, 8 * e);
+    add(b.dx, 8 * e), add(b.dy, 8 * e), add(b.dz, 8 * e), add(b.dist2, 8 * e), add(b.ri, 8 * e), add(b.rj, 8 * e);
     if (springs) add(b.sx, 8 * e), add(b.sy, 8 * e), add(b.sz, 8 * e);
     run.batches.push_back(rows);
   } while (k < k_end);
@@ -131,6 +135,8 @@ TEST_CASE("pair gather: a pair is in reach only closer than r_i + r_j + range", 
       CHECK(b.j[e] == b.slot[e] + 1);
       CHECK(b.dx[e] == -at[static_cast<std::size_t>(b.slot[e])]);
       CHECK(b.dist2[e] == at[static_cast<std::size_t>(b.slot[e])] * at[static_cast<std::size_t>(b.slot[e])]);
+      CHECK(b.ri[e] == 0.001);
+      CHECK(b.rj[e] == 0.001);
       CHECK(b.sx[e] == 1.0);
       CHECK(b.sz[e] == 3.0);
     }

@@ -26,12 +26,13 @@ inline constexpr int kContactBatchRows = kContactBatchSize + 16;
 // and two threads ran 7 % slower (same results: only where the arrays lie moved; docs/benchmarks.md).
 struct ContactBatch {
   int size = 0;
-  // In: which pair (list slot k, spheres i and j, index of the pair parameters) and x_i - x_j
-  // (found by the gather, which keeps the pairs in reach); the rest is read by index (ContactSources).
+  // In: which pair (list slot k, spheres i and j, index of the pair parameters), x_i - x_j and the
+  // radii (found by the gather, which keeps the pairs in reach); the rest is read by index (ContactSources).
   alignas(64) std::int32_t slot[kContactBatchRows];
   std::int32_t i[kContactBatchRows], j[kContactBatchRows], params[kContactBatchRows];
   alignas(64) double dx[kContactBatchRows];
   double dy[kContactBatchRows], dz[kContactBatchRows], dist2[kContactBatchRows];
+  double ri[kContactBatchRows], rj[kContactBatchRows];  // the radii (the gather reads them with the positions)
   // In and out: the tangential spring (copied in by the gather, a row read where a gather by slot
   // would be three).
   double sx[kContactBatchRows], sy[kContactBatchRows], sz[kContactBatchRows];
@@ -99,12 +100,9 @@ struct PairParameterColumns {
   }
 };
 
-// What the batch reads by its indices: the spheres' arrays, and the list's R*^(1/3) (JKR) by slot
-// (the velocities and spins through the batch's kinematics, filled before the laws run).
+// What the batch reads by its indices: the spheres' masses, and the list's R*^(1/3) (JKR) by slot
+// (the positions, radii, velocities and spins come in the batch's rows, from the two gathers).
 struct ContactSources {
-  const Vec3* velocity;
-  const Vec3* spin;
-  const double* radius;
   const double* mass;
   const double* cbrt_r_star;
 };
@@ -125,7 +123,7 @@ template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw 
 #pragma GCC ivdep
   for (int e = 0; e < b.size; ++e) {
     const std::int32_t i = b.i[e], j = b.j[e], k = b.slot[e];
-    const double ri = src.radius[i], rj = src.radius[j];
+    const double ri = b.ri[e], rj = b.rj[e];
     double arm_i, arm_j;
     ContactGeometry g = sphere_contact_geometry(Vec3{b.dx[e], b.dy[e], b.dz[e]}, b.dist2[e], ri, rj, src.mass[i],
                                               src.mass[j], Vec3{b.dvx[e], b.dvy[e], b.dvz[e]},

@@ -157,7 +157,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
       // to i and to j in place, so the sums' order is fixed for a thread count).
       ContactBatch& b = scratch.batch;
       b.size = 0;
-      const ContactSources sources{v, w, rad, mass, neighbour_cbrt};
+      const ContactSources sources{mass, neighbour_cbrt};
       const auto flush = [&] {
         im.kinematics(b, v, w);
         im.batch(b, sources, im.pair_columns, dt);

@@ -29,6 +29,7 @@ std::int32_t gather_portable(ContactBatch& b, const PairGatherSources& s, std::i
     b.j[e] = j;
     b.params[e] = phase[i] * s.phases + phase[j];
     b.dx[e] = dx, b.dy[e] = dy, b.dz[e] = dz, b.dist2[e] = dist2;
+    b.ri[e] = a.r, b.rj[e] = c.r;
     if (springs != nullptr) {
       b.sx[e] = springs[k].x, b.sy[e] = springs[k].y, b.sz[e] = springs[k].z;
       springs[k] = {};
@@ -126,6 +127,8 @@ PUMPSIM_AVX512 std::int32_t gather_avx512(ContactBatch& b, const PairGatherSourc
     _mm512_storeu_pd(b.dy + size, _mm512_maskz_compress_pd(in, dy));
     _mm512_storeu_pd(b.dz + size, _mm512_maskz_compress_pd(in, dz));
     _mm512_storeu_pd(b.dist2 + size, _mm512_maskz_compress_pd(in, dist2));
+    _mm512_storeu_pd(b.ri + size, _mm512_maskz_compress_pd(in, rad_i));
+    _mm512_storeu_pd(b.rj + size, _mm512_maskz_compress_pd(in, rad_j));
     if (s.springs != nullptr) {
       double* sp = &s.springs[k].x;
       __m512d sx, sy, sz;  // the springs of the eight slots

@@ -1,6 +1,6 @@
 // The force kernel's gather of the listed pairs into a ContactBatch (engine/contact_batch.hpp): over
 // the list's slots in order (the rows of a thread's block one after the other), each pair's slot, i,
-// j, parameters' index, d = x_i - x_j, |d|^2 and tangential spring written at the batch's end, which
+// j, parameters' index, d = x_i - x_j, |d|^2, the radii and tangential spring written at the batch's end, which
 // moves on only for the pairs in reach (|d| < r_i + r_j + range); every listed spring is zeroed in
 // the list (the batch's copy goes back for the pairs in reach). Two versions write the same batches
 // to the bit ((dx dx + dy dy) + dz dz, each product and sum rounded: no contraction into fused
