@@ -169,7 +169,7 @@ def main():
         ratio_cpu = f"{max(cpu) / ref_cpu:.2f}" if ref_cpu else "-"
         print(f"{case:<12} {code:<9} {par:>9} {max(rates):>17.3e} {min(rates):>11.3e}..{max(rates):<11.3e} "
               f"{cpp:>10.3f} {zc:>8.4f} {ratio:>6} {max(cpu):>10.3e} {ratio_cpu:>6}")
-    print("ratio: pumpsim / LIGGGHTS at the same thread/rank count (goal >= 2); 'per CPU-s': particle-steps")
+    print("ratio: pumpsim / LIGGGHTS at the same thread/rank count (goal >= 4); 'per CPU-s': particle-steps")
     print("per second of CPU time (user + system, all threads/ranks, setup included), less sensitive to load")
     if args.keep:
         print(f"files kept in {tmp}")
