@@ -10,6 +10,7 @@ target_compile_options(pumpsim_dem PRIVATE -fno-math-errno)
 # faster on the bench (bench/ab_pumpsim.sh).
 set_source_files_properties(engine/contact_batch.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-mtune-ctrl=use_gather_2parts,use_gather_4parts,use_gather")
 # The kernel's pair gather (engine/pair_gather.cpp) rounds |d|^2 in both its versions alike: no FMA.
-# So do the wall gather (engine/wall_gather.cpp) and the half-kicks (engine/half_kick.cpp): each
-# product and sum rounded alone.
-set_source_files_properties(engine/pair_gather.cpp engine/wall_gather.cpp engine/half_kick.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+# So do the wall gather (engine/wall_gather.cpp), the half-kicks (engine/half_kick.cpp) and the
+# neighbour list's row filter (engine/neighbour_list.cpp): each product and sum rounded alone.
+set_source_files_properties(engine/pair_gather.cpp engine/wall_gather.cpp engine/half_kick.cpp engine/neighbour_list.cpp
+                            PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

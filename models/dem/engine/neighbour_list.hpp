@@ -28,6 +28,8 @@ struct NeighbourList {
   // build (phases do not change within a run; a change of the spheres rebuilds or compacts).
   std::vector<std::int32_t> owner, phase32;
   bool valid = false;
+  // The row filter's version (tests): the portable one, else AVX-512 where this CPU has it.
+  bool portable = false;
 
   // Builds the list of the pairs closer than r_i + r_j + reach (reach: the skin plus the laws'
   // range beyond contact), clumps' inner pairs left out, in parallel rows (the same list for any
@@ -44,6 +46,18 @@ struct NeighbourList {
   // calls it where their sizes disagree with the list's, as after a state file is read).
   void index_slots(const Particles& p);
   std::size_t pairs() const { return valid ? neighbours.size() : 0; }
+
+ private:
+  // The build's buffers, kept from one build to the next (no allocation, nor the pages' first
+  // touch, per build): the last list's rows, neighbours and histories (read to carry the histories
+  // over), the cells and the threads' rows.
+  std::vector<std::int32_t> last_rows_, last_neighbours_;
+  std::vector<Vec3> last_shear_, last_rolling_;
+  std::vector<std::uint8_t> last_bonded_;
+  std::vector<std::int32_t> cell_of_, cell_start_, cell_fill_, order_, cell_clump_, row_length_;
+  std::vector<Vec3> cell_x_;
+  std::vector<double> cell_r_;
+  std::vector<std::vector<std::int32_t>> block_neighbours_;
 };
 
 }  // namespace pumpsim::dem
