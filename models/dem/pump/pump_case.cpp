@@ -303,18 +303,23 @@ class PumpObserver : public Observer {
   void count_contacts(const Simulation& sim, PumpSample& s) {
     const Particles& p = sim.particles();
     const int threads = sim.config().threads;
-    // Pair contacts counted per thread (integers: any order gives the same counts).
-    std::vector<std::array<long, 5>> by_thread(static_cast<size_t>(std::max(1, threads)), std::array<long, 5>{});
+    // Pair contacts counted per thread (integers: any order gives the same counts), each thread's
+    // counts on a cache line of their own (side by side, the two cores would pass the line to and
+    // fro at every contact).
+    struct alignas(64) Counts {
+      std::array<long, 5> of{};
+    };
+    std::vector<Counts> by_thread(static_cast<size_t>(std::max(1, threads)));
     for_each_contact(
         sim,
         [&](int i, int j, double, int thread) {
           const bool ci = p.phase[i] == kPhaseCap, cj = p.phase[j] == kPhaseCap;
-          ++by_thread[static_cast<size_t>(thread)][counted_pair_index(
+          ++by_thread[static_cast<size_t>(thread)].of[counted_pair_index(
               ci && cj ? PairType::CapCap : (ci || cj ? PairType::MpCap : PairType::MpMp))];
         },
         threads);
     for (const auto& counts : by_thread)
-      for (size_t c = 0; c < counts.size(); ++c) s.contacts[c] += counts[c];
+      for (size_t c = 0; c < counts.of.size(); ++c) s.contacts[c] += counts.of[c];
     // Pipe contacts and the normal force they carry (JKR at the overlap, the engine's functions),
     // each sphere's on the run's threads, summed in sphere and wall order.
     constexpr int kPipeWalls = kWallVertical - kWallHorizontal + 1;
