@@ -326,7 +326,9 @@ TEST_CASE("Engine: the same input and thread count give bit-identical results (1
 TEST_CASE("Engine: 2 threads give 1 thread's forces when the spheres' order is scrambled (halos span the bed)",
           "[dem]") {
   // Spheres added in a shuffled order: a thread's pairs reach spheres far past its block (its
-  // halo is most of the bed), which the block's owner must add in.
+  // halo is most of the bed), which the block's owner must add in, and must kick only after the
+  // barrier (a thread kicks before it only its spheres past the earlier threads' tops: kicking the
+  // others early, ignoring the tops, fails this).
   auto scrambled_bed = [](int threads) {
     Simulation ordered = engine_small_bed(1);
     ordered.run(10000);  // settled into a bed

@@ -45,6 +45,13 @@ struct BlockSums {
 }  // namespace force_kernel_detail
 using force_kernel_detail::BlockSums;
 
+// A spin-wait's pause.
+inline void cpu_relax() {
+#if defined(__x86_64__)
+  __builtin_ia32_pause();
+#endif
+}
+
 template <NormalLaw N, DampingLaw D, TangentialLaw T, RollingLaw R, CohesionLaw C>
 void Simulation::Impl::force_kernel(Simulation& sim) {
   auto& im = *sim.impl_;
@@ -110,6 +117,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
   const bool sums_zeroed = im.sums_zeroed;  // by the last evaluation's step kick
   im.sums_zeroed = false;
   int moved = 0;
+  const std::uint64_t evaluation = ++im.evaluations;
 #pragma omp parallel num_threads(threads) reduction(max : max_overlap) reduction(+ : contacts, contact_power) reduction(| : moved)
   {
     const int t = omp_get_thread_num();
@@ -122,7 +130,8 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
     for (std::size_t i = block_begin; i < block_end; ++i)
       if (rows[i + 1] > rows[i]) top = std::max(top, static_cast<std::size_t>(nb[rows[i + 1] - 1]) + 1);
     if (!split) im.thread_end[static_cast<std::size_t>(t)] = block_end;
-    im.thread_top[t] = top;
+    im.thread_top[t].top = top;
+    im.thread_top[t].evaluation.store(evaluation, std::memory_order_release);
     ThreadScratch& scratch = im.thread_scratch[static_cast<std::size_t>(t)];
     scratch.halo_force.assign(top - block_end, Vec3{});
     scratch.halo_torque.assign(top - block_end, Vec3{});
@@ -347,13 +356,34 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
         }
       }
     }
-#pragma omp barrier
     // Each thread its block: the halos of the blocks before it that reach a sphere added in
     // thread order, gravity added, and (during a step) the free spheres given the second half-kick
     // of velocity Verlet (clumps follow in integrate_clumps_second_half, after their sums).
-    // (Halo by halo, then sphere by sphere: each sphere's sums in the same order.)
+    // (Halo by halo, then sphere by sphere: each sphere's sums in the same order.) The spheres of
+    // the block past every earlier thread's top get no halo and are read by no other thread's
+    // pairs, so they are done before the barrier (thread 0: its whole block), the others after it.
+    const Vec3 gravity = sim.config_.gravity_m_s2;
+    const auto kick = [&](std::size_t begin, std::size_t end) {
+      if (begin >= end) return;
+      if (kick_ahead) {
+        if (im.step_kick(half_kick_arrays(p, im.list.position_at_build.data(), ahead_rows), begin, end, dt, &gravity,
+                         skin_limit2))
+          moved = 1;
+      } else {
+        im.second_half_kick(half_kick_arrays(p, nullptr), begin, end, dt, &gravity, im.kick_after_forces);
+      }
+    };
+    std::size_t reached = block_begin;  // the earlier threads' tops
     for (int k = 0; k < t; ++k) {
-      const std::size_t end = std::min(block_end, im.thread_top[k]);
+      const Simulation::Impl::ThreadTop& other = im.thread_top[static_cast<std::size_t>(k)];
+      while (other.evaluation.load(std::memory_order_acquire) != evaluation) cpu_relax();
+      reached = std::max(reached, other.top);
+    }
+    const std::size_t own = std::min(reached, block_end);  // [own, block_end): no halo, no reader
+    kick(own, block_end);
+#pragma omp barrier
+    for (int k = 0; k < t; ++k) {
+      const std::size_t end = std::min(block_end, im.thread_top[static_cast<std::size_t>(k)].top);
       const ThreadScratch& before = im.thread_scratch[static_cast<std::size_t>(k)];
       for (std::size_t i = block_begin; i < end; ++i) {
         const std::size_t slot = i - im.thread_end[k];
@@ -366,14 +396,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
     std::int64_t block_contacts = 0;
     for (std::size_t i = block_begin; i < block_end; ++i) block_contacts += p.contact_count[i];
     scratch.block_contacts = block_contacts;
-    const Vec3 gravity = sim.config_.gravity_m_s2;
-    if (kick_ahead) {
-      if (im.step_kick(half_kick_arrays(p, im.list.position_at_build.data(), ahead_rows), block_begin, block_end, dt,
-                       &gravity, skin_limit2))
-        moved = 1;
-    } else {
-      im.second_half_kick(half_kick_arrays(p, nullptr), block_begin, block_end, dt, &gravity, im.kick_after_forces);
-    }
+    kick(block_begin, own);
   }
   if (kick_ahead) im.kicked_ahead(moved != 0, ahead_rows != nullptr);
   for (std::size_t iw = 0; iw < nw; ++iw) {

@@ -190,7 +190,7 @@ void Simulation::initialize() {
   im.initialized = true;
   const int t = config_.threads;
   im.thread_end.assign(t, 0);
-  im.thread_top.assign(t, 0);
+  im.thread_top = std::vector<Simulation::Impl::ThreadTop>(static_cast<std::size_t>(t));
   im.blocks_summed = false;
   im.thread_scratch.clear();
   im.thread_scratch.resize(static_cast<std::size_t>(t));

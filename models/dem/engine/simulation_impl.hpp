@@ -2,6 +2,7 @@
 // (setup.cpp), the step (simulation.cpp), the force kernel (force_kernel.cpp) and the state file
 // (state_file.cpp). Not for use outside models/dem/engine.
 #pragma once
+#include <atomic>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -49,7 +50,16 @@ struct Simulation::Impl {
   // Per-thread accumulation, reduced in thread order (deterministic for a given thread count).
   // With threads: each thread's block of spheres [begin, end), and its halo [end, top), the
   // spheres past its block its pairs reach (j > i), whose sums it keeps apart (ThreadScratch).
-  std::vector<std::size_t> thread_end, thread_top;
+  std::vector<std::size_t> thread_end;
+  // Each thread's halo top of the current evaluation, published as soon as known (`evaluation`
+  // set to the evaluation's number after `top`): a later thread reads them before the barrier to
+  // kick the spheres of its block that no other thread reads or adds to (force_kernel.cpp).
+  struct alignas(64) ThreadTop {
+    std::size_t top = 0;
+    std::atomic<std::uint64_t> evaluation{0};
+  };
+  std::vector<ThreadTop> thread_top;
+  std::uint64_t evaluations = 0;  // kernel evaluations so far
   std::vector<ThreadScratch> thread_scratch;  // thread_scratch.hpp: each on pages of its own
   // The blocks (thread_end) and their contact sums (ThreadScratch::block_contacts) are those of the
   // spheres' contact counts as they are: the next split starts from them (force_kernel.cpp).
