@@ -42,7 +42,7 @@ int gather_shape(WallBatch& b, const Wall& wall, const WallGatherSources& s, con
   return e;
 }
 
-int gather_portable(WallBatch& b, const Wall& wall, const WallGatherSources& s, const std::int32_t* index, int count) {
+int wall_gather_portable(WallBatch& b, const Wall& wall, const WallGatherSources& s, const std::int32_t* index, int count) {
   switch (wall.shape) {
     case WallShape::Plane: return gather_shape<WallShape::Plane>(b, wall, s, index, count);
     case WallShape::Disc: return gather_shape<WallShape::Disc>(b, wall, s, index, count);
@@ -164,9 +164,9 @@ PUMPSIM_AVX512 int cylinder_gather_avx512(WallBatch& b, const Wall& wall, const 
   return e;
 }
 
-int gather_avx512(WallBatch& b, const Wall& wall, const WallGatherSources& s, const std::int32_t* index, int count) {
+int wall_gather_avx512(WallBatch& b, const Wall& wall, const WallGatherSources& s, const std::int32_t* index, int count) {
   if (wall.shape == WallShape::Cylinder) return cylinder_gather_avx512(b, wall, s, index, count);
-  return gather_portable(b, wall, s, index, count);
+  return wall_gather_portable(b, wall, s, index, count);
 }
 PUMPSIM_AVX512_END
 #endif
@@ -175,10 +175,10 @@ PUMPSIM_AVX512_END
 
 WallGather wall_gather_function(bool portable) {
 #if PUMPSIM_X86_VARIANTS
-  if (!portable && x86_64_v4()) return &gather_avx512;
+  if (!portable && x86_64_v4()) return &wall_gather_avx512;
 #endif
   (void)portable;
-  return &gather_portable;
+  return &wall_gather_portable;
 }
 
 }  // namespace pumpsim::dem
