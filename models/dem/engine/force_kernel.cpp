@@ -316,8 +316,7 @@ void Simulation::Impl::force_kernel(Simulation& sim) {
                 Vec3& hr = im.wall_rolling[i * nw + iw];
                 const WallContactGeometry wg = geometry(x[i], ri);
                 if (!wg.candidate || wg.overlap <= -range) {
-                  if constexpr (kShearSpring) hs = {};
-                  if constexpr (kRollingSpring) hr = {};
+                  zero_wall_histories(wall_sources, listed[q]);
                   continue;
                 }
                 const ContactGeometry g = wall_candidate_geometry(wall, wg, v[i], w[i], ri, mass[i], C == CohesionLaw::Sjkr,

@@ -239,27 +239,15 @@ PUMPSIM_AVX512_END
 }  // namespace
 
 SecondHalfKick second_half_kick_function(bool portable) {
-#if PUMPSIM_X86_VARIANTS
-  if (!portable && x86_64_v4()) return &second_kick_avx512;
-#endif
-  (void)portable;
-  return &second_kick_portable;
+  return PUMPSIM_CHOOSE_VERSION(portable, &second_kick_avx512, &second_kick_portable);
 }
 
 StepKick step_kick_function(bool portable) {
-#if PUMPSIM_X86_VARIANTS
-  if (!portable && x86_64_v4()) return &step_kick_avx512;
-#endif
-  (void)portable;
-  return &step_kick_portable;
+  return PUMPSIM_CHOOSE_VERSION(portable, &step_kick_avx512, &step_kick_portable);
 }
 
 FirstHalfKick first_half_kick_function(bool portable) {
-#if PUMPSIM_X86_VARIANTS
-  if (!portable && x86_64_v4()) return &kick_avx512;
-#endif
-  (void)portable;
-  return &kick_portable;
+  return PUMPSIM_CHOOSE_VERSION(portable, &kick_avx512, &kick_portable);
 }
 
 }  // namespace pumpsim::dem

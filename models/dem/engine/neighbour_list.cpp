@@ -85,11 +85,7 @@ PUMPSIM_AVX512_END
 #endif
 
 RowFilter row_filter(bool portable) {
-#if PUMPSIM_X86_VARIANTS
-  if (!portable && x86_64_v4()) return &filter_avx512;
-#endif
-  (void)portable;
-  return &filter_portable;
+  return PUMPSIM_CHOOSE_VERSION(portable, &filter_avx512, &filter_portable);
 }
 
 }  // namespace

@@ -155,19 +155,11 @@ PUMPSIM_AVX512_END
 }  // namespace
 
 PairGather pair_gather_function(bool portable) {
-#if PUMPSIM_X86_VARIANTS
-  if (!portable && x86_64_v4()) return &gather_avx512;
-#endif
-  (void)portable;
-  return &gather_portable;
+  return PUMPSIM_CHOOSE_VERSION(portable, &gather_avx512, &gather_portable);
 }
 
 KinematicGather kinematic_gather_function(bool portable) {
-#if PUMPSIM_X86_VARIANTS
-  if (!portable && x86_64_v4()) return &kinematic_gather_avx512;
-#endif
-  (void)portable;
-  return &kinematic_gather_portable;
+  return PUMPSIM_CHOOSE_VERSION(portable, &kinematic_gather_avx512, &kinematic_gather_portable);
 }
 
 const char* pair_gather_name() { return pair_gather_function() == &gather_portable ? "portable" : "avx512"; }

@@ -43,13 +43,7 @@ int gather_shape(WallBatch& b, const Wall& wall, const WallGatherSources& s, con
 }
 
 int wall_gather_portable(WallBatch& b, const Wall& wall, const WallGatherSources& s, const std::int32_t* index, int count) {
-  switch (wall.shape) {
-    case WallShape::Plane: return gather_shape<WallShape::Plane>(b, wall, s, index, count);
-    case WallShape::Disc: return gather_shape<WallShape::Disc>(b, wall, s, index, count);
-    case WallShape::Cylinder: return gather_shape<WallShape::Cylinder>(b, wall, s, index, count);
-    case WallShape::Torus: return gather_shape<WallShape::Torus>(b, wall, s, index, count);
-    default: return gather_shape<WallShape::Cone>(b, wall, s, index, count);
-  }
+  return with_wall_shape(wall.shape, [&](auto shape) { return gather_shape<decltype(shape)::value>(b, wall, s, index, count); });
 }
 
 #if PUMPSIM_X86_VARIANTS
@@ -174,11 +168,7 @@ PUMPSIM_AVX512_END
 }  // namespace
 
 WallGather wall_gather_function(bool portable) {
-#if PUMPSIM_X86_VARIANTS
-  if (!portable && x86_64_v4()) return &wall_gather_avx512;
-#endif
-  (void)portable;
-  return &wall_gather_portable;
+  return PUMPSIM_CHOOSE_VERSION(portable, &wall_gather_avx512, &wall_gather_portable);
 }
 
 }  // namespace pumpsim::dem

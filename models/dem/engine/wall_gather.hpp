@@ -70,13 +70,9 @@ inline int list_wall_chunk_shape(const Wall& wall, const WallGatherSources& s, c
 }
 inline int list_wall_chunk(const Wall& wall, const WallGatherSources& s, const std::int32_t* index, int count,
                            std::int32_t* listed) {
-  switch (wall.shape) {
-    case WallShape::Plane: return list_wall_chunk_shape<WallShape::Plane>(wall, s, index, count, listed);
-    case WallShape::Disc: return list_wall_chunk_shape<WallShape::Disc>(wall, s, index, count, listed);
-    case WallShape::Cylinder: return list_wall_chunk_shape<WallShape::Cylinder>(wall, s, index, count, listed);
-    case WallShape::Torus: return list_wall_chunk_shape<WallShape::Torus>(wall, s, index, count, listed);
-    default: return list_wall_chunk_shape<WallShape::Cone>(wall, s, index, count, listed);
-  }
+  return with_wall_shape(wall.shape, [&](auto shape) {
+    return list_wall_chunk_shape<decltype(shape)::value>(wall, s, index, count, listed);
+  });
 }
 
 // A candidate's contact geometry for the laws (wg from wall_contact_geometry, with the sphere's

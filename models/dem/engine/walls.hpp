@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <type_traits>
 
 #include "models/dem/engine/vec3.hpp"
 #include "src/core/units.hpp"
@@ -128,15 +129,22 @@ inline bool wall_may_touch_shape(const Wall& w, const Vec3& c, double r, double 
   }
 }
 
+// f(shape) with the wall's shape as a constant of its type (std::integral_constant<WallShape, ...>),
+// so that f can call a function templated on the shape.
+template <typename F>
+decltype(auto) with_wall_shape(WallShape shape, F&& f) {
+  switch (shape) {
+    case WallShape::Plane: return f(std::integral_constant<WallShape, WallShape::Plane>{});
+    case WallShape::Disc: return f(std::integral_constant<WallShape, WallShape::Disc>{});
+    case WallShape::Cylinder: return f(std::integral_constant<WallShape, WallShape::Cylinder>{});
+    case WallShape::Torus: return f(std::integral_constant<WallShape, WallShape::Torus>{});
+    default: return f(std::integral_constant<WallShape, WallShape::Cone>{});
+  }
+}
+
 // The shape's test for one sphere.
 inline bool wall_may_touch(const Wall& w, const Vec3& c, double r, double range) {
-  switch (w.shape) {
-    case WallShape::Plane: return wall_may_touch_shape<WallShape::Plane>(w, c, r, range);
-    case WallShape::Disc: return wall_may_touch_shape<WallShape::Disc>(w, c, r, range);
-    case WallShape::Cylinder: return wall_may_touch_shape<WallShape::Cylinder>(w, c, r, range);
-    case WallShape::Torus: return wall_may_touch_shape<WallShape::Torus>(w, c, r, range);
-    default: return true;
-  }
+  return with_wall_shape(w.shape, [&](auto shape) { return wall_may_touch_shape<decltype(shape)::value>(w, c, r, range); });
 }
 
 // Whether a sphere (centre c, radius r) may come within `range` of contact with the wall (a

@@ -25,6 +25,20 @@ bool x86_64_v4();
 
 }  // namespace pumpsim::dem
 
+// The version of a function the engine runs: the AVX-512 one where this build and CPU have it and
+// `portable` is false, else the portable one (which the AVX-512 one matches to the bit). The
+// AVX-512 name is not read where PUMPSIM_X86_VARIANTS is 0 (the function is not compiled there).
+#if PUMPSIM_X86_VARIANTS
+#define PUMPSIM_CHOOSE_VERSION(portable, avx512_version, portable_version) \
+  (!(portable) && ::pumpsim::dem::x86_64_v4() ? (avx512_version) : (portable_version))
+#else
+#define PUMPSIM_CHOOSE_VERSION(portable, avx512_version, portable_version) ((void)(portable), (portable_version))
+#endif
+
+namespace pumpsim::dem {
+
+}  // namespace pumpsim::dem
+
 #if PUMPSIM_X86_VARIANTS
 // Around code that uses AVX-512 intrinsics: GCC 12's headers pass an undefined vector as the
 // unused source of the masked builtins behind _mm512_insertf64x4, _mm512_unpack*_pd and
