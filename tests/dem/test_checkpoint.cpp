@@ -66,15 +66,21 @@ Simulation small_bed(int threads) {
   return sim;
 }
 
-// An observer with accumulated state: a running sum of the height of the centre of mass.
+// An observer with accumulated state: a running sum of the height of the centre of mass, every
+// `every` steps (which it says it reads: between the others run_steps may give a step's second
+// half-kick and the next one's first in one pass).
 class HeightSum : public Observer {
  public:
+  explicit HeightSum(std::int64_t every_steps = 1) : every(every_steps) {}
   void on_step(const Simulation& sim) override {
+    if (sim.step_count() % every != 0) return;
     double z = 0;
     for (const auto& x : sim.particles().position) z += x.z;
     sum += z;
     ++samples;
   }
+  bool reads_particles_after(std::int64_t step) const override { return step % every == 0; }
+  std::int64_t every;
   double sum = 0;
   std::int64_t samples = 0;
   void save(StateWriter& w) const {
@@ -119,8 +125,8 @@ struct Outcome {
   HeightSum observer;
 };
 
-Outcome run_bed(int threads, std::int64_t steps, std::int64_t stop, const std::string& dir) {
-  Outcome o{small_bed(threads), {}};
+Outcome run_bed(int threads, std::int64_t steps, std::int64_t stop, const std::string& dir, std::int64_t every = 1) {
+  Outcome o{small_bed(threads), HeightSum(every)};
   std::vector<Observer*> observers = {&o.observer};
   const auto save = [&](StateWriter& w) { o.observer.save(w); };
   if (stop < 0) {
@@ -135,7 +141,7 @@ Outcome run_bed(int threads, std::int64_t steps, std::int64_t stop, const std::s
     REQUIRE_THROWS_AS(run_steps(o.sim, steps, observers, control, save), InterruptedError);
   }
   // A new process would start here: a fresh set-up, then the saved state in its place.
-  Outcome r{small_bed(threads), {}};
+  Outcome r{small_bed(threads), HeightSum(every)};
   CheckpointOptions opt = options_for(dir);
   opt.resume = true;
   RunControl control(opt);
@@ -163,6 +169,85 @@ TEST_CASE("Checkpoint: a run stopped at a chosen step and resumed ends bit for b
     CHECK(resumed.observer.sum == straight.observer.sum);  // exactly: the same additions in the same order
     CHECK_FALSE(std::filesystem::exists(checkpoint_folder(dir)));  // finished() removed it
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("Checkpoint: run_steps with an observer reading every 7th step gives step by step's bits, stopped and resumed too",
+          "[dem][checkpoint]") {
+  // Between the observer's steps run_steps takes a step's second half-kick and the next one's first
+  // in one pass; the step before the stop step (377, not a multiple of 7) leaves the particles at
+  // the full step for its checkpoint.
+  const std::string dir = fresh_folder("sparse");
+  for (int threads : {1, 2}) {
+    Simulation one_by_one = small_bed(threads);
+    HeightSum reference(7);
+    for (int s = 0; s < 900; ++s) {
+      one_by_one.step();
+      reference.on_step(one_by_one);
+    }
+    const Outcome straight = run_bed(threads, 900, -1, dir, 7);
+    const Outcome resumed = run_bed(threads, 900, 377, dir, 7);
+    CAPTURE(threads);
+    CHECK(same_particles(straight.sim, one_by_one));
+    CHECK(straight.observer.sum == reference.sum);
+    CHECK(straight.observer.samples == 900 / 7);
+    CHECK(same_particles(resumed.sim, one_by_one));
+    CHECK(resumed.observer.sum == reference.sum);
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Raises SIGINT (to this thread: the handler only sets the flag) after the step it is given.
+class SignalAt : public Observer {
+ public:
+  explicit SignalAt(std::int64_t at_step) : at(at_step) {}
+  void on_step(const Simulation& sim) override {
+    if (sim.step_count() == at) {
+      was_half_step_on = sim.half_step_on();
+      pthread_kill(pthread_self(), SIGINT);
+    }
+  }
+  bool reads_particles_after(std::int64_t) const override { return false; }
+  std::int64_t at;
+  bool was_half_step_on = false;
+};
+
+TEST_CASE("Checkpoint: a signal during a step that left the particles half a step on is taken after the next step",
+          "[dem][checkpoint]") {
+  const std::string dir = fresh_folder("deferred");
+  Simulation straight = small_bed(1);
+  HeightSum reference(7);
+  for (int s = 0; s < 300; ++s) {
+    straight.step();
+    reference.on_step(straight);
+  }
+  Outcome o{small_bed(1), HeightSum(7)};
+  // 150 and 151 are no multiples of 7 (nor of the stability check's 100): step 150 takes step 151's
+  // first half-kick.
+  SignalAt signal(150);
+  {
+    RunControl control(options_for(dir));
+    std::vector<Observer*> observers = {&o.observer, &signal};
+    REQUIRE_THROWS_AS(run_steps(o.sim, 300, observers, control, [&](StateWriter& w) { o.observer.save(w); }),
+                      InterruptedError);
+  }
+  CHECK(signal.was_half_step_on);
+  const CheckpointManifest m = read_checkpoint_manifest(checkpoint_folder(dir));
+  CHECK(m.reason == "SIGINT");
+  CHECK(m.step == 151);  // one step later, at a full step
+  Outcome r{small_bed(1), HeightSum(7)};
+  CheckpointOptions opt = options_for(dir);
+  opt.resume = true;
+  RunControl control(opt);
+  r.sim = control.load_simulation();
+  StateReader saved = control.case_state();
+  r.observer.load(saved);
+  saved.expect_end();
+  std::vector<Observer*> resumed = {&r.observer};
+  run_steps(r.sim, 300, resumed, control, [&](StateWriter& w) { r.observer.save(w); });
+  control.finished();
+  CHECK(same_particles(r.sim, straight));
+  CHECK(r.observer.sum == reference.sum);
   std::filesystem::remove_all(dir);
 }
 

@@ -43,20 +43,30 @@ void Simulation::step() {
   check_stability();
 }
 
+void Simulation::step(bool next_unread) {
+  impl_->kick_ahead = next_unread;
+  try {
+    step();
+  } catch (...) {
+    impl_->kick_ahead = false;
+    throw;
+  }
+  impl_->kick_ahead = false;
+}
+
+bool Simulation::half_step_on() const { return impl_->first_kick_done; }
+
+bool next_step_unread(const std::vector<Observer*>& observers, std::int64_t step) {
+  for (const auto* o : observers)
+    if (o->reads_particles_after(step)) return false;
+  return true;
+}
+
 void Simulation::run(std::int64_t steps, const std::vector<Observer*>& observers) {
   // When no observer reads the particles after a step that another follows, that step's second
   // half-kick and the next one's first go in one pass (the same bits: Observer::reads_particles_after).
   for (std::int64_t s = 0; s < steps; ++s) {
-    bool ahead = s + 1 < steps;
-    for (const auto* o : observers) ahead = ahead && !o->reads_particles_after(step_count_ + 1);
-    impl_->kick_ahead = ahead;
-    try {
-      step();
-    } catch (...) {
-      impl_->kick_ahead = false;
-      throw;
-    }
-    impl_->kick_ahead = false;
+    step(s + 1 < steps && next_step_unread(observers, step_count_ + 1));
     for (auto* o : observers) o->on_step(*this);
   }
   for (auto* o : observers) o->on_finish(*this);

@@ -95,6 +95,8 @@ class Observer {
   }
   virtual void on_finish(const Simulation& sim) { (void)sim; }
 };
+// Whether no observer reads the particles after the step that brings the step count to `step`.
+bool next_step_unread(const std::vector<Observer*>& observers, std::int64_t step);
 
 class Simulation {
  public:
@@ -122,6 +124,13 @@ class Simulation {
 
   // One velocity-Verlet step. Throws InstabilityError.
   void step();
+  // The same, told whether another step follows before anything reads the particles (the
+  // observers' reads_particles_after): then this step's second half-kick and the next one's first
+  // may go in one pass, and until that step the particles stand half a step on (half_step_on()).
+  // The same bits as step() one step at a time. (An InstabilityError after such a step leaves the
+  // particles half a step on.)
+  void step(bool next_unread);
+  bool half_step_on() const;
   // n steps, calling each observer after every step, and on_finish at the end.
   void run(std::int64_t steps, const std::vector<Observer*>& observers = {});
 

@@ -320,9 +320,16 @@ RunControl::~RunControl() {
   sigaction(SIGTERM, &old_term_, nullptr);
 }
 
+bool RunControl::checkpoint_may_follow(std::int64_t step) const {
+  if (!handlers_installed_) return false;
+  return g_stop_signal != 0 || (options_.stop_at_step >= 0 && step == options_.stop_at_step) ||
+         (options_.interval_s > 0 && steady_seconds() - last_checkpoint_s_ >= options_.interval_s);
+}
+
 void RunControl::between_steps(const Simulation& sim, const std::function<void(StateWriter&)>& save_case) {
   if (!handlers_installed_) return;
   g_in_setup = 0;  // stepping: a signal now writes a checkpoint
+  if (sim.half_step_on()) return;  // due during the last step: after the next, at a full step
   const int signal_number = g_stop_signal;
   const bool at_stop_step = options_.stop_at_step >= 0 && sim.step_count() == options_.stop_at_step;
   if (signal_number != 0 || at_stop_step) {
@@ -420,7 +427,8 @@ double run_steps(Simulation& sim, std::int64_t total_steps, const std::vector<Ob
   const auto t0 = std::chrono::steady_clock::now();
   while (sim.step_count() < total_steps) {
     control.between_steps(sim, save_case);
-    sim.step();
+    const std::int64_t next = sim.step_count() + 1;
+    sim.step(next < total_steps && next_step_unread(observers, next) && !control.checkpoint_may_follow(next));
     for (auto* o : observers) o->on_step(sim);
   }
   for (auto* o : observers) o->on_finish(sim);

@@ -180,6 +180,11 @@ class RunControl {
   // samples): writes a checkpoint when one is due (save_case appends the case's state), and
   // after a signal or at the stop step throws InterruptedError saying how to resume.
   void between_steps(const Simulation& sim, const std::function<void(StateWriter&)>& save_case);
+  // Whether between_steps may write a checkpoint (or stop) once the step count is `step`: a
+  // signal has come, `step` is the stop step, or the interval has passed. The step before it then
+  // leaves the particles at the full step (Simulation::step(next_unread)); when a checkpoint falls
+  // due during a step that left them half a step on, between_steps waits one step for it.
+  bool checkpoint_may_follow(std::int64_t step) const;
 
   // Resuming: true when constructed with options.resume. The case builds its set-up as for a
   // fresh run (same spec, same seed), then replaces the simulation by load_simulation(), sets the
@@ -218,8 +223,10 @@ class RunControl {
 };
 
 // Steps until sim.step_count() reaches total_steps, with control.between_steps() before each step
-// and every observer's on_step() after it (as Simulation::run), then on_finish(). Returns the wall
-// time of the stepping, including the sessions before a resume.
+// and every observer's on_step() after it (as Simulation::run, and as it giving a step's second
+// half-kick and the next one's first in one pass where nothing reads the particles between them:
+// no observer, no checkpoint), then on_finish(). Returns the wall time of the stepping, including
+// the sessions before a resume.
 double run_steps(Simulation& sim, std::int64_t total_steps, const std::vector<Observer*>& observers,
                  RunControl& control, const std::function<void(StateWriter&)>& save_case);
 

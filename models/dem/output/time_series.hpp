@@ -17,6 +17,7 @@ class TimeSeriesObserver : public Observer {
   // Adds a column (before the first sample). "time_s" is always the first column.
   void add_column(std::string name_with_unit, Column column);
   void on_step(const Simulation& sim) override;
+  bool reads_particles_after(std::int64_t step) const override { return step % interval_ == 0; }  // its samples
   void on_finish(const Simulation& sim) override;  // writes the CSV when path is set
   void sample(const Simulation& sim);               // one row now
   std::string csv() const;

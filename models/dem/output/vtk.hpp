@@ -16,6 +16,7 @@ class VtkSnapshotObserver : public Observer {
  public:
   VtkSnapshotObserver(std::string folder, std::string prefix, std::int64_t interval_steps);
   void on_step(const Simulation& sim) override;
+  bool reads_particles_after(std::int64_t step) const override { return step % interval_ == 0; }
   int snapshots_written() const { return written_; }
   // Resuming a run (models/dem/output/checkpoint.hpp): the snapshots an observer attached from step 0
   // has written by the simulation's step count, so that the next file gets the next number.

@@ -192,6 +192,8 @@ class PumpObserver : public Observer {
     energy_.contact_work_J += sim.contact_power_W() * dt;
     if (sim.step_count() % interval_ == 0) sample(sim);
   }
+  // The particles at its samples only (the energies read the walls' records and the step's powers).
+  bool reads_particles_after(std::int64_t step) const override { return step % interval_ == 0; }
   std::vector<PumpSample> samples;
   StageMeans stages;
   // Checkpoints (models/dem/output/checkpoint.hpp): the samples and the stage sums so far.
