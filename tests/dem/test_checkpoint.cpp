@@ -125,6 +125,23 @@ struct Outcome {
   HeightSum observer;
 };
 
+// A new process resuming the bed from the checkpoint in dir: a fresh set-up, then the saved state in
+// its place, run to `steps`.
+Outcome resume_bed(int threads, std::int64_t steps, const std::string& dir, std::int64_t every) {
+  Outcome r{small_bed(threads), HeightSum(every)};
+  CheckpointOptions opt = options_for(dir);
+  opt.resume = true;
+  RunControl control(opt);
+  r.sim = control.load_simulation();
+  StateReader saved = control.case_state();
+  r.observer.load(saved);
+  saved.expect_end();
+  std::vector<Observer*> resumed = {&r.observer};
+  run_steps(r.sim, steps, resumed, control, [&](StateWriter& w) { r.observer.save(w); });
+  control.finished();
+  return r;
+}
+
 Outcome run_bed(int threads, std::int64_t steps, std::int64_t stop, const std::string& dir, std::int64_t every = 1) {
   Outcome o{small_bed(threads), HeightSum(every)};
   std::vector<Observer*> observers = {&o.observer};
@@ -140,19 +157,7 @@ Outcome run_bed(int threads, std::int64_t steps, std::int64_t stop, const std::s
     RunControl control(opt);
     REQUIRE_THROWS_AS(run_steps(o.sim, steps, observers, control, save), InterruptedError);
   }
-  // A new process would start here: a fresh set-up, then the saved state in its place.
-  Outcome r{small_bed(threads), HeightSum(every)};
-  CheckpointOptions opt = options_for(dir);
-  opt.resume = true;
-  RunControl control(opt);
-  r.sim = control.load_simulation();
-  StateReader saved = control.case_state();
-  r.observer.load(saved);
-  saved.expect_end();
-  std::vector<Observer*> resumed = {&r.observer};
-  run_steps(r.sim, steps, resumed, control, [&](StateWriter& w) { r.observer.save(w); });
-  control.finished();
-  return r;
+  return resume_bed(threads, steps, dir, every);
 }
 
 }  // namespace
@@ -235,17 +240,7 @@ TEST_CASE("Checkpoint: a signal during a step that left the particles half a ste
   const CheckpointManifest m = read_checkpoint_manifest(checkpoint_folder(dir));
   CHECK(m.reason == "SIGINT");
   CHECK(m.step == 151);  // one step later, at a full step
-  Outcome r{small_bed(1), HeightSum(7)};
-  CheckpointOptions opt = options_for(dir);
-  opt.resume = true;
-  RunControl control(opt);
-  r.sim = control.load_simulation();
-  StateReader saved = control.case_state();
-  r.observer.load(saved);
-  saved.expect_end();
-  std::vector<Observer*> resumed = {&r.observer};
-  run_steps(r.sim, 300, resumed, control, [&](StateWriter& w) { r.observer.save(w); });
-  control.finished();
+  const Outcome r = resume_bed(1, 300, dir, 7);
   CHECK(same_particles(r.sim, straight));
   CHECK(r.observer.sum == reference.sum);
   std::filesystem::remove_all(dir);
