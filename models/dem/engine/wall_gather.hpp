@@ -36,16 +36,20 @@ struct WallGatherSources {
   bool sjkr = false, jkr = false;       // fill the batch's sjkr_area and cbrt_radius (else 0)
 };
 
+// Sphere i's index in the histories with the walls and their flags.
+inline std::size_t wall_slot(const WallGatherSources& s, std::int32_t i) {
+  return static_cast<std::size_t>(i) * static_cast<std::size_t>(s.walls) + static_cast<std::size_t>(s.wall);
+}
 // Sphere i's histories with the wall zeroed (those the laws keep).
 inline void zero_wall_histories(const WallGatherSources& s, std::int32_t i) {
-  const std::size_t slot = static_cast<std::size_t>(i) * static_cast<std::size_t>(s.walls) + static_cast<std::size_t>(s.wall);
+  const std::size_t slot = wall_slot(s, i);
   if (s.shear != nullptr) s.shear[slot] = {};
   if (s.rolling != nullptr) s.rolling[slot] = {};
 }
 // Whether sphere i may touch the wall within s.range: its flag in the wall's list set to that, and
 // its histories zeroed if it was flagged and is not now (it left the wall: rare, so predicted).
 inline void set_wall_flag(const WallGatherSources& s, std::int32_t i, bool may) {
-  const std::size_t slot = static_cast<std::size_t>(i) * static_cast<std::size_t>(s.walls) + static_cast<std::size_t>(s.wall);
+  const std::size_t slot = wall_slot(s, i);
   if (s.listed[slot] > static_cast<std::uint8_t>(may)) zero_wall_histories(s, i);
   s.listed[slot] = may ? 1 : 0;
 }
